@@ -1,0 +1,81 @@
+cmake_minimum_required(VERSION 3.25)
+project(gyro VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Simulation and analysis of classical gyroscopic instruments")
+
+set(GYRO_TOP_LEVEL ${PROJECT_IS_TOP_LEVEL})
+option(GYRO_BUILD_TESTS "Build the test suite" ${GYRO_TOP_LEVEL})
+option(GYRO_BUILD_APPS "Build the gyro command-line tool" ${GYRO_TOP_LEVEL})
+option(GYRO_BUILD_BENCH "Build the benchmarks (ctest -L bench)" ${GYRO_TOP_LEVEL})
+option(GYRO_WERROR "Treat warnings as errors" OFF)
+option(GYRO_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(SUNDIALS 6.4 REQUIRED COMPONENTS cvode arkode nvecserial sunmatrixdense sunlinsoldense
+             sunnonlinsolfixedpoint)
+
+# --- compile flags for gyro's own targets (not propagated to consumers) ---
+add_library(gyro_warnings INTERFACE)
+target_compile_options(gyro_warnings INTERFACE -Wall -Wextra -Wpedantic $<$<BOOL:${GYRO_WERROR}>:-Werror>)
+if(GYRO_SANITIZE)
+  target_compile_options(gyro_warnings INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
+                                                 -fno-sanitize-recover=undefined)
+  target_link_options(gyro_warnings INTERFACE -fsanitize=address,undefined)
+endif()
+
+# --- the compiled part: SUNDIALS error reporting ---
+add_library(gyro_sundials STATIC src/sundials_support.cpp)
+add_library(gyro::sundials ALIAS gyro_sundials)
+set_target_properties(gyro_sundials PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME sundials)
+target_compile_features(gyro_sundials PUBLIC cxx_std_20)
+target_include_directories(gyro_sundials PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+                                                $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
+                                                $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(gyro_sundials PUBLIC Eigen3::Eigen SUNDIALS::cvode_shared SUNDIALS::arkode_shared
+                                           SUNDIALS::nvecserial_shared SUNDIALS::sunmatrixdense_shared
+                                           SUNDIALS::sunlinsoldense_shared
+                                           SUNDIALS::sunnonlinsolfixedpoint_shared
+                                    PRIVATE $<BUILD_INTERFACE:gyro_warnings>)
+
+# --- gyro::gyro: the header library; linking it brings everything ---
+add_library(gyro INTERFACE)
+add_library(gyro::gyro ALIAS gyro)
+target_compile_features(gyro INTERFACE cxx_std_20)
+target_include_directories(gyro INTERFACE $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+                                          $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
+                                          $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(gyro INTERFACE gyro_sundials Eigen3::Eigen)
+
+configure_file(cmake/version.hpp.in ${PROJECT_BINARY_DIR}/include/gyro/version.hpp @ONLY)
+
+# --- install and export ---
+install(DIRECTORY include/gyro DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(FILES ${PROJECT_BINARY_DIR}/include/gyro/version.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/gyro)
+install(TARGETS gyro gyro_sundials EXPORT gyroTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+set(GYRO_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/gyro)
+install(EXPORT gyroTargets NAMESPACE gyro:: DESTINATION ${GYRO_CMAKE_DIR})
+configure_package_config_file(cmake/gyroConfig.cmake.in ${PROJECT_BINARY_DIR}/gyroConfig.cmake
+                              INSTALL_DESTINATION ${GYRO_CMAKE_DIR})
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/gyroConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/gyroConfig.cmake ${PROJECT_BINARY_DIR}/gyroConfigVersion.cmake
+        DESTINATION ${GYRO_CMAKE_DIR})
+
+if(GYRO_BUILD_APPS)
+  add_subdirectory(apps)
+endif()
+if(GYRO_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(GYRO_BUILD_BENCH)
+  enable_testing()
+  add_subdirectory(bench)
+endif()
