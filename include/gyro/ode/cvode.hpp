@@ -37,18 +37,28 @@ struct CvodeOptions {
   double initial_step = 0;                  ///< 0 = CVODE's estimate [0]
   double max_step = 0;                      ///< 0 = unbounded [0]
   bool project = true;                      ///< use the model's `project` if it has one (BDF) [true]
-  /// CVodeSetEtaFixedStepBounds: CVODE keeps h unchanged while the proposed ratio h_new/h lies in
-  /// [eta_min, eta_max] (SUNDIALS' default [0, 1.5]). Over many oscillation cycles a held step with
-  /// t += h turns biased round-off into phase error; `long_run()` narrows the band so h keeps moving.
-  double hold_step_eta_min = -1, hold_step_eta_max = -1;  ///< < 0: SUNDIALS default [-1, -1]
+  /// CVodeSetEtaFixedStepBounds: CVODE keeps h unchanged while the proposed ratio eta = h_new/h lies
+  /// strictly inside (eta_min, eta_max) (SUNDIALS' default (0, 1.5)). Over many oscillation cycles a held
+  /// step with t += h turns biased round-off into phase error; `long_run()` narrows the band so h keeps
+  /// moving. SUNDIALS 6.4.1 silently replaces an eta_min outside [0, 1) or an eta_max <= 1 by its
+  /// default (so (1, 1) is a no-op there): validate() rejects such values instead.
+  double hold_step_eta_min = -1;  ///< in [0, 1), or < 0 for SUNDIALS' default 0 [-1]
+  double hold_step_eta_max = -1;  ///< > 1, or < 0 for SUNDIALS' default 1.5 [-1]
 
-  /// Adams with the long-run remedy on (steps keep adapting).
+  /// Adams with the long-run remedy on: h is held only while |eta - 1| < 1e-3.
+  ///
+  /// Measured on a harmonic oscillator (omega = 1, x0 = (1, 0), atol = rtol/100) with SUNDIALS 6.4.1,
+  /// end error after 1e4 periods, rtol 1e-10 / 1e-11 / 1e-12 / 1e-13:
+  ///   default bounds (0, 1.5):     1.3e-6 / 1.0e-6 / 2.0e-6 / 1.2e-6 (a floor, whatever the tolerance)
+  ///   long_run (0.999, 1.001):     2.5e-6 / 3.2e-7 / 4.6e-8 / 1.1e-8 (falls with the tolerance)
+  /// (tests/ode/cvode_test.cpp checks this at 2e3 periods, and at 1e4 in its [.slow] case.)
+  /// At loose tolerances the default is as good or better: holding h keeps the steps smaller.
   static CvodeOptions long_run(double rtol, double atol) {
     CvodeOptions o;
     o.tolerances.rtol = rtol;
     o.tolerances.atol = atol;
-    o.hold_step_eta_min = 1.0;
-    o.hold_step_eta_max = 1.0;
+    o.hold_step_eta_min = 0.999;
+    o.hold_step_eta_max = 1.001;
     return o;
   }
 
@@ -61,6 +71,14 @@ struct CvodeOptions {
       throw InvalidParameter("max_order", "0..." + std::to_string(top), std::to_string(max_order));
     detail::require_non_negative("initial_step", initial_step);
     detail::require_non_negative("max_step", max_step);
+    if (hold_step_eta_min >= 0 && !(hold_step_eta_min < 1))
+      throw InvalidParameter("hold_step_eta_min", "a value in [0, 1) (or < 0 for the default)",
+                             detail::format_value(hold_step_eta_min));
+    if (hold_step_eta_max >= 0 && !(hold_step_eta_max > 1))
+      throw InvalidParameter("hold_step_eta_max", "a value > 1 (or < 0 for the default)",
+                             detail::format_value(hold_step_eta_max));
+    if (std::isnan(hold_step_eta_min) || std::isnan(hold_step_eta_max))
+      throw InvalidParameter("hold_step_eta", "finite bounds", "nan");
   }
 };
 
@@ -163,7 +181,8 @@ SolveResult<double, M::kStateSize> integrate_cvode(const M& model, double t0, co
   if (opt.max_step > 0) check(CVodeSetMaxStep(cv, opt.max_step), "CVodeSetMaxStep");
   check(CVodeSetStopTime(cv, t_end), "CVodeSetStopTime");
   if (opt.hold_step_eta_min >= 0 || opt.hold_step_eta_max >= 0)
-    check(CVodeSetEtaFixedStepBounds(cv, opt.hold_step_eta_min, opt.hold_step_eta_max),
+    check(CVodeSetEtaFixedStepBounds(cv, opt.hold_step_eta_min >= 0 ? opt.hold_step_eta_min : 0.0,
+                                     opt.hold_step_eta_max >= 0 ? opt.hold_step_eta_max : 1.5),
           "CVodeSetEtaFixedStepBounds");
   std::vector<int> directions = detail::event_directions(model);
   if constexpr (HasEvents<M>) {

@@ -35,6 +35,10 @@ struct Dop853Options {
   double fixed_step = 0;            ///< > 0: constant steps, no error control (order studies) [0]
   double event_tolerance = 0;       ///< absolute time tolerance of event location; 0 = 64 ulp of t [0]
   bool compensated = true;          ///< Kahan summation of t and x [true]
+  /// Events: g is checked for sign changes on this many equal parts of each step (1..16), so that
+  /// crossings closer together than a step are found [4]
+  int event_subdivisions = 4;
+  static constexpr int kMaxEventSubdivisions = 16;
 
   void validate(int n) const {
     if (fixed_step == 0) tolerances.validate(n);
@@ -44,6 +48,8 @@ struct Dop853Options {
     detail::require_non_negative("max_step", max_step);
     detail::require_non_negative("fixed_step", fixed_step);
     detail::require_non_negative("event_tolerance", event_tolerance);
+    if (event_subdivisions < 1 || event_subdivisions > kMaxEventSubdivisions)
+      throw InvalidParameter("event_subdivisions", "1..16", std::to_string(event_subdivisions));
   }
 };
 
@@ -297,44 +303,70 @@ SolveResult<typename M::Scalar, M::kStateSize> integrate_dop853(const M& model, 
     State x_stop = xnew;
     if constexpr (kEvents) {
       model.events(tnew, xnew, g_new);
-      struct Found { Scalar s; int i; int dir; };
-      std::array<Found, (M::kEventCount > 1 ? M::kEventCount : 2)> found{};  // >= 2: keeps GCC 12 -Warray-bounds quiet
+      // g is sampled at the step ends and at event_subdivisions - 1 interior points of the dense
+      // output, so that several crossings within one step (a step can span a whole oscillation) are seen.
+      struct Found {
+        Scalar s;
+        int i;
+        int dir;
+      };
+      constexpr int kMaxFound = M::kEventCount * Dop853Options::kMaxEventSubdivisions;
+      std::array<Found, (kMaxFound > 1 ? kMaxFound : 2)> found{};  // >= 2: keeps GCC 12 -Warray-bounds quiet
       int nfound = 0;
-      for (int i = 0; i < M::kEventCount; ++i) {
-        const Scalar a = g_old[i], b = g_new[i];
-        if (a == 0 || !((a < 0 && b >= 0) || (a > 0 && b <= 0))) continue;
-        const int dir = a < 0 ? +1 : -1;
-        const int want = model.event_direction(i);
-        if (want != 0 && want != dir) continue;
+      const int K = opt.event_subdivisions;
+      std::array<EventVec, Dop853Options::kMaxEventSubdivisions + 1> gs;
+      gs[0] = g_old;
+      gs[static_cast<std::size_t>(K)] = g_new;
+      if (K > 1) {
         ensure_dense();
-        // Illinois (modified regula falsi) on s in [0, 1]
-        Scalar s_lo = 0, s_hi = 1, g_lo = a, g_hi = b;
-        const Scalar tol_t = opt.event_tolerance > 0 ? Scalar(opt.event_tolerance)
-                                                     : Scalar(64) * eps * std::max(std::abs(tnew), Scalar(1));
-        const Scalar tol_s = tol_t / std::abs(h);
-        int side = 0;
-        Scalar s = 1;
-        for (int it = 0; it < 200 && (s_hi - s_lo) > tol_s && g_hi != 0; ++it) {
-          s = (s_lo * g_hi - s_hi * g_lo) / (g_hi - g_lo);
-          if (!(s > s_lo && s < s_hi)) s = Scalar(0.5) * (s_lo + s_hi);
-          EventVec gv;
-          model.events(t + s * h, st.dense(s), gv);
-          const Scalar gs = gv[i];
-          if (gs == 0) { s_lo = s_hi = s; g_hi = 0; break; }
-          if ((gs < 0) == (g_lo < 0)) {
-            s_lo = s; g_lo = gs;
-            if (side == -1) g_hi *= Scalar(0.5);
-            side = -1;
-          } else {
-            s_hi = s; g_hi = gs;
-            if (side == +1) g_lo *= Scalar(0.5);
-            side = +1;
-          }
+        for (int j = 1; j < K; ++j) {
+          const Scalar sj = Scalar(j) / Scalar(K);
+          model.events(t + sj * h, st.dense(sj), gs[static_cast<std::size_t>(j)]);
         }
-        found[nfound++] = Found{s_hi, i, dir};  // s_hi: the first point at or past the crossing
       }
-      for (int a = 1; a < nfound; ++a)  // insertion sort by time: at most kEventCount entries
-        for (int b = a; b > 0 && found[b].s < found[b - 1].s; --b) std::swap(found[b], found[b - 1]);
+      const Scalar tol_t = opt.event_tolerance > 0 ? Scalar(opt.event_tolerance)
+                                                   : Scalar(64) * eps * std::max(std::abs(tnew), Scalar(1));
+      const Scalar tol_s = tol_t / std::abs(h);
+      for (int i = 0; i < M::kEventCount; ++i) {
+        for (int j = 0; j < K; ++j) {
+          const Scalar a = gs[static_cast<std::size_t>(j)][i], b = gs[static_cast<std::size_t>(j + 1)][i];
+          if (a == 0 || !((a < 0 && b >= 0) || (a > 0 && b <= 0))) continue;
+          const int dir = a < 0 ? +1 : -1;
+          const int want = model.event_direction(i);
+          if (want != 0 && want != dir) continue;
+          ensure_dense();
+          // Illinois (modified regula falsi) on s in [j/K, (j+1)/K]
+          Scalar s_lo = Scalar(j) / Scalar(K), s_hi = Scalar(j + 1) / Scalar(K), g_lo = a, g_hi = b;
+          int side = 0;
+          for (int it = 0; it < 200 && (s_hi - s_lo) > tol_s && g_hi != 0; ++it) {
+            Scalar s = (s_lo * g_hi - s_hi * g_lo) / (g_hi - g_lo);
+            if (!(s > s_lo && s < s_hi)) s = Scalar(0.5) * (s_lo + s_hi);
+            EventVec gv;
+            model.events(t + s * h, st.dense(s), gv);
+            const Scalar gsv = gv[i];
+            if (gsv == 0) {
+              s_hi = s;
+              g_hi = 0;
+              break;
+            }
+            if ((gsv < 0) == (g_lo < 0)) {
+              s_lo = s;
+              g_lo = gsv;
+              if (side == -1) g_hi *= Scalar(0.5);
+              side = -1;
+            } else {
+              s_hi = s;
+              g_hi = gsv;
+              if (side == +1) g_lo *= Scalar(0.5);
+              side = +1;
+            }
+          }
+          found[static_cast<std::size_t>(nfound++)] = Found{s_hi, i, dir};  // first point at/past the crossing
+        }
+      }
+      for (int a = 1; a < nfound; ++a)  // insertion sort by time
+        for (int b = a; b > 0 && found[static_cast<std::size_t>(b)].s < found[static_cast<std::size_t>(b - 1)].s; --b)
+          std::swap(found[static_cast<std::size_t>(b)], found[static_cast<std::size_t>(b - 1)]);
       for (int k = 0; k < nfound; ++k) {
         const Scalar te = (found[k].s >= 1) ? tnew : t + found[k].s * h;
         const State xe = (found[k].s >= 1) ? xnew : st.dense(found[k].s);

@@ -1,0 +1,41 @@
+#pragma once
+// Subcommand registry of the `gyro` executable. Each apps/commands/<name>.cpp registers itself:
+//
+//   static const bool registered = gyro::cli::register_command(
+//       {"horizon", "the gyrohorizoncompass on a manoeuvring ship", [](CLI::App& sub) {
+//          auto opt = std::make_shared<HorizonCliOptions>();
+//          sub.add_option("--latitude-deg", opt->latitude_deg, "...");
+//          return [opt]() -> int { ...run...; return 0; };
+//        }});
+//
+// A run function returns the exit status (0 on success). Bad input is reported by throwing
+// gyro::InvalidParameter (exit 2, message printed by main), a solver failure by letting
+// gyro::SolverError escape (exit 3). `--config FILE` (TOML, keys = option names) is handled by main.
+
+#include <CLI/CLI.hpp>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace gyro::cli {
+
+using RunFn = std::function<int()>;
+
+struct Command {
+  std::string name;
+  std::string description;
+  std::function<RunFn(CLI::App&)> setup;  ///< adds the options to the subcommand, returns its run function
+};
+
+/// Registers a subcommand (called from a static initializer); returns true.
+bool register_command(Command command);
+/// All registered subcommands, in registration order.
+std::vector<Command>& commands();
+
+/// Exit statuses of the gyro executable.
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitBadInput = 2;
+inline constexpr int kExitSolverFailure = 3;
+inline constexpr int kExitInterrupted = 130;
+
+}  // namespace gyro::cli

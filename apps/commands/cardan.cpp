@@ -1,0 +1,195 @@
+// `gyro cardan`: a direct run of the Cardan gyro (seed 000), streaming CSV.
+
+#include <cmath>
+#include <iostream>
+#include <memory>
+#include <numbers>
+#include <optional>
+#include <string>
+
+#include "cli/command.hpp"
+#include "cli/csv.hpp"
+#include "cli/run_control.hpp"
+#include "cli/summary.hpp"
+#include "gyro/analysis/marked_points.hpp"
+#include "gyro/models/cardan_gyro.hpp"
+#include "gyro/ode/driver.hpp"
+
+namespace {
+
+using gyro::CardanGyro;
+using gyro::CardanInitial;
+using gyro::CardanParameters;
+
+/// ω of the Earth's sidereal rotation [rad/s].
+constexpr double kEarthRate = 7.2921150e-5;
+
+/// The documented instrument of `--scenario earth`: a 1000 rev/s rotor in a vertical-outer-axis gimbal.
+gyro::CardanInertias earth_instrument() {
+  gyro::CardanInertias in;
+  in.I = 2.0e-4, in.I0 = 1.2e-4;                   // rotor [kg m^2]
+  in.I1x = 0.3e-4, in.I1y = 0.5e-4, in.I1z = 0.6e-4;  // inner frame
+  in.I2x = 0.8e-4, in.I2y = 0.5e-4, in.I2z = 1.0e-4;  // outer frame
+  in.m = 0, in.lambda = 0;                          // balanced
+  in.phi = std::numbers::pi / 3;                    // latitude 60 deg
+  in.omega = kEarthRate;
+  in.Omega = 2 * std::numbers::pi * 1000;
+  return in;
+}
+
+struct Options {
+  std::string scenario = "none";
+  CardanParameters par;
+  double alpha0 = 0.3, beta0 = 0.2;
+  std::string push = "compensating";
+  std::optional<double> chi1, chi2;
+  std::optional<double> t_end, revolutions;
+  double dt_out = 0;  // 0: chosen from the span
+  double rtol = 1e-10, atol = 1e-12;
+  std::string driver = "auto";
+  std::string out = "-", marks, summary;
+  long max_steps = 1'000'000'000;
+};
+
+int run(const Options& o) {
+  CardanParameters par = o.par;
+  if (o.scenario == "earth") par = earth_instrument().parameters();
+  const CardanGyro<double> gyro(par);
+
+  CardanInitial ic;
+  if (o.chi1 || o.chi2) {
+    if (!(o.chi1 && o.chi2)) throw gyro::InvalidParameter("chi1/chi2", "both --chi1 and --chi2", "only one");
+    ic = {o.alpha0, o.beta0, *o.chi1, *o.chi2};
+  } else if (o.push == "compensating") {
+    ic = CardanInitial::compensating(gyro, o.alpha0, o.beta0);
+  } else if (o.push == "released") {
+    ic = CardanInitial::released(o.alpha0, o.beta0);
+  } else {
+    throw gyro::InvalidParameter("push", "compensating or released", "'" + o.push + "'");
+  }
+  const auto x0 = ic.state(gyro);
+
+  if (o.t_end && o.revolutions) throw gyro::InvalidParameter("t-end", "either --t-end or --revolutions", "both");
+  double t_end = o.scenario == "earth" ? 600.0 : 2 * std::numbers::pi / par.omega;
+  if (o.t_end) t_end = *o.t_end;
+  if (o.revolutions) {
+    gyro::detail::require_positive("revolutions", *o.revolutions);
+    t_end = *o.revolutions * 2 * std::numbers::pi / par.omega;
+  }
+  gyro::detail::require_positive("t-end", t_end);
+  const double dt_out = o.dt_out > 0 ? o.dt_out : t_end / 1000;
+  gyro::detail::require_positive("dt-out", dt_out);
+
+  gyro::Tolerances tol;
+  tol.rtol = o.rtol;
+  tol.atol = o.atol;
+  tol.validate(4);
+  // dop853 is the fastest driver for this non-stiff model at every tolerance (bench/nutation_throughput)
+  const std::string driver = o.driver == "auto" ? "dop853" : o.driver;
+  gyro::DriverOptions dopt = gyro::driver_options(driver, tol);
+  gyro::set_output(dopt, gyro::OutputSchedule::uniform(dt_out));
+  std::visit([&](auto& d) { d.max_steps = o.max_steps; }, dopt);
+
+  const double E0 = gyro.first_integral(0, x0);
+  gyro::cli::CsvWriter csv(o.out, {"t", "alpha", "beta", "alpha_dot", "beta_dot", "first_integral_residual"});
+  std::unique_ptr<gyro::cli::CsvWriter> marks;
+  if (!o.marks.empty()) marks = std::make_unique<gyro::cli::CsvWriter>(o.marks, std::vector<std::string>{"t", "alpha", "beta", "kind", "F"}, "marks");
+  gyro::cli::Progress progress(0, t_end);
+  long n_first = 0, n_second = 0;
+  double t_last = 0;
+  auto observer = gyro::observe(
+      [&](double t, const CardanGyro<double>::State& x) {
+        csv.row({t, x[0], x[1], x[2], x[3], gyro.first_integral(t, x) - E0});
+        t_last = t;
+        progress.update(t);
+        return !gyro::cli::interrupted();
+      },
+      [&](const gyro::Event<double, 4>& e) {
+        const auto m = gyro::to_marked_point(gyro, e);
+        (m.kind == gyro::MarkKind::first ? n_first : n_second)++;
+        if (marks) marks->row({m.t, m.alpha, m.beta, static_cast<double>(static_cast<int>(m.kind)), m.F});
+        return true;
+      });
+
+  gyro::SolveResult<double, 4> res{};
+  try {
+    if (marks)
+      res = gyro::integrate(gyro::marked_point_events(gyro), 0.0, x0, t_end, observer, dopt);
+    else
+      res = gyro::integrate(gyro, 0.0, x0, t_end, observer, dopt);
+  } catch (const gyro::SolverError&) {
+    progress.finish();
+    std::cerr << "gyro cardan: run stopped at t = " << t_last << " s; " << csv.rows()
+              << " complete rows written\n";
+    throw;
+  }
+  progress.finish();
+
+  const double A = gyro.nutation_frequency(par.Omega > 0 ? o.beta0 : o.beta0);
+  gyro::cli::Summary s;
+  s.add("model", "cardan gyro (seed 000, eqs. 1.1-1.2)");
+  s.add("scenario", o.scenario);
+  s.add("driver", o.driver == "auto" ? driver + " (auto: fastest for this non-stiff model)" : driver);
+  s.add("mu = omega/Omega", par.mu());
+  s.add("t_end [s]", res.t);
+  s.add("nutation frequency A [rad/s]", A);
+  s.add("nutation cycles", std::abs(A) * res.t / (2 * std::numbers::pi));
+  s.add("return time T [s]", gyro.return_time());
+  s.add("final alpha [rad]", res.x[0]);
+  s.add("final beta [rad]", res.x[1]);
+  s.add("first integral drift", gyro.first_integral(res.t, res.x) - E0);
+  s.add("steps", res.stats.steps);
+  s.add("rhs evaluations", res.stats.rhs_evals);
+  s.add("rejected steps", res.stats.error_test_failures);
+  if (marks) {
+    s.add("marked points, first kind", n_first);
+    s.add("marked points, second kind", n_second);
+  }
+  s.add("rows written", csv.rows());
+  s.add("wall time [s]", res.stats.wall_seconds);
+  const bool stopped = res.termination != gyro::Termination::reached_end;
+  s.add("status", stopped ? "interrupted" : "completed");
+  std::cerr << (stopped ? "gyro cardan: interrupted at t = " + std::to_string(res.t) + " s\n" : "");
+  std::cerr << "gyro cardan summary:\n";
+  s.print(std::cerr);
+  if (!o.summary.empty()) s.write_json(o.summary);
+  return stopped ? gyro::cli::kExitInterrupted : gyro::cli::kExitOk;
+}
+
+const bool registered = gyro::cli::register_command(
+    {"cardan", "direct integration of the Cardan-suspended gyroscope on a rotating base (seed 000)",
+     [](CLI::App& sub) -> gyro::cli::RunFn {
+       auto o = std::make_shared<Options>();
+       sub.add_option("--scenario", o->scenario, "named scenario: none or earth (Earth rate, 1000 rev/s, phi 60 deg)")
+           ->check(CLI::IsMember({"none", "earth"}))
+           ->capture_default_str();
+       sub.add_option("--P", o->par.P, "(I0 + I1y)/I")->capture_default_str();
+       sub.add_option("--Q", o->par.Q, "(I0 + I1z + I2z)/I")->capture_default_str();
+       sub.add_option("--R", o->par.R, "(I0 + I1z - I1x)/I")->capture_default_str();
+       sub.add_option("--S", o->par.S, "(I1z - I1y + I2x - I2y)/I")->capture_default_str();
+       sub.add_option("--a", o->par.a, "imbalance m g lambda/(I Omega)")->capture_default_str();
+       sub.add_option("--phi", o->par.phi, "phi [rad]")->capture_default_str();
+       sub.add_option("--omega", o->par.omega, "base rate omega [rad/s] > 0")->capture_default_str();
+       sub.add_option("--Omega", o->par.Omega, "rotor axial rate Omega [rad/s], != 0")->capture_default_str();
+       sub.add_option("--alpha0", o->alpha0, "alpha(0) [rad]")->capture_default_str();
+       sub.add_option("--beta0", o->beta0, "beta(0) [rad], |beta0| < pi/2")->capture_default_str();
+       sub.add_option("--push", o->push, "initial rates: compensating (chi = chi*) or released (chi = 0)")
+           ->capture_default_str();
+       sub.add_option("--chi1", o->chi1, "alpha_dot(0)/omega (with --chi2, overrides --push)");
+       sub.add_option("--chi2", o->chi2, "beta_dot(0)/omega");
+       sub.add_option("--t-end", o->t_end, "end time [s] (default: one base revolution; earth: 600 s)");
+       sub.add_option("--revolutions", o->revolutions, "end time in base revolutions 2 pi/omega");
+       sub.add_option("--dt-out", o->dt_out, "output interval [s] (default: span/1000)");
+       sub.add_option("--rtol", o->rtol, "relative tolerance")->capture_default_str();
+       sub.add_option("--atol", o->atol, "absolute tolerance")->capture_default_str();
+       sub.add_option("--driver", o->driver, "auto, dop853, cvode-adams, cvode-adams-fixed-point, cvode-bdf, "
+                                             "arkode-fehlberg78, arkode-verner65, arkode-dp745")
+           ->capture_default_str();
+       sub.add_option("--max-steps", o->max_steps, "step limit")->capture_default_str();
+       sub.add_option("--out", o->out, "trajectory CSV (- = stdout)")->capture_default_str();
+       sub.add_option("--marks", o->marks, "marked points CSV: t,alpha,beta,kind,F (kind 1: min of F, 2: max)");
+       sub.add_option("--summary", o->summary, "write the summary as JSON");
+       return [o] { return run(*o); };
+     }});
+
+}  // namespace

@@ -1,0 +1,71 @@
+// The gyro command-line tool: one subcommand per model (apps/commands/*.cpp).
+
+#include <algorithm>
+#include <iostream>
+#include <string>
+
+#include "cli/command.hpp"
+#include "cli/config.hpp"
+#include "cli/run_control.hpp"
+#include "gyro/errors.hpp"
+#include "gyro/version.hpp"
+
+int main(int argc, char** argv) {
+  using namespace gyro::cli;
+  CLI::App app{"gyro: simulation and analysis of classical gyroscopic instruments"};
+  app.set_version_flag("--version", std::string("gyro ") + gyro::kVersion);
+  app.require_subcommand(1, 1);
+  std::vector<std::pair<CLI::App*, RunFn>> runs;
+  for (auto& c : commands()) {
+    CLI::App* sub = app.add_subcommand(c.name, c.description);
+    // a repeated option takes its last value, so the command line overrides --config
+    sub->option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
+    sub->add_option("--config", "read options from a TOML file: `option = value` lines, keys without --; "
+                                "the command line wins");
+    runs.emplace_back(sub, c.setup(*sub));
+  }
+  try {
+    // CLI11 parses a reversed argument vector; --config is expanded first, strictly (cli/config.cpp)
+    std::vector<std::string> args(argv + 1, argv + argc);
+    if (!args.empty()) {
+      for (auto& [sub, run] : runs) {
+        if (args.front() != sub->get_name()) continue;
+        std::vector<std::string> tail = expand_config({args.begin() + 1, args.end()}, *sub);
+        args.resize(1);
+        args.insert(args.end(), tail.begin(), tail.end());
+      }
+    }
+    std::reverse(args.begin(), args.end());
+    app.parse(args);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "gyro: error: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const gyro::InvalidParameter& e) {
+    std::cerr << "gyro: error: " << e.what() << "\n";
+    return kExitBadInput;
+  }
+  install_signal_handlers();
+  for (auto& [sub, run] : runs) {
+    if (!sub->parsed()) continue;
+    const std::string who = "gyro " + sub->get_name();
+    try {
+      return run();
+    } catch (const gyro::InvalidParameter& e) {
+      std::cerr << who << ": error: " << e.what() << "\n";
+      return kExitBadInput;
+    } catch (const gyro::SolverError& e) {
+      std::cerr << who << ": solver failure: " << e.what() << "\n";
+      return kExitSolverFailure;
+    } catch (const std::exception& e) {
+      std::cerr << who << ": error: " << e.what() << "\n";
+      return 1;
+    }
+  }
+  return kExitBadInput;
+}
