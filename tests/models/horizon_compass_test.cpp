@@ -1,0 +1,186 @@
+#include "gyro/models/horizon_compass.hpp"
+
+#include <catch2/catch.hpp>
+#include <chrono>
+#include <cmath>
+#include <string>
+
+#include "gyro/analysis/horizon_observables.hpp"
+
+using gyro::AnyBaseTrajectory;
+using gyro::deg;
+using gyro::EarthParameters;
+using gyro::HorizonCompass;
+using gyro::HorizonCompassParameters;
+using gyro::Route;
+
+namespace {
+
+const EarthParameters kEarth{};
+constexpr double kDay = 86400;
+constexpr double kArcsec = std::numbers::pi / (180 * 3600);
+
+struct Extremes {
+  double tilt = 0, azimuth = 0, norm_r = 0, h_dot_r = 0;
+  long outputs = 0;
+};
+
+/// Runs a compass from `x0` over [0, t_end] and records the largest |tilt|, |azimuth error| and monitors.
+template <class S, class Base>
+Extremes run(const HorizonCompass<S, Base>& c, const typename HorizonCompass<S, Base>::State& x0, double t_end,
+             double rtol = 1e-12) {
+  Extremes ex;
+  gyro::HorizonIntegrationOptions opt;
+  opt.rtol = rtol;
+  opt.dt_out = 60;
+  ex.outputs = gyro::integrate_horizon(
+      c, 0, x0, t_end,
+      [&](S t, const auto& x) {
+        const auto o = gyro::horizon_observables(c.base().sample(t), x);
+        ex.tilt = std::max(ex.tilt, double(std::hypot(o.tilt_n, o.tilt_e)));
+        ex.azimuth = std::max(ex.azimuth, double(std::abs(o.azimuth_error)));
+        const auto [m1, m2] = c.monitors(x);
+        ex.norm_r = std::max(ex.norm_r, double(std::abs(m1)));
+        ex.h_dot_r = std::max(ex.h_dot_r, double(std::abs(m2)));
+      },
+      opt);
+  return ex;
+}
+
+template <class S = double>
+HorizonCompass<S> ideal_on(AnyBaseTrajectory<S> base, HorizonCompassParameters p = {}) {
+  return HorizonCompass<S>(p, std::move(base));
+}
+
+}  // namespace
+
+TEST_CASE("the ideal compass started by (1.5) keeps r = r1 over a day on every manoeuvre", "[models][horizon]") {
+  // The ideal property (1.6): with (1.5) the exact solution has zero tilt and azimuth error, so what is
+  // measured is the integration error. DOP853 at rtol 1e-12 over ~17 Schuler periods (~5e3 steps) keeps the
+  // state error ~1e-11; 1e-9 rad is the acceptance bound of issue 6.
+  constexpr double kIdealTol = 1e-9;
+  const gyro::GeoPoint start{deg(60), deg(30)};
+  struct Case {
+    const char* name;
+    AnyBaseTrajectory<double> base;
+  };
+  const Case cases[] = {
+      {"rest", gyro::at_rest<double>(kEarth, start)},
+      {"rhumb line", gyro::straight_run<double>(kEarth, start, deg(45), 15, Route::rhumb_line)},
+      {"great circle", gyro::straight_run<double>(kEarth, start, deg(60), 15, Route::great_circle)},
+      {"speed change", gyro::speed_change<double>(kEarth, start, deg(90), 5, 15, 3600, 600)},
+      {"turn", gyro::turn<double>(kEarth, start, deg(0), 10, 3600, deg(120), deg(1))},
+      {"circulation", gyro::circulation<double>(kEarth, start, deg(0), 10, deg(0.5))},
+  };
+  for (const auto& c : cases) {
+    INFO(c.name);
+    const auto compass = ideal_on(c.base);
+    const auto ex = run(compass, compass.ideal_start(0), kDay);
+    CHECK(ex.outputs == 1441);
+    CHECK(ex.tilt < kIdealTol);
+    CHECK(ex.azimuth < kIdealTol);
+    CHECK(ex.norm_r < 1e-13);   // |r| is a first integral; DOP853 keeps it to ~1e-14 per day
+    CHECK(ex.h_dot_r < 1e-12);  // H·r = 0 is invariant
+  }
+}
+
+TEST_CASE("a 1 % detuned compass loses the ideal property at the arcminute level", "[models][horizon]") {
+  // Detuning ε gives ṙ(0) = (1 + ε) ṙ1 instead of (1.5): a Schuler oscillation of w amplitude ε|v1|, i.e. an
+  // azimuth amplitude ~ε = 0.01 rad and a tilt ~ε|v1|/ω_s = 0.01·U cos φ/√(g/R) ≈ 3e-4 rad at 60°.
+  HorizonCompassParameters p;
+  p.detuning = 0.01;
+  const auto compass = ideal_on<double>(gyro::at_rest<double>(kEarth, {deg(60), 0}), p);
+  const auto ex = run(compass, compass.ideal_start(0), kDay / 4);
+  CHECK(ex.tilt > 60 * kArcsec);
+  CHECK(ex.azimuth > 60 * kArcsec);
+  const double v1 = kEarth.rotation_rate * std::cos(deg(60));
+  const double ws = std::sqrt(kEarth.gravity / kEarth.radius);
+  // Linear theory: the oscillation ρ_osc = ε|v1|/ω_s about the static offset ρ_s = ε (R/g)|dv1/dt| =
+  // ε (R/g) U² sin φ cos φ (u settles at v1/(1 + ε)); its plane turns at U sin φ (Foucault), so over 6 h
+  // the largest |ρ| lies between ρ_osc and ρ_osc + 2ρ_s (1 % slack for the θv1 term and nonlinearity).
+  const double rho_osc = 0.01 * v1 / ws;
+  const double rho_s = 0.01 * kEarth.radius / kEarth.gravity * v1 * kEarth.rotation_rate * std::sin(deg(60));
+  CHECK(ex.tilt > 0.99 * rho_osc);
+  CHECK(ex.tilt < 1.01 * (rho_osc + 2 * rho_s));
+  CHECK(ex.azimuth == Approx(0.01).epsilon(0.1));  // w = ε v1 turns ⊥ v1 within 6 h: azimuth amplitude ε
+}
+
+TEST_CASE("a variable metacentric height keeps the ideal property only with the moment (ȧ/a)H", "[models][horizon]") {
+  HorizonCompassParameters p;
+  p.height_variation = 0.2;  // a(t) = a (1 + 0.2 sin(2π t / 600 s))
+  p.height_variation_period = 600;
+  const auto base = gyro::straight_run<double>(kEarth, {deg(45), 0}, deg(30), 10);
+  p.compensate_height_rate = true;
+  const auto with = ideal_on<double>(base, p);
+  const auto ex_with = run(with, with.ideal_start(0), kDay / 4);
+  CHECK(ex_with.tilt < 1e-9);  // as the ideal compass, 6 h
+  CHECK(ex_with.azimuth < 1e-9);
+  p.compensate_height_rate = false;
+  const auto without = ideal_on<double>(base, p);
+  const auto ex_without = run(without, without.ideal_start(0), kDay / 4);
+  CHECK(ex_without.azimuth > 10 * kArcsec);  // H no longer follows amR r × ṙ1: the vertical wanders
+}
+
+TEST_CASE("the imbalanced compass keeps |r| = 1 and H·r = 0", "[models][horizon]") {
+  HorizonCompassParameters p;
+  p.delta = 1e-3;
+  const auto compass = ideal_on<double>(gyro::speed_change<double>(kEarth, {deg(50), 0}, deg(90), 2, 12, 600, 300), p);
+  const auto ex = run(compass, compass.tilted_start(0, 1e-3, -5e-4), kDay / 2);
+  CHECK(ex.norm_r < 1e-13);
+  CHECK(ex.h_dot_r < 1e-12);
+  CHECK(ex.azimuth > 1e-5);  // it is disturbed (the test is not vacuous)
+}
+
+TEST_CASE("the compass integrates in long double and agrees with double", "[models][horizon][long double]") {
+  const auto base_d = gyro::straight_run<double>(kEarth, {deg(40), 0}, deg(20), 10);
+  const auto base_l = gyro::straight_run<long double>(kEarth, {deg(40), 0}, deg(20), 10);
+  HorizonCompassParameters p;
+  p.delta = 5e-4;
+  const HorizonCompass<double> cd(p, base_d);
+  const HorizonCompass<long double> cl(p, base_l);
+  double az_d = 0;
+  long double az_l = 0;
+  gyro::HorizonIntegrationOptions opt;
+  opt.dt_out = 3600;
+  gyro::integrate_horizon(cd, 0, cd.tilted_start(0, 1e-3, 0), 7200, [&](double t, const auto& x) {
+    az_d = gyro::horizon_observables(cd.base().sample(t), x).azimuth_error;
+  }, opt);
+  opt.rtol = 1e-15;
+  gyro::integrate_horizon(cl, 0, cl.tilted_start(0, 1e-3L, 0), 7200, [&](long double t, const auto& x) {
+    az_l = gyro::horizon_observables(cl.base().sample(t), x).azimuth_error;
+  }, opt);
+  CHECK(std::abs(az_d - double(az_l)) < 1e-10);  // double at rtol 1e-12 over 1.4 Schuler periods
+  CHECK(std::abs(az_d) > 1e-5);
+}
+
+TEST_CASE("a multi-day run at one-minute output takes well under a second", "[models][horizon][timing]") {
+  HorizonCompassParameters p;
+  p.delta = 1e-4;
+  const auto compass = ideal_on<double>(gyro::at_rest<double>(kEarth, {deg(55), 0}), p);
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto ex = run(compass, compass.tilted_start(0, 1e-3, 0), 3 * kDay, 1e-10);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  CHECK(ex.outputs == 3 * 1440 + 1);
+  CHECK(seconds < 2.0);  // generous for a loaded CI machine; ~0.05 s here
+}
+
+TEST_CASE("bad compass parameters and spans are refused", "[models][horizon][errors]") {
+  using Catch::Matchers::Contains;
+  const auto base = gyro::at_rest<double>(kEarth, {deg(45), 0});
+  HorizonCompassParameters p;
+  p.mass = -1;
+  CHECK_THROWS_WITH(ideal_on<double>(base, p), Contains("mass: expected a finite value > 0, got -1"));
+  p = {};
+  p.delta = std::nan("");
+  CHECK_THROWS_WITH(ideal_on<double>(base, p), Contains("delta: expected a finite value"));
+  p = {};
+  p.height_variation = 1.5;
+  CHECK_THROWS_WITH(ideal_on<double>(base, p), Contains("height_variation: expected |height_variation| < 1"));
+  const auto c = ideal_on<double>(base);
+  const auto noop = [](double, const auto&) {};
+  CHECK_THROWS_WITH(gyro::integrate_horizon(c, 0, c.ideal_start(0), -10, noop), Contains("t_end: expected t_end >= t0"));
+  gyro::HorizonIntegrationOptions bad;
+  bad.dt_out = 0;
+  CHECK_THROWS_WITH(gyro::integrate_horizon(c, 0, c.ideal_start(0), 10, noop, bad), Contains("dt_out"));
+  CHECK_THROWS_WITH(gyro::integrate_horizon(c, 0, c.ideal_start(0), std::nan(""), noop), Contains("t_end"));
+}
