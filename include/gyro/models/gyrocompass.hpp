@@ -78,12 +78,12 @@ class Gyrocompass {
   }
 
   /// From the ship's speed, the circulation period and the latitude: μ = v/(RU cos φ), ω = 2π/T_c,
-  /// ν = √(g/R) (1.7). @throws InvalidParameter for non-positive speed, period, R, U, g, p or |φ| ≥ 90°.
+  /// ν = √(g/R) (1.7). @throws InvalidParameter for negative speed, non-positive period, R, U, g, p or |φ| ≥ 90°.
   static Gyrocompass from_physical(const GyrocompassPhysical& ph) { return Gyrocompass(params_of(ph)); }
 
   /// The (2.1) parameters of a physical description (same validation as from_physical).
   static Params params_of(const GyrocompassPhysical& ph) {
-    detail::require_positive("speed_kn", ph.speed_kn);
+    detail::require_non_negative("speed_kn", ph.speed_kn);
     detail::require_positive("circulation_min", ph.circulation_min);
     detail::require_finite("latitude_deg", ph.latitude_deg);
     if (!(std::abs(ph.latitude_deg) < 90))
