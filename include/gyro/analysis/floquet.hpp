@@ -206,6 +206,37 @@ Eigen::Matrix<Scalar, N + 1, 1> characteristic_polynomial(const Eigen::Matrix<Sc
   return c;
 }
 
+namespace detail {
+
+/// Diagonal similarity by powers of 2 that equalises row and column norms (Parlett–Reinsch, as LAPACK's gebal):
+/// the eigenvalues are unchanged exactly, and the QR iteration converges on badly scaled W (SI units).
+template <class Scalar, int N>
+Eigen::Matrix<Scalar, N, N> balanced(Eigen::Matrix<Scalar, N, N> A) {
+  constexpr Scalar kRadix = 2;
+  for (bool done = false; !done;) {
+    done = true;
+    for (int i = 0; i < N; ++i) {
+      Scalar c = 0, r = 0;
+      for (int j = 0; j < N; ++j)
+        if (j != i) c += std::abs(A(j, i)), r += std::abs(A(i, j));
+      if (c == 0 || r == 0) continue;
+      const Scalar s = c + r;
+      Scalar f = 1, g = r / kRadix;
+      while (c < g) f *= kRadix, c *= kRadix * kRadix;
+      g = r * kRadix;
+      while (c > g) f /= kRadix, c /= kRadix * kRadix;
+      if ((c + r) / f < Scalar(0.95) * s) {
+        done = false;
+        A.row(i) /= f;
+        A.col(i) *= f;
+      }
+    }
+  }
+  return A;
+}
+
+}  // namespace detail
+
 /// Analyses a monodromy matrix already computed (the verdict and residuals; `trace_integral` = ∫₀ᵀ tr A).
 template <class Scalar, int N>
 FloquetResult<Scalar, N> analyze_monodromy(const Eigen::Matrix<Scalar, N, N>& W, Scalar period,
@@ -213,7 +244,7 @@ FloquetResult<Scalar, N> analyze_monodromy(const Eigen::Matrix<Scalar, N, N>& W,
   FloquetResult<Scalar, N> r;
   r.period = period;
   r.W = W;
-  Eigen::EigenSolver<Eigen::Matrix<Scalar, N, N>> es(W, false);
+  Eigen::EigenSolver<Eigen::Matrix<Scalar, N, N>> es(detail::balanced<Scalar, N>(W), false);
   if (es.info() != Eigen::Success)
     throw SolverError("EigenSolver", "no convergence", static_cast<double>(period), "eigenvalues of W");
   r.multipliers = es.eigenvalues();

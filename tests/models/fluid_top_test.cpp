@@ -1,0 +1,103 @@
+#include "gyro/models/fluid_top.hpp"
+
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <complex>
+
+#include "gyro/ode/dop853.hpp"
+
+using gyro::FluidTop;
+using gyro::FluidTopParams;
+
+TEST_CASE("the printed cubic has the eigenvalues of the variational system as roots", "[models][fluid_top]") {
+  // Companion-matrix roots vs eigenvalues of B/ω: two QR iterations on 3×3 matrices, both backward stable, so
+  // simple roots agree to ~1e-13 of the coefficient scale.
+  for (const FluidTopParams& q : {FluidTopParams{}, FluidTopParams{1.0, 1.5, 0.2, 0.3, 0.1, 2.0, 1.0},
+                                  FluidTopParams{2.0, 0.8, 0.5, 0.4, 0.35, 1.0, 4.0},
+                                  FluidTopParams{1.0, 1.2, 0.1, 0.1, 0.7, -0.5, 2.0}}) {
+    const FluidTop top(q);
+    const auto a = top.cubic_roots(), b = top.eigen_roots();
+    CAPTURE(q.A, q.C, q.mu, q.R, q.omega);
+    CHECK((a - b).cwiseAbs().maxCoeff() < 1e-12);
+    // and the cubic is A·det(λ1 E − B/ω): its coefficients from the characteristic polynomial of B/ω
+    const Eigen::Matrix3d M = top.B() / q.omega;
+    const double e1 = M.trace(), e2 = (e1 * e1 - (M * M).trace()) / 2, e3 = M.determinant();
+    const Eigen::Vector4d k = top.cubic();
+    CHECK(std::abs(k[1] / k[0] + e1) < 1e-13);
+    CHECK(std::abs(k[2] / k[0] - e2) < 1e-13);
+    CHECK(std::abs(k[3] / k[0] + e3) < 1e-13);
+  }
+}
+
+TEST_CASE("the verdict (discriminant >= 0) matches real eigenvalues", "[models][fluid_top]") {
+  // Scan ω across the stability boundary; away from it (|disc| not tiny) the sign must match the imaginary parts.
+  int stable = 0, unstable = 0;
+  for (int i = 1; i <= 60; ++i) {
+    FluidTopParams q;
+    q.omega = 0.05 * i;
+    const FluidTop top(q);
+    const double im = top.eigen_roots().imag().cwiseAbs().maxCoeff();
+    if (std::abs(top.discriminant()) < 1e-9) continue;
+    CAPTURE(q.omega);
+    CHECK(top.stable() == (im < 1e-6));
+    (top.stable() ? stable : unstable)++;
+  }
+  CHECK(stable > 5);  // the scan crosses the boundary
+  CHECK(unstable > 5);
+}
+
+TEST_CASE("at mu = 0 the fluid top reduces to the sleeping-top condition", "[models][fluid_top]") {
+  // (C + C2)²ω² ≥ 4AR: with A = 1, C + C2 = 1.8, R = 1 the critical spin is ω* = 2/1.8.
+  const double w_crit = 2 * std::sqrt(1.0 * 1.0) / 1.8;
+  for (double f : {0.9, 0.99, 1.01, 1.1, 2.0}) {
+    FluidTopParams q;
+    q.mu = 0;
+    q.omega = f * w_crit;
+    const FluidTop top(q);
+    CAPTURE(f);
+    CHECK(top.stable() == (top.sleeping_top_margin() >= 0));
+    CHECK(top.stable() == (f > 1));
+    CHECK(std::abs(top.cubic()[3]) == 0);  // one root λ = 0
+  }
+}
+
+TEST_CASE("the real six-state model follows the modal solution e^{i lambda t}", "[models][fluid_top]") {
+  // An unstable case: a complex root. z(t) = e^{iλt} v, integrated with DOP853 at rtol 1e-12 over t = 5.
+  FluidTopParams q;
+  q.omega = 0.6;
+  const FluidTop top(q);
+  REQUIRE_FALSE(top.stable());
+  Eigen::ComplexEigenSolver<Eigen::Matrix3cd> es(top.B().cast<std::complex<double>>());
+  int k = 0;
+  for (int i = 0; i < 3; ++i)
+    if (es.eigenvalues()[i].imag() < es.eigenvalues()[k].imag()) k = i;  // the growing one
+  const std::complex<double> lam = es.eigenvalues()[k];
+  const Eigen::Vector3cd v = es.eigenvectors().col(k);
+  FluidTop::State x0;
+  x0 << v.real(), v.imag();
+  gyro::Dop853Options opt;
+  opt.tolerances.rtol = 1e-12;
+  opt.tolerances.atol = 1e-14;
+  const double t = 5;
+  const auto r = gyro::integrate_dop853(top, 0.0, x0, t, gyro::NoObserver{}, opt);
+  const Eigen::Vector3cd z = std::exp(std::complex<double>(0, 1) * lam * t) * v;
+  FluidTop::State exact;
+  exact << z.real(), z.imag();
+  CHECK((r.x - exact).norm() / exact.norm() < 1e-9);
+  CHECK(exact.norm() > 1.5 * x0.norm());  // it grows: Im λ < 0 for the chosen root
+}
+
+TEST_CASE("bad fluid-top parameters are rejected with named errors", "[models][fluid_top][errors]") {
+  FluidTopParams q;
+  q.A = 0;
+  CHECK_THROWS_WITH(FluidTop(q), "A: expected a finite value > 0, got 0");
+  q = {};
+  q.mu = -0.1;
+  CHECK_THROWS_WITH(FluidTop(q), "mu: expected a finite value >= 0, got -0.10000000000000001");
+  q = {};
+  q.omega = 0;
+  CHECK_THROWS_WITH(FluidTop(q), "omega: expected a finite value > 0, got 0");
+  q = {};
+  q.R = NAN;
+  CHECK_THROWS_WITH(FluidTop(q), "R: expected a finite value, got nan");
+}
