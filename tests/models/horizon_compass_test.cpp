@@ -131,6 +131,20 @@ TEST_CASE("the imbalanced compass keeps |r| = 1 and H·r = 0", "[models][horizon
   CHECK(ex.azimuth > 1e-5);  // it is disturbed (the test is not vacuous)
 }
 
+TEST_CASE("the quasi-steady start of an imbalanced compass excites no oscillation of order δ", "[models][horizon]") {
+  // With (1.5) the imbalanced compass starts off its forced state w = δ tan φ v1 (fixed base): a Schuler
+  // oscillation of azimuth amplitude ~δ tan φ appears once the pulsation turns it ⊥ v1. steady_start puts
+  // w and the small tilt ρ = -(R/g) dw/dt there (without ρ a sin φ/17 = 5 % remainder is left); what is left
+  // is of relative order (U/ω_s)² sin² φ = 2.6e-3 at 60° (measured 2.6e-3; it scales with δ).
+  HorizonCompassParameters p;
+  p.delta = 1e-3;
+  const auto compass = ideal_on<double>(gyro::at_rest<double>(kEarth, {deg(60), 0}), p);
+  const auto from_15 = run(compass, compass.ideal_start(0), kDay / 2);
+  const auto from_steady = run(compass, compass.steady_start(0), kDay / 2);
+  CHECK(from_15.azimuth > 0.3 * 1e-3 * std::tan(deg(60)));
+  CHECK(from_steady.azimuth < 4e-3 * from_15.azimuth);
+}
+
 TEST_CASE("the compass integrates in long double and agrees with double", "[models][horizon][long double]") {
   const auto base_d = gyro::straight_run<double>(kEarth, {deg(40), 0}, deg(20), 10);
   const auto base_l = gyro::straight_run<long double>(kEarth, {deg(40), 0}, deg(20), 10);

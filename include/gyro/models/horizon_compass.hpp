@@ -130,6 +130,27 @@ class HorizonCompass {
   /// The ideal start (1.5)/(1.3) at t0: r = r1, H = a(t0) m R r1 × ṙ1.
   State ideal_start(S t0) const { return tilted_start(t0, 0, 0); }
 
+  /// The quasi-steady start of the imbalanced compass on a steady course (first order in δ), from (6.4):
+  /// the forced response to the slow turning of v1 at ω_v = (r1 × v1)·(dv1/dt)/v1² about r1 is
+  ///   w = u - v1 = -(δ/|v1|) r1 × dv1/dt   (on a fixed base δ tan φ v1, along v1),
+  ///   ρ = -(R/g) dw/dt = -(R/g) ω_v r1 × w   (w turns with v1).
+  /// Unlike (1.5) it excites no Schuler oscillation of order δ.
+  State steady_start(S t0) const {
+    const BaseSample<S> b = base_.sample(t0);
+    const Vector3<S> dv1 = b.a1 - b.r1 * b.r1.dot(b.a1);
+    const S v1n = b.v1.norm();
+    const Vector3<S> w = -(S(p_.delta) / v1n) * b.r1.cross(dv1);
+    const S omega_v = b.r1.cross(b.v1).dot(dv1) / (v1n * v1n);
+    const Vector3<S> rho = -S(p_.earth.radius / p_.earth.gravity) * omega_v * b.r1.cross(w);
+    const Vector3<S> r = (b.r1 + rho).normalized();
+    S a_rel, a_rate;
+    height(t0, a_rel, a_rate);
+    State x;
+    x.template head<3>() = S(p_.amR()) * a_rel * r.cross(b.v1 + w);
+    x.template tail<3>() = r;
+    return x;
+  }
+
   /// A start with the compass vertical tilted by (tilt_n, tilt_e) [rad] from r1 (rotated by the angle
   /// √(tilt_n² + tilt_e²) towards north/east), ṙ = ṙ1 projected: H = a m R r × ṙ1.
   State tilted_start(S t0, S tilt_n, S tilt_e) const {

@@ -1,0 +1,333 @@
+#pragma once
+/// @file
+/// The inverse problem of Zhbanov (1962): measure the generalized imbalance δ (6.3) from the azimuth
+/// oscillation record of a compass on a fixed base with damping off.
+///
+/// Method. On a fixed base the azimuth error is the projection of the Schuler ellipse of w (3.8) on the
+/// direction ⊥ v1, which turns against the ellipse at the pulsation rate Ω = U sin φ + δ g/(2uR) (6.6). In
+/// the record this is two spectral lines, at ω̄ - Ω and ω̄ + Ω (ω̄ the Schuler frequency):
+///   α(t) = c + a1 cos ω1 τ + b1 sin ω1 τ + a2 cos ω2 τ + b2 sin ω2 τ,   τ = t - t_mid.
+/// fit_two_tone finds the seven parameters by a grid search of (ω̄, Ω) (variable projection: the five linear
+/// ones by least squares at each node) and a Levenberg–Marquardt refinement; the standard errors come from
+/// σ² (JᵀJ)⁻¹ with σ² the residual variance (white noise assumed). Then T = 2π/Ω, and δ by inverting (6.6)
+/// (delta_from_pulsation_period), with σ_δ = σ_Ω 2uR/g.
+/// Two lines a resolution 2π/duration apart can be told apart only if the record is longer than a node
+/// spacing T/2 = π/Ω; shorter records are refused.
+
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
+#include <istream>
+#include <limits>
+#include <numbers>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "gyro/analysis/horizon_analysis.hpp"
+#include "gyro/errors.hpp"
+#include "gyro/models/base_motion.hpp"
+
+namespace gyro {
+
+/// An azimuth record: times [s] (strictly increasing) and azimuth errors [rad].
+struct AzimuthRecord {
+  std::vector<double> t;
+  std::vector<double> azimuth_error;
+};
+
+/// The fit of two sinusoids and an offset.
+struct TwoToneFit {
+  double omega1 = 0, omega2 = 0;          ///< the two line frequencies [rad/s], omega1 < omega2
+  double omega1_se = 0, omega2_se = 0;    ///< their standard errors
+  double half_difference = 0;             ///< (omega2 - omega1)/2: the pulsation rate |Ω| [rad/s]
+  double half_difference_se = 0;          ///< its standard error
+  double mean = 0, mean_se = 0;           ///< (omega1 + omega2)/2: the Schuler frequency [rad/s]
+  double amplitude1 = 0, amplitude2 = 0;  ///< √(a² + b²) of each line
+  double offset = 0;                      ///< c
+  double rms_residual = 0;                ///< √(RSS/(N - 7))
+  int iterations = 0;                     ///< Levenberg–Marquardt iterations
+};
+
+namespace detail {
+
+/// Least squares of y on [1, cos ω1τ, sin ω1τ, cos ω2τ, sin ω2τ]; returns the residual sum of squares.
+inline double two_tone_linear(const std::vector<double>& tau, const std::vector<double>& y, double w1, double w2,
+                              Eigen::Matrix<double, 5, 1>& beta) {
+  Eigen::Matrix<double, 5, 5> A = Eigen::Matrix<double, 5, 5>::Zero();
+  Eigen::Matrix<double, 5, 1> rhs = Eigen::Matrix<double, 5, 1>::Zero();
+  double yy = 0;
+  for (std::size_t i = 0; i < tau.size(); ++i) {
+    Eigen::Matrix<double, 5, 1> phi;
+    phi << 1, std::cos(w1 * tau[i]), std::sin(w1 * tau[i]), std::cos(w2 * tau[i]), std::sin(w2 * tau[i]);
+    A.selfadjointView<Eigen::Lower>().rankUpdate(phi);
+    rhs += phi * y[i];
+    yy += y[i] * y[i];
+  }
+  A = A.selfadjointView<Eigen::Lower>();
+  beta = A.ldlt().solve(rhs);
+  return std::max(0.0, yy - rhs.dot(beta));
+}
+
+}  // namespace detail
+
+/// Fits α(t) = c + Σ_j (a_j cos ω_j τ + b_j sin ω_j τ) with ω_{1,2} = ω̄ ∓ Ω, searching ω̄ within
+/// center·(1 ± center_range) and Ω within [half_sep_min, half_sep_max].
+/// @throws InvalidParameter for mismatched or too short inputs or bad search ranges.
+inline TwoToneFit fit_two_tone(const std::vector<double>& t, const std::vector<double>& y, double center,
+                               double center_range, double half_sep_min, double half_sep_max) {
+  if (t.size() != y.size())
+    throw InvalidParameter("record", "as many times as values", std::to_string(t.size()) + " and " + std::to_string(y.size()));
+  if (t.size() < 16) throw InvalidParameter("record", "at least 16 samples", std::to_string(t.size()));
+  detail::require_positive("center frequency", center);
+  detail::require_non_negative("center range", center_range);
+  detail::require_positive("half separation min", half_sep_min);
+  if (!(half_sep_max > half_sep_min))
+    throw InvalidParameter("half separation max", "a value > " + detail::format_value(half_sep_min),
+                           detail::format_value(half_sep_max));
+  const std::size_t N = t.size();
+  const double tmid = (t.front() + t.back()) / 2, duration = t.back() - t.front();
+  std::vector<double> tau(N);
+  for (std::size_t i = 0; i < N; ++i) tau[i] = t[i] - tmid;
+
+  // grid search (variable projection): steps of 1/4 of the resolution 2π/duration (LM polishes)
+  const double step = std::numbers::pi / (2 * duration);
+  double best = std::numeric_limits<double>::infinity(), best_c = center, best_h = half_sep_min;
+  Eigen::Matrix<double, 5, 1> beta;
+  const int nc = std::max(0, static_cast<int>(std::ceil(center * center_range / step)));
+  for (int ic = -nc; ic <= nc; ++ic) {
+    const double wc = center + ic * step;
+    for (double h = half_sep_min; h <= half_sep_max + step / 2; h += step) {
+      const double rss = detail::two_tone_linear(tau, y, wc - h, wc + h, beta);
+      if (rss < best) best = rss, best_c = wc, best_h = h;
+    }
+  }
+  // Levenberg–Marquardt on p = (c, a1, b1, ω1, a2, b2, ω2)
+  using Vec7 = Eigen::Matrix<double, 7, 1>;
+  using Mat7 = Eigen::Matrix<double, 7, 7>;
+  detail::two_tone_linear(tau, y, best_c - best_h, best_c + best_h, beta);
+  Vec7 p;
+  p << beta[0], beta[1], beta[2], best_c - best_h, beta[3], beta[4], best_c + best_h;
+  const auto rss_of = [&](const Vec7& q) {
+    double s = 0;
+    for (std::size_t i = 0; i < N; ++i) {
+      const double m = q[0] + q[1] * std::cos(q[3] * tau[i]) + q[2] * std::sin(q[3] * tau[i]) +
+                       q[4] * std::cos(q[6] * tau[i]) + q[5] * std::sin(q[6] * tau[i]);
+      s += (y[i] - m) * (y[i] - m);
+    }
+    return s;
+  };
+  const auto normal = [&](const Vec7& q, Mat7& JtJ, Vec7& Jtr) {
+    JtJ.setZero();
+    Jtr.setZero();
+    for (std::size_t i = 0; i < N; ++i) {
+      const double c1 = std::cos(q[3] * tau[i]), s1 = std::sin(q[3] * tau[i]);
+      const double c2 = std::cos(q[6] * tau[i]), s2 = std::sin(q[6] * tau[i]);
+      Vec7 J;
+      J << 1, c1, s1, tau[i] * (-q[1] * s1 + q[2] * c1), c2, s2, tau[i] * (-q[4] * s2 + q[5] * c2);
+      const double r = y[i] - (q[0] + q[1] * c1 + q[2] * s1 + q[4] * c2 + q[5] * s2);
+      JtJ.selfadjointView<Eigen::Lower>().rankUpdate(J);
+      Jtr += J * r;
+    }
+    JtJ = JtJ.selfadjointView<Eigen::Lower>();
+  };
+  double rss = rss_of(p), lambda = 1e-3;
+  Mat7 JtJ;
+  Vec7 Jtr;
+  int it = 0;
+  bool converged = false;
+  for (; it < 100 && !converged; ++it) {
+    normal(p, JtJ, Jtr);
+    bool improved = false;
+    for (int k = 0; k < 30 && !improved; ++k) {
+      Mat7 A = JtJ;
+      A.diagonal() *= (1 + lambda);
+      const Vec7 dp = A.ldlt().solve(Jtr);
+      const Vec7 q = p + dp;
+      const double rq = rss_of(q);
+      if (rq <= rss) {
+        const double gain = rss - rq;
+        // converged when the phase moved by the step is negligible over the record, or RSS stalls
+        const double phase_step = std::max(std::abs(dp[3]), std::abs(dp[6])) * duration;
+        p = q, rss = rq, lambda = std::max(lambda / 10, 1e-12), improved = true;
+        if (phase_step < 1e-9 || gain <= 1e-12 * rss) converged = true;
+      } else {
+        lambda *= 10;
+      }
+    }
+    if (!improved) break;
+  }
+  normal(p, JtJ, Jtr);
+  const double s2 = rss / static_cast<double>(N - 7);
+  const Mat7 cov = s2 * JtJ.ldlt().solve(Mat7::Identity());
+
+  TwoToneFit f;
+  const bool swap = p[3] > p[6];
+  const int i1 = swap ? 6 : 3, i2 = swap ? 3 : 6;
+  f.omega1 = p[i1], f.omega2 = p[i2];
+  f.omega1_se = std::sqrt(cov(i1, i1)), f.omega2_se = std::sqrt(cov(i2, i2));
+  f.half_difference = (f.omega2 - f.omega1) / 2;
+  f.half_difference_se = std::sqrt(std::max(0.0, cov(3, 3) + cov(6, 6) - 2 * cov(3, 6))) / 2;
+  f.mean = (f.omega1 + f.omega2) / 2;
+  f.mean_se = std::sqrt(std::max(0.0, cov(3, 3) + cov(6, 6) + 2 * cov(3, 6))) / 2;
+  f.amplitude1 = swap ? std::hypot(p[4], p[5]) : std::hypot(p[1], p[2]);
+  f.amplitude2 = swap ? std::hypot(p[1], p[2]) : std::hypot(p[4], p[5]);
+  f.offset = p[0];
+  f.rms_residual = std::sqrt(s2);
+  f.iterations = it;
+  return f;
+}
+
+/// The estimate of δ and what it came from.
+struct ImbalanceEstimate {
+  double delta = 0;                       ///< δ [rad]
+  double delta_std_error = 0;             ///< its standard error [rad]
+  double pulsation_period = 0;            ///< T = 2π/Ω [s]
+  double pulsation_period_std_error = 0;  ///< [s]
+  double node_spacing = 0;                ///< T/2 [s]
+  double schuler_period = 0;              ///< 2π/ω̄ [s]
+  double rms_residual = 0;                ///< of the fit [rad]
+  long samples = 0;
+  double duration = 0;                    ///< t_last - t_first [s]
+};
+
+/// Options of estimate_imbalance.
+struct ImbalanceEstimatorOptions {
+  EarthParameters earth;
+  double schuler_search = 0.02;        ///< search ω̄ within ±2 % of √(g/R)
+  double pulsation_search_min = 0.05;  ///< search Ω from 0.05 U|sin φ| ...
+  double pulsation_search_max = 3.0;   ///< ... to 3 U|sin φ|
+};
+
+/// Checks a record: sizes, finiteness, strictly increasing times.
+/// @throws InvalidParameter naming the first bad sample.
+inline void validate_record(const AzimuthRecord& rec) {
+  if (rec.t.size() != rec.azimuth_error.size())
+    throw InvalidParameter("record", "as many times as azimuth errors",
+                           std::to_string(rec.t.size()) + " and " + std::to_string(rec.azimuth_error.size()));
+  if (rec.t.size() < 16) throw InvalidParameter("record", "at least 16 samples", std::to_string(rec.t.size()));
+  for (std::size_t i = 0; i < rec.t.size(); ++i) {
+    const std::string where = "record sample " + std::to_string(i);
+    detail::require_finite(where + " t", rec.t[i]);
+    detail::require_finite(where + " azimuth_error", rec.azimuth_error[i]);
+    if (i > 0 && !(rec.t[i] > rec.t[i - 1]))
+      throw InvalidParameter(where + " t", "t > " + detail::format_value(rec.t[i - 1]) + " (strictly increasing)",
+                             detail::format_value(rec.t[i]));
+  }
+}
+
+/// Estimates δ from an azimuth record on a fixed base at `latitude` [rad].
+/// @throws InvalidParameter for a bad latitude (|φ| >= π/2 or φ = 0), a malformed record, samples further
+///         apart than T_s/4, or a record shorter than a node spacing.
+inline ImbalanceEstimate estimate_imbalance(const AzimuthRecord& rec, double latitude,
+                                            const ImbalanceEstimatorOptions& opt = {}) {
+  const EarthParameters& E = opt.earth;
+  E.validate();
+  detail::validate_latitude(latitude);
+  const double U_sin = E.rotation_rate * std::abs(std::sin(latitude));
+  if (!(U_sin > 0)) throw InvalidParameter("latitude", "a latitude off the equator (no pulsation there)", "0");
+  validate_record(rec);
+  const double Ts = schuler_period(E);
+  const double ws = schuler_modes(E, E.rotation_rate * std::cos(latitude)).mean();
+  double max_gap = 0;
+  for (std::size_t i = 1; i < rec.t.size(); ++i) max_gap = std::max(max_gap, rec.t[i] - rec.t[i - 1]);
+  if (max_gap > Ts / 4)
+    throw InvalidParameter("record sampling", "samples at most T_schuler/4 = " + detail::format_value(Ts / 4) + " s apart",
+                           detail::format_value(max_gap) + " s");
+  const double duration = rec.t.back() - rec.t.front();
+  const double node0 = std::numbers::pi / U_sin;  // the node spacing at δ = 0
+  const auto hours = [](double s) {
+    std::ostringstream os;
+    os.precision(4);
+    os << s / 3600 << " h";
+    return os.str();
+  };
+  if (duration < node0)
+    throw InvalidParameter("record duration",
+                           "at least one node spacing pi/(U |sin(latitude)|) = " + hours(node0) +
+                               " (the two pulsation lines are not resolved in a shorter record)",
+                           hours(duration));
+  const TwoToneFit f = fit_two_tone(rec.t, rec.azimuth_error, ws, opt.schuler_search, opt.pulsation_search_min * U_sin,
+                                    opt.pulsation_search_max * U_sin);
+  ImbalanceEstimate est;
+  est.pulsation_period = 2 * std::numbers::pi / f.half_difference;
+  est.pulsation_period_std_error = est.pulsation_period * f.half_difference_se / f.half_difference;
+  est.node_spacing = est.pulsation_period / 2;
+  if (duration < est.node_spacing)
+    throw InvalidParameter("record duration", "at least the fitted node spacing T/2 = " + hours(est.node_spacing),
+                           hours(duration));
+  est.delta = delta_from_pulsation_period(E, latitude, est.pulsation_period, /*refined=*/true);
+  const double u = E.rotation_rate * std::cos(latitude);
+  // dδ/dω_T = (ω_T/Ω) 2uR/g on the refined branch (Ω = √(ω_T² - κ²))
+  const double k = schuler_modes(E, u).half_split();
+  const double Om = std::sqrt(std::max(0.0, f.half_difference * f.half_difference - k * k));
+  est.delta_std_error = f.half_difference_se * (f.half_difference / std::max(Om, 1e-300)) * 2 * u * E.radius / E.gravity;
+  est.schuler_period = 2 * std::numbers::pi / f.mean;
+  est.rms_residual = f.rms_residual;
+  est.samples = static_cast<long>(rec.t.size());
+  est.duration = duration;
+  return est;
+}
+
+/// Reads a CSV record with a header row naming the columns `t` and `azimuth_error` (others are ignored,
+/// so a `gyro horizon` output file can be read as it is). Blank lines and lines starting with '#' are skipped.
+/// @throws InvalidParameter naming the line of a malformed row or a missing column.
+inline AzimuthRecord read_azimuth_record(std::istream& in, const std::string& source = "record") {
+  const auto split = [](const std::string& line) {
+    std::vector<std::string> out;
+    std::string cell;
+    std::istringstream ss(line);
+    while (std::getline(ss, cell, ',')) {
+      const auto b = cell.find_first_not_of(" \t\r"), e = cell.find_last_not_of(" \t\r");
+      out.push_back(b == std::string::npos ? std::string() : cell.substr(b, e - b + 1));
+    }
+    if (!line.empty() && line.back() == ',') out.emplace_back();
+    return out;
+  };
+  std::string line;
+  long lineno = 0;
+  std::vector<std::string> header;
+  while (std::getline(in, line)) {
+    ++lineno;
+    if (line.find_first_not_of(" \t\r") == std::string::npos || line[0] == '#') continue;
+    header = split(line);
+    break;
+  }
+  if (header.empty()) throw InvalidParameter(source, "a CSV header naming t and azimuth_error", "an empty file");
+  const auto col = [&](const std::string& name) {
+    const auto it = std::find(header.begin(), header.end(), name);
+    if (it == header.end())
+      throw InvalidParameter(source + " header", "a column named '" + name + "'", "'" + line + "'");
+    return static_cast<std::size_t>(it - header.begin());
+  };
+  const std::size_t it = col("t"), ia = col("azimuth_error");
+  AzimuthRecord rec;
+  while (std::getline(in, line)) {
+    ++lineno;
+    if (line.find_first_not_of(" \t\r") == std::string::npos || line[0] == '#') continue;
+    const auto cells = split(line);
+    const std::string where = source + " line " + std::to_string(lineno);
+    if (cells.size() != header.size())
+      throw InvalidParameter(where, std::to_string(header.size()) + " fields", std::to_string(cells.size()) + " in '" + line + "'");
+    double v[2];
+    const std::size_t idx[2] = {it, ia};
+    for (int k = 0; k < 2; ++k) {
+      const std::string& c = cells[idx[k]];
+      std::size_t used = 0;
+      bool ok = !c.empty();
+      try {
+        if (ok) v[k] = std::stod(c, &used);
+      } catch (const std::exception&) {
+        ok = false;
+      }
+      if (!ok || used != c.size())
+        throw InvalidParameter(where, "a number in column '" + header[idx[k]] + "'", "'" + c + "'");
+    }
+    rec.t.push_back(v[0]);
+    rec.azimuth_error.push_back(v[1]);
+  }
+  return rec;
+}
+
+}  // namespace gyro
