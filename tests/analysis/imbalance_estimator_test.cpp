@@ -1,0 +1,171 @@
+#include "gyro/analysis/imbalance_estimator.hpp"
+
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <cstdint>
+#include <numbers>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "gyro/analysis/horizon_observables.hpp"
+#include "gyro/models/horizon_compass.hpp"
+
+using Catch::Matchers::Contains;
+using gyro::AzimuthRecord;
+using gyro::deg;
+using gyro::EarthParameters;
+
+namespace {
+
+const EarthParameters kEarth{};
+constexpr double kDay = 86400;
+const double kArcmin = deg(1.0 / 60);
+
+/// Standard normal deviates from mt19937_64 by Box–Muller, written out so that the sequence is the same
+/// on every standard library (std::normal_distribution is implementation-defined).
+class Gauss {
+ public:
+  explicit Gauss(std::uint64_t seed) : gen_(seed) {}
+  double operator()() {
+    const double u1 = (static_cast<double>(gen_() >> 11) + 0.5) * 0x1p-53;
+    const double u2 = static_cast<double>(gen_() >> 11) * 0x1p-53;
+    return std::sqrt(-2 * std::log(u1)) * std::cos(2 * std::numbers::pi * u2);
+  }
+
+ private:
+  std::mt19937_64 gen_;
+};
+
+/// The azimuth record of the nonlinear compass (6.1) on a fixed base, tilted 1' north, sampled every minute.
+AzimuthRecord simulated_record(double latitude, double delta, double duration) {
+  gyro::HorizonCompassParameters p;
+  p.delta = delta;
+  const gyro::HorizonCompass<double> c(p, gyro::at_rest<double>(kEarth, {latitude, 0}));
+  AzimuthRecord rec;
+  gyro::HorizonIntegrationOptions opt;
+  opt.rtol = 1e-11;
+  gyro::integrate_horizon(c, 0, c.tilted_start(0, kArcmin, 0), duration, [&](double t, const auto& x) {
+    rec.t.push_back(t);
+    rec.azimuth_error.push_back(gyro::horizon_observables(c.base().sample(t), x).azimuth_error);
+  }, opt);
+  return rec;
+}
+
+AzimuthRecord with_noise(AzimuthRecord rec, double sigma, std::uint64_t seed) {
+  Gauss g(seed);
+  for (double& a : rec.azimuth_error) a += sigma * g();
+  return rec;
+}
+
+}  // namespace
+
+TEST_CASE("the estimator recovers δ from a noiseless 2-day record to the first-order theory's accuracy",
+          "[analysis][estimator]") {
+  // Without noise what is left is the model error: (6.6) with the θv1 refinement is first order in δ; the
+  // nonlinear compass departs from it by ~1e-3 of the δ effect on Ω, i.e. |Δδ| ≲ 3e-3 |δ| (and the fit's
+  // O(α²) residual, ~1e-7 in δ at a 1' tilt).
+  for (double lat : {30.0, 45.0, 60.0, 75.0})
+    for (double delta : {1e-5, 1e-4, -3e-4}) {
+      INFO("latitude " << lat << ", delta " << delta);
+      const auto est = gyro::estimate_imbalance(simulated_record(deg(lat), delta, 2 * kDay), deg(lat));
+      CHECK(std::abs(est.delta - delta) < 2e-7 + 3e-3 * std::abs(delta));
+      CHECK(est.pulsation_period / gyro::imbalance_pulsation_period(kEarth, deg(lat), delta) == Approx(1).margin(2e-3));
+      CHECK(est.node_spacing == est.pulsation_period / 2);
+    }
+}
+
+TEST_CASE("the estimator recovers δ from a noisy 2-day record within its stated uncertainty", "[analysis][estimator]") {
+  // White noise of 10" (5e-5 rad) on an azimuth oscillation of ~20' amplitude, fixed seeds. The stated
+  // standard error comes from the fit's covariance; the estimate must lie within 3 standard errors
+  // (a 0.3 % chance to fail for a correct σ; the seeds are fixed, so the outcome is deterministic).
+  struct Case {
+    double lat, delta;
+    std::uint64_t seed;
+  };
+  for (const Case c : {Case{60, 2e-4, 1}, Case{45, -5e-4, 2}, Case{70, 1e-4, 3}}) {
+    INFO("latitude " << c.lat << ", delta " << c.delta);
+    const auto rec = with_noise(simulated_record(deg(c.lat), c.delta, 2 * kDay), 5e-5, c.seed);
+    const auto est = gyro::estimate_imbalance(rec, deg(c.lat));
+    CAPTURE(est.delta, est.delta_std_error);
+    CHECK(std::abs(est.delta - c.delta) < 3 * est.delta_std_error);
+    CHECK(est.delta_std_error > 0);
+    CHECK(est.delta_std_error < 3e-6);  // the measurement is useful: 1e-5 (the rounded-constant bias) is resolved
+    // the residual is the noise plus, in quadrature, the O(α²) misfit of the two-line model (2e-5 at 60°,
+    // 5e-5 at 70° for a 1' tilt)
+    CHECK(est.rms_residual > 0.95 * 5e-5);
+    CHECK(est.rms_residual < 1.5 * 5e-5);
+  }
+}
+
+TEST_CASE("the estimator's standard error matches the scatter of estimates over noise draws", "[analysis][estimator][.slow]") {
+  // 40 draws: the sample standard deviation of δ̂ estimates σ_δ to ±11 % (1/√(2·40)); accept 0.7..1.4.
+  const double lat = deg(60), delta = 2e-4;
+  const auto clean = simulated_record(lat, delta, 2 * kDay);
+  std::vector<double> d, se;
+  for (std::uint64_t seed = 100; seed < 140; ++seed) {
+    const auto est = gyro::estimate_imbalance(with_noise(clean, 5e-5, seed), lat);
+    d.push_back(est.delta);
+    se.push_back(est.delta_std_error);
+  }
+  double mean = 0, var = 0, mean_se = 0;
+  for (double x : d) mean += x / static_cast<double>(d.size());
+  for (double x : d) var += (x - mean) * (x - mean) / static_cast<double>(d.size() - 1);
+  for (double s : se) mean_se += s / static_cast<double>(se.size());
+  CHECK(std::sqrt(var) / mean_se > 0.7);
+  CHECK(std::sqrt(var) / mean_se < 1.4);
+}
+
+TEST_CASE("the estimator refuses a record shorter than a node spacing", "[analysis][estimator][errors]") {
+  // At 60° the node spacing at δ = 0 is π/(U sin 60°) = 13.8 h; a 6 h record cannot separate the two lines.
+  const auto rec = simulated_record(deg(60), 1e-4, 6 * 3600);
+  CHECK_THROWS_WITH(gyro::estimate_imbalance(rec, deg(60)),
+                    Contains("record duration: expected at least one node spacing") && Contains("13.82 h") &&
+                        Contains("got 6 h"));
+}
+
+TEST_CASE("the estimator refuses bad latitudes, malformed and sparse records", "[analysis][estimator][errors]") {
+  AzimuthRecord rec;
+  for (int i = 0; i < 3000; ++i) {
+    rec.t.push_back(60.0 * i);
+    rec.azimuth_error.push_back(1e-3 * std::sin(1.24e-3 * 60 * i));
+  }
+  CHECK_THROWS_WITH(gyro::estimate_imbalance(rec, deg(90)), Contains("latitude: expected |latitude| < pi/2"));
+  CHECK_THROWS_WITH(gyro::estimate_imbalance(rec, std::nan("")), Contains("latitude: expected a finite value"));
+  CHECK_THROWS_WITH(gyro::estimate_imbalance(rec, 0), Contains("latitude: expected a latitude off the equator"));
+  auto bad = rec;
+  bad.azimuth_error[7] = std::nan("");
+  CHECK_THROWS_WITH(gyro::estimate_imbalance(bad, deg(60)), Contains("record sample 7 azimuth_error: expected a finite value"));
+  bad = rec;
+  bad.t[9] = bad.t[8];
+  CHECK_THROWS_WITH(gyro::estimate_imbalance(bad, deg(60)), Contains("record sample 9 t: expected t > 480"));
+  bad = rec;
+  bad.azimuth_error.pop_back();
+  CHECK_THROWS_WITH(gyro::estimate_imbalance(bad, deg(60)), Contains("record: expected as many times as azimuth errors"));
+  AzimuthRecord tiny{{0, 1, 2}, {0, 0, 0}};
+  CHECK_THROWS_WITH(gyro::estimate_imbalance(tiny, deg(60)), Contains("record: expected at least 16 samples, got 3"));
+  AzimuthRecord sparse;
+  for (int i = 0; i < 40; ++i) sparse.t.push_back(3600.0 * i), sparse.azimuth_error.push_back(0);
+  CHECK_THROWS_WITH(gyro::estimate_imbalance(sparse, deg(60)), Contains("record sampling: expected samples at most T_schuler/4"));
+}
+
+TEST_CASE("an azimuth record is read from CSV by column name, and malformed rows are refused", "[analysis][estimator][csv]") {
+  std::istringstream ok("# a comment\nt,tilt_n,tilt_e,azimuth_error\n0,1,2,3e-4\n\n60, 1, 2, -1.5e-4\n");
+  const auto rec = gyro::read_azimuth_record(ok);
+  REQUIRE(rec.t.size() == 2);
+  CHECK(rec.t[1] == 60);
+  CHECK(rec.azimuth_error[0] == 3e-4);
+  CHECK(rec.azimuth_error[1] == -1.5e-4);
+
+  std::istringstream no_col("t,tilt_n\n0,1\n");
+  CHECK_THROWS_WITH(gyro::read_azimuth_record(no_col), Contains("record header: expected a column named 'azimuth_error'"));
+  std::istringstream word("t,azimuth_error\n0,1\nabc,2\n");
+  CHECK_THROWS_WITH(gyro::read_azimuth_record(word), Contains("record line 3: expected a number in column 't', got 'abc'"));
+  std::istringstream trailing("t,azimuth_error\n0,1x\n");
+  CHECK_THROWS_WITH(gyro::read_azimuth_record(trailing), Contains("record line 2: expected a number in column 'azimuth_error'"));
+  std::istringstream fields("t,azimuth_error\n0,1,2\n");
+  CHECK_THROWS_WITH(gyro::read_azimuth_record(fields, "f.csv"), Contains("f.csv line 2: expected 2 fields, got 3"));
+  std::istringstream empty("");
+  CHECK_THROWS_WITH(gyro::read_azimuth_record(empty), Contains("expected a CSV header"));
+}
