@@ -169,18 +169,13 @@ inline std::vector<ResonanceCandidate> resonance_candidates(double nu, double p,
   return out;
 }
 
-/// The stability chart over an (ω, μ) grid, row-major in μ (index = i_mu · n_omega + i_omega), computed on
-/// `threads` threads (0: all cores). Exceptions from a worker are rethrown.
-inline std::vector<StabilityPoint> stability_chart(const GyrocompassParams<double>& base, const GridAxis& omega,
-                                                   const GridAxis& mu, unsigned threads = 0,
-                                                   const FloquetOptions& opt = {}) {
-  omega.validate("omega");
-  mu.validate("mu");
-  Gyrocompass<double> check(base);  // validates g, ν, p
-  (void)check;
-  if (omega[0] <= 0) throw InvalidParameter("omega lo", "a finite value > 0", detail::format_value(omega.lo));
-  const std::size_t n = std::size_t(omega.n) * std::size_t(mu.n);
+/// The verdict at each of `points`, computed on `threads` threads (0: all cores), in order. Exceptions from a
+/// worker are rethrown (the first one).
+inline std::vector<StabilityPoint> stability_points(const std::vector<GyrocompassParams<double>>& points,
+                                                    unsigned threads = 0, const FloquetOptions& opt = {}) {
+  const std::size_t n = points.size();
   std::vector<StabilityPoint> out(n);
+  if (n == 0) return out;
   if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
   threads = unsigned(std::min<std::size_t>(threads, n));
   std::atomic<std::size_t> next{0};
@@ -188,12 +183,7 @@ inline std::vector<StabilityPoint> stability_chart(const GyrocompassParams<doubl
   std::mutex error_mutex;
   const auto work = [&] {
     try {
-      for (std::size_t k = next++; k < n; k = next++) {
-        auto q = base;
-        q.omega = omega[int(k % std::size_t(omega.n))];
-        q.mu = mu[int(k / std::size_t(omega.n))];
-        out[k] = gyrocompass_stability(q, opt);
-      }
+      for (std::size_t k = next++; k < n; k = next++) out[k] = gyrocompass_stability(points[k], opt);
     } catch (...) {
       std::lock_guard<std::mutex> lock(error_mutex);
       if (!error) error = std::current_exception();
@@ -206,6 +196,27 @@ inline std::vector<StabilityPoint> stability_chart(const GyrocompassParams<doubl
   for (auto& th : pool) th.join();
   if (error) std::rethrow_exception(error);
   return out;
+}
+
+/// The stability chart over an (ω, μ) grid, row-major in μ (index = i_mu · n_omega + i_omega), on `threads`
+/// threads (0: all cores). @throws InvalidParameter for a bad grid or base parameters.
+inline std::vector<StabilityPoint> stability_chart(const GyrocompassParams<double>& base, const GridAxis& omega,
+                                                   const GridAxis& mu, unsigned threads = 0,
+                                                   const FloquetOptions& opt = {}) {
+  omega.validate("omega");
+  mu.validate("mu");
+  if (!(omega[0] > 0)) throw InvalidParameter("omega lo", "a finite value > 0", detail::format_value(omega.lo));
+  (void)Gyrocompass<double>(base);  // validates g, ν, p before any thread starts
+  std::vector<GyrocompassParams<double>> pts;
+  pts.reserve(std::size_t(omega.n) * std::size_t(mu.n));
+  for (int j = 0; j < mu.n; ++j)
+    for (int i = 0; i < omega.n; ++i) {
+      auto q = base;
+      q.omega = omega[i];
+      q.mu = mu[j];
+      pts.push_back(q);
+    }
+  return stability_points(pts, threads, opt);
 }
 
 }  // namespace gyro

@@ -1,0 +1,265 @@
+// `gyro gyrocompass`: Floquet stability of the double-rotor gyrocompass in a circulation (seed 001), and
+// `gyro fluid-top`: the cubic of the fluid-filled top (seed 002 fragment).
+//
+// One CSV row per parameter point:
+//   omega,mu,a,b,abs_lambda_max,stable,lambda1_re,lambda1_im,...,lambda4_im,p,kind,criterion_41
+//   [,a_paper,b_paper,a_corrected,b_corrected]      (--series: the O(mu^2) invariants, paper (3.3)-(3.4) vs corrected)
+// kind: 0 stable, 1 real pair (parametric), 2 complex quadruplet (combination); criterion_41: the paper's
+// insufficient test |Re lambda| < 1.
+
+#include <cmath>
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "cli/command.hpp"
+#include "cli/csv.hpp"
+#include "cli/summary.hpp"
+#include "gyro/analysis/gyrocompass_series.hpp"
+#include "gyro/analysis/resonance.hpp"
+#include "gyro/models/fluid_top.hpp"
+
+namespace {
+
+/// "LO:HI:N" -> GridAxis. @throws InvalidParameter naming the option.
+gyro::GridAxis parse_range(const std::string& option, const std::string& text) {
+  const auto bad = [&] { return gyro::InvalidParameter(option, "LO:HI:N with finite LO < HI and N >= 2", "'" + text + "'"); };
+  const auto c1 = text.find(':');
+  const auto c2 = c1 == std::string::npos ? c1 : text.find(':', c1 + 1);
+  if (c2 == std::string::npos) throw bad();
+  gyro::GridAxis g;
+  try {
+    std::size_t used = 0;
+    g.lo = std::stod(text.substr(0, c1), &used);
+    if (used != c1) throw bad();
+    g.hi = std::stod(text.substr(c1 + 1, c2 - c1 - 1), &used);
+    if (used != c2 - c1 - 1) throw bad();
+    g.n = std::stoi(text.substr(c2 + 1), &used);
+    if (used != text.size() - c2 - 1) throw bad();
+  } catch (const std::logic_error&) {
+    throw bad();
+  }
+  if (!(std::isfinite(g.lo) && std::isfinite(g.hi) && g.hi > g.lo && g.n >= 2)) throw bad();
+  return g;
+}
+
+struct Options {
+  double g = 1, nu = 0.3, mu = 0.1, omega = 1;
+  std::optional<double> p;
+  std::optional<double> speed_kn, circulation_min, latitude_deg;
+  double earth_radius = 6.371e6, gravity = 9.81;
+  std::string omega_range, mu_range, p_range;
+  bool series = false, resonances = false;
+  double rtol = 1e-12;
+  unsigned threads = 0;
+  std::string out = "-", summary;
+};
+
+int run_gyrocompass(const Options& o) {
+  // the base point: nondimensional/SI (g, nu, p, mu, omega) or physical (speed, circulation, latitude)
+  gyro::GyrocompassParams<double> base{o.g, o.nu, o.p.value_or(0.8), o.mu, o.omega};
+  const bool physical = o.speed_kn || o.circulation_min || o.latitude_deg;
+  if (physical) {
+    if (!(o.speed_kn && o.circulation_min && o.latitude_deg))
+      throw gyro::InvalidParameter("speed-kn", "--speed-kn, --circulation-min and --latitude-deg together",
+                                   "only some of them");
+    if (!o.p && o.p_range.empty())
+      throw gyro::InvalidParameter("p", "--p [rad/s] (or --p-range) with the physical options", "none");
+    gyro::GyrocompassPhysical ph;
+    ph.speed_kn = *o.speed_kn;
+    ph.circulation_min = *o.circulation_min;
+    ph.latitude_deg = *o.latitude_deg;
+    ph.p = o.p.value_or(1.0);
+    ph.earth_radius = o.earth_radius;
+    ph.gravity = o.gravity;
+    base = gyro::Gyrocompass<double>::params_of(ph);
+  }
+  (void)gyro::Gyrocompass<double>(base);  // validates before anything is written
+  gyro::detail::require_positive("rtol", o.rtol);
+
+  std::vector<double> omegas{base.omega}, mus{base.mu}, ps{base.p};
+  const auto axis_values = [](const gyro::GridAxis& a) {
+    std::vector<double> v;
+    for (int i = 0; i < a.n; ++i) v.push_back(a[i]);
+    return v;
+  };
+  std::optional<gyro::GridAxis> omega_axis, p_axis;
+  if (!o.omega_range.empty()) omega_axis = parse_range("omega-range", o.omega_range), omegas = axis_values(*omega_axis);
+  if (!o.mu_range.empty()) mus = axis_values(parse_range("mu-range", o.mu_range));
+  if (!o.p_range.empty()) p_axis = parse_range("p-range", o.p_range), ps = axis_values(*p_axis);
+  if (omegas.front() <= 0) throw gyro::InvalidParameter("omega-range", "LO > 0", gyro::detail::format_value(omegas.front()));
+  if (ps.front() <= 0) throw gyro::InvalidParameter("p-range", "LO > 0", gyro::detail::format_value(ps.front()));
+
+  std::vector<gyro::GyrocompassParams<double>> pts;
+  for (double p : ps)
+    for (double mu : mus)
+      for (double w : omegas) {
+        auto q = base;
+        q.p = p, q.mu = mu, q.omega = w;
+        pts.push_back(q);
+      }
+  gyro::FloquetOptions fopt;
+  gyro::Dop853Options d;
+  d.tolerances.rtol = o.rtol;
+  d.tolerances.atol = o.rtol * 1e-2;
+  fopt.driver = d;
+  const auto results = gyro::stability_points(pts, o.threads, fopt);
+
+  std::vector<std::string> cols{"omega", "mu", "a", "b", "abs_lambda_max", "stable"};
+  for (int i = 1; i <= 4; ++i) {
+    cols.push_back("lambda" + std::to_string(i) + "_re");
+    cols.push_back("lambda" + std::to_string(i) + "_im");
+  }
+  for (const char* c : {"p", "kind", "criterion_41"}) cols.emplace_back(c);
+  if (o.series)
+    for (const char* c : {"a_paper", "b_paper", "a_corrected", "b_corrected"}) cols.emplace_back(c);
+  gyro::cli::CsvWriter csv(o.out, cols);
+  long unstable = 0, missed_by_41 = 0;
+  for (const auto& r : results) {
+    const bool st = r.stability == gyro::Stability::stable;
+    unstable += !st;
+    missed_by_41 += !st && r.criterion_41;
+    std::vector<double> row{r.params.omega, r.params.mu, r.invariants.a, r.invariants.b, r.max_abs_multiplier,
+                            st ? 1.0 : 0.0};
+    for (int i = 0; i < 4; ++i) row.push_back(r.multipliers[i].real()), row.push_back(r.multipliers[i].imag());
+    row.push_back(r.params.p);
+    row.push_back(double(static_cast<int>(r.stability)));
+    row.push_back(r.criterion_41 ? 1.0 : 0.0);
+    if (o.series) {
+      const auto pa = gyro::gyrocompass_invariants_paper(r.params).at(r.params.mu);
+      const auto co = gyro::gyrocompass_invariants_corrected(r.params).at(r.params.mu);
+      row.insert(row.end(), {pa.a, pa.b, co.a, co.b});
+    }
+    csv.row(row);
+  }
+  csv.flush();
+
+  gyro::cli::Summary s;
+  s.add("model", "double-rotor gyrocompass in a circulation (seed 001, eq. 2.1)");
+  s.add("g", base.g);
+  s.add("nu [rad/s]", base.nu);
+  s.add("points", long(results.size()));
+  if (results.size() == 1) {
+    s.add("p [rad/s]", base.p);
+    s.add("mu", base.mu);
+    s.add("omega [rad/s]", base.omega);
+    s.add("max |lambda|", results[0].max_abs_multiplier);
+    s.add("verdict", std::string(gyro::to_string(results[0].stability)));
+    s.add("criterion (4.1) (insufficient)", results[0].criterion_41 ? "stable" : "unstable");
+  }
+  s.add("unstable points", unstable);
+  s.add("unstable points that (4.1) calls stable", missed_by_41);
+
+  if (o.resonances) {
+    // tongues along the scanned axis (omega-range, else p-range, else omega in [0.2, 3] x the base omega)
+    const double xtol = 1e-10;
+    std::vector<gyro::UnstableInterval> t;
+    std::string axis = "omega";
+    if (p_axis && !omega_axis) {
+      axis = "p";
+      t = gyro::tongues_in_p(base, *p_axis, xtol * base.omega, fopt);
+    } else {
+      const gyro::GridAxis ax = omega_axis ? *omega_axis : gyro::GridAxis{0.2 * base.omega, 3 * base.omega, 2000};
+      t = gyro::tongues_in_omega(base, ax, xtol * base.omega, fopt);
+      const auto cand = gyro::resonance_candidates(base.nu, base.p, ax.lo, ax.hi, 6);
+      std::cerr << "gyro gyrocompass: candidate resonances in omega (theory: destabilises?):\n";
+      for (const auto& c : cand)
+        std::cerr << "  " << c.family << "  k=" << c.k << "  omega=" << c.omega << "  "
+                  << (c.destabilises ? "yes, width O(" + c.order + ")" : "no") << "\n";
+    }
+    std::cerr << "gyro gyrocompass: instability tongues in " << axis << " (mu = " << base.mu << "):\n";
+    for (const auto& x : t)
+      std::cerr << "  [" << x.lo << ", " << x.hi << "]  width " << x.width() << "  " << gyro::to_string(x.kind)
+                << "  max|lambda| " << x.max_abs_multiplier << " at " << x.at << "\n";
+    s.add("tongues found", long(t.size()));
+  }
+  std::cerr << "gyro gyrocompass summary:\n";
+  s.print(std::cerr);
+  if (!o.summary.empty()) s.write_json(o.summary);
+  return gyro::cli::kExitOk;
+}
+
+const bool registered_gyrocompass = gyro::cli::register_command(
+    {"gyrocompass", "Floquet stability of the double-rotor gyrocompass in a circulation (seed 001)",
+     [](CLI::App& sub) -> gyro::cli::RunFn {
+       auto o = std::make_shared<Options>();
+       sub.add_option("--g", o->g, "g [m/s^2] (g = nu^2 R), or 1 for nondimensional")->capture_default_str();
+       sub.add_option("--nu", o->nu, "Schuler frequency nu [rad/s]")->capture_default_str();
+       sub.add_option("--p", o->p, "compass frequency p [rad/s] (default 0.8; required with the physical options)");
+       sub.add_option("--mu", o->mu, "circulation parameter mu = v/(R U cos phi)")->capture_default_str();
+       sub.add_option("--omega", o->omega, "circulation frequency omega = 2 pi/T_c [rad/s]")->capture_default_str();
+       sub.add_option("--speed-kn", o->speed_kn, "ship speed [kn] (physical: sets mu, omega, nu; with the next two)");
+       sub.add_option("--circulation-min", o->circulation_min, "circulation period T_c [min]");
+       sub.add_option("--latitude-deg", o->latitude_deg, "latitude [deg], |phi| < 90");
+       sub.add_option("--earth-radius", o->earth_radius, "R [m] (physical options)")->capture_default_str();
+       sub.add_option("--gravity", o->gravity, "g [m/s^2] (physical options)")->capture_default_str();
+       sub.add_option("--omega-range", o->omega_range, "grid in omega: LO:HI:N");
+       sub.add_option("--mu-range", o->mu_range, "grid in mu: LO:HI:N");
+       sub.add_option("--p-range", o->p_range, "grid in p: LO:HI:N");
+       sub.add_flag("--series", o->series, "add the O(mu^2) invariants: paper (3.3)-(3.4) and corrected");
+       sub.add_flag("--resonances", o->resonances, "list the instability tongues found (stderr)");
+       sub.add_option("--rtol", o->rtol, "DOP853 relative tolerance of the fundamental matrix")->capture_default_str();
+       sub.add_option("--threads", o->threads, "threads for grids (0: all cores)")->capture_default_str();
+       sub.add_option("--out", o->out, "CSV output (- = stdout)")->capture_default_str();
+       sub.add_option("--summary", o->summary, "write the summary as JSON");
+       return [o] { return run_gyrocompass(*o); };
+     }});
+
+struct FluidOptions {
+  gyro::FluidTopParams q;
+  std::string omega_range;
+  std::string out = "-";
+};
+
+int run_fluid_top(const FluidOptions& o) {
+  std::vector<double> omegas{o.q.omega};
+  if (!o.omega_range.empty()) {
+    const auto ax = parse_range("omega-range", o.omega_range);
+    omegas.clear();
+    for (int i = 0; i < ax.n; ++i) omegas.push_back(ax[i]);
+  }
+  std::vector<gyro::FluidTop> tops;
+  for (double w : omegas) {
+    auto q = o.q;
+    q.omega = w;
+    tops.emplace_back(q);  // validates every point before writing
+  }
+  gyro::cli::CsvWriter csv(o.out, {"omega", "stable", "discriminant", "root1_re", "root1_im", "root2_re", "root2_im",
+                                   "root3_re", "root3_im", "sleeping_top_margin"});
+  for (const auto& t : tops) {
+    const auto r = t.cubic_roots();
+    csv.row({t.params().omega, t.stable() ? 1.0 : 0.0, t.discriminant(), r[0].real(), r[0].imag(), r[1].real(),
+             r[1].imag(), r[2].real(), r[2].imag(), t.sleeping_top_margin()});
+  }
+  csv.flush();
+  if (tops.size() == 1) {
+    gyro::cli::Summary s;
+    s.add("model", "fluid-filled top, sleeping motion (seed 002 fragment)");
+    s.add("verdict", tops[0].stable() ? "stable (three real roots)" : "unstable (complex roots)");
+    s.add("discriminant", tops[0].discriminant());
+    s.add("sleeping-top margin (C+C2)^2 w^2 - 4AR", tops[0].sleeping_top_margin());
+    std::cerr << "gyro fluid-top summary:\n";
+    s.print(std::cerr);
+  }
+  return gyro::cli::kExitOk;
+}
+
+const bool registered_fluid_top = gyro::cli::register_command(
+    {"fluid-top", "the cubic of the fluid-filled top and its stability verdict (seed 002 fragment)",
+     [](CLI::App& sub) -> gyro::cli::RunFn {
+       auto o = std::make_shared<FluidOptions>();
+       sub.add_option("--A", o->q.A, "equatorial moment of the shell")->capture_default_str();
+       sub.add_option("--C", o->q.C, "polar moment of the shell")->capture_default_str();
+       sub.add_option("--A2", o->q.A2, "equatorial moment of the fluid")->capture_default_str();
+       sub.add_option("--C2", o->q.C2, "polar moment of the fluid")->capture_default_str();
+       sub.add_option("--mu", o->q.mu, "cavity parameter mu >= 0")->capture_default_str();
+       sub.add_option("--R", o->q.R, "gravity-moment parameter")->capture_default_str();
+       sub.add_option("--omega", o->q.omega, "spin rate [rad/s]")->capture_default_str();
+       sub.add_option("--omega-range", o->omega_range, "grid in omega: LO:HI:N");
+       sub.add_option("--out", o->out, "CSV output (- = stdout)")->capture_default_str();
+       return [o] { return run_fluid_top(*o); };
+     }});
+
+}  // namespace
