@@ -1,0 +1,33 @@
+# `gyro gyrocompass` and `gyro fluid-top`: documented errors and valid CSV (include after cli_tests.cmake,
+# which defines gyro_cli_test, GYRO and OUT).
+if(NOT TARGET gyro_cli)
+  return()
+endif()
+gyro_cli_test("gyrocompass: one point writes 17 columns" 0 "verdict +stable"
+              --csv ${OUT}/gc1.csv 17 -- ${GYRO} gyrocompass --out ${OUT}/gc1.csv)
+gyro_cli_test("gyrocompass: the combination tongue is missed by (4.1)" 0 "criterion \\(4.1\\) \\(insufficient\\) +stable"
+              -- ${GYRO} gyrocompass --omega 1.1 --out ${OUT}/gc2.csv)
+gyro_cli_test("gyrocompass: a grid with --series writes 21 columns" 0 "points +12"
+              --csv ${OUT}/gc3.csv 21 -- ${GYRO} gyrocompass --omega-range 0.7:1.3:4 --mu-range 0:0.2:3 --series --out ${OUT}/gc3.csv)
+gyro_cli_test("gyrocompass: --resonances lists the tongues" 0 "tongues found +3"
+              -- ${GYRO} gyrocompass --omega-range 0.25:2:400 --resonances --out ${OUT}/gc4.csv)
+gyro_cli_test("gyrocompass: the paper's example runs from physical options" 0 "nu \\[rad/s\\] +0.00124088"
+              -- ${GYRO} gyrocompass --speed-kn 30 --circulation-min 4 --latitude-deg 70 --p 0.02 --out ${OUT}/gc5.csv)
+gyro_cli_test("gyrocompass: nu <= 0 is rejected by name" 2 "nu: expected a finite value > 0, got 0"
+              -- ${GYRO} gyrocompass --nu 0 --out ${OUT}/x.csv)
+gyro_cli_test("gyrocompass: omega <= 0 is rejected by name" 2 "omega: expected a finite value > 0, got -1"
+              -- ${GYRO} gyrocompass --omega -1 --out ${OUT}/x.csv)
+gyro_cli_test("gyrocompass: a NaN mu is rejected by name" 2 "mu: expected a finite value, got nan"
+              -- ${GYRO} gyrocompass --mu nan --out ${OUT}/x.csv)
+gyro_cli_test("gyrocompass: |latitude| >= 90 is rejected by name" 2 "latitude_deg: expected \\|latitude_deg\\| < 90, got 90"
+              -- ${GYRO} gyrocompass --speed-kn 30 --circulation-min 4 --latitude-deg 90 --p 0.02 --out ${OUT}/x.csv)
+gyro_cli_test("gyrocompass: a zero circulation period is rejected by name" 2 "circulation_min: expected a finite value > 0, got 0"
+              -- ${GYRO} gyrocompass --speed-kn 30 --circulation-min 0 --latitude-deg 70 --p 0.02 --out ${OUT}/x.csv)
+gyro_cli_test("gyrocompass: partial physical options are rejected" 2 "speed-kn: expected --speed-kn, --circulation-min and --latitude-deg together"
+              -- ${GYRO} gyrocompass --speed-kn 30 --out ${OUT}/x.csv)
+gyro_cli_test("gyrocompass: a malformed range is rejected by name" 2 "omega-range: expected LO:HI:N"
+              -- ${GYRO} gyrocompass --omega-range 1:0.5:3 --out ${OUT}/x.csv)
+gyro_cli_test("fluid-top: the default top is stable and writes 10 columns" 0 "stable \\(three real roots\\)"
+              --csv ${OUT}/ft.csv 10 -- ${GYRO} fluid-top --out ${OUT}/ft.csv)
+gyro_cli_test("fluid-top: A <= 0 is rejected by name" 2 "A: expected a finite value > 0, got 0"
+              -- ${GYRO} fluid-top --A 0 --out ${OUT}/x.csv)
