@@ -141,3 +141,28 @@ TEST_CASE("bad gyrocompass parameters are rejected with named errors", "[models]
   ph.p = 0;
   CHECK_THROWS_WITH(Gyrocompass<double>::from_physical(ph), "p: expected a finite value > 0, got 0");
 }
+
+TEST_CASE("at the paper's example the verdict agrees across paths, drivers and precisions",
+          "[models][gyrocompass][example]") {
+  // 30 kn, 4 min, 70°, p = 2.5 ω: W's entries span 1e-4 … 1e4 (SI units); without balancing, the long double
+  // QR iteration did not converge here. Four independent routes give the same max |λ|.
+  auto q = Gyrocompass<double>::params_of(GyrocompassPhysical{});
+  q.p = 2.5 * q.omega;
+  const Gyrocompass<double> m(q);
+  const auto half = gyro::floquet(m);
+  gyro::FloquetOptions full;
+  full.use_half_period_symmetry = false;
+  gyro::FloquetOptions cv = full;
+  cv.driver = gyro::driver_options("cvode-adams", {1e-12, 1e-16, {}});
+  gyro::FloquetOptions ld;
+  gyro::Dop853Options d;
+  d.tolerances.rtol = 1e-16;
+  d.tolerances.atol = 1e-20;
+  ld.driver = d;
+  const auto lr = gyro::floquet(m.cast<long double>(), ld);
+  CHECK(half.stability == gyro::Stability::real_pair);
+  CHECK(half.max_abs_multiplier > 1.4);
+  CHECK(std::abs(gyro::floquet(m, full).max_abs_multiplier - half.max_abs_multiplier) < 1e-10);
+  CHECK(std::abs(gyro::floquet(m, cv).max_abs_multiplier - half.max_abs_multiplier) < 1e-8);  // CVODE at 1e-12
+  CHECK(std::abs(static_cast<double>(lr.max_abs_multiplier) - half.max_abs_multiplier) < 1e-10);
+}
