@@ -1,0 +1,226 @@
+// `gyro horizon`: the gyrohorizoncompass on a manoeuvring ship (seed 002), streaming CSV; and
+// `gyro horizon --estimate-delta FILE`: the imbalance δ from a fixed-base azimuth record.
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <numbers>
+#include <string>
+
+#include "cli/command.hpp"
+#include "cli/csv.hpp"
+#include "cli/run_control.hpp"
+#include "cli/summary.hpp"
+#include "gyro/analysis/horizon_analysis.hpp"
+#include "gyro/analysis/horizon_observables.hpp"
+#include "gyro/analysis/imbalance_estimator.hpp"
+#include "gyro/models/base_motion.hpp"
+#include "gyro/models/horizon_compass.hpp"
+
+namespace {
+
+using gyro::deg;
+
+struct Options {
+  double latitude_deg = 60, longitude_deg = 0;
+  double speed = 0, course_deg = 0;
+  std::string route = "rhumb";
+  std::string manoeuvre = "none";
+  double manoeuvre_start = 3600;     // [s]
+  double speed_final = 10;           // speed-change [m/s]
+  double manoeuvre_duration = 600;   // speed-change [s]
+  double turn_angle_deg = 90;        // turn
+  double turn_rate_deg_s = 1;        // turn, circulation [deg/s]
+  double delta = 0, detuning = 0;
+  double tilt0_arcmin = 0, tilt0_azimuth_deg = 0;
+  std::string start = "ideal";
+  double t_end = 86400, dt_out = 60, rtol = 1e-11;
+  std::string out = "-", summary, estimate_delta;
+};
+
+void validate_latitude_deg(double lat) {
+  gyro::detail::require_finite("latitude-deg", lat);
+  if (!(std::abs(lat) < 90))
+    throw gyro::InvalidParameter("latitude-deg", "|latitude-deg| < 90", gyro::detail::format_value(lat));
+}
+
+gyro::AnyBaseTrajectory<double> make_base(const Options& o, const gyro::EarthParameters& E) {
+  const gyro::GeoPoint start{deg(o.latitude_deg), deg(o.longitude_deg)};
+  const auto route = o.route == "great-circle" ? gyro::Route::great_circle : gyro::Route::rhumb_line;
+  const double course = deg(o.course_deg);
+  if (o.manoeuvre == "none") {
+    if (o.speed == 0) return gyro::at_rest<double>(E, start);
+    return gyro::straight_run<double>(E, start, course, o.speed, route);
+  }
+  if (o.manoeuvre == "speed-change")
+    return gyro::speed_change<double>(E, start, course, o.speed, o.speed_final, o.manoeuvre_start,
+                                      o.manoeuvre_duration, route);
+  if (o.manoeuvre == "turn")
+    return gyro::turn<double>(E, start, course, o.speed, o.manoeuvre_start, deg(o.turn_angle_deg),
+                              deg(o.turn_rate_deg_s), route);
+  if (o.manoeuvre == "circulation")
+    return gyro::circulation<double>(E, start, course, o.speed, deg(o.turn_rate_deg_s));
+  throw gyro::InvalidParameter("manoeuvre", "none, speed-change, turn or circulation", "'" + o.manoeuvre + "'");
+}
+
+int estimate(const Options& o) {
+  validate_latitude_deg(o.latitude_deg);
+  std::ifstream in(o.estimate_delta);
+  if (!in) throw gyro::InvalidParameter("estimate-delta", "a readable CSV file", "'" + o.estimate_delta + "'");
+  const auto rec = gyro::read_azimuth_record(in, o.estimate_delta);
+  const auto est = gyro::estimate_imbalance(rec, deg(o.latitude_deg));
+  gyro::cli::Summary s;
+  s.add("delta [rad]", est.delta);
+  s.add("delta standard error [rad]", est.delta_std_error);
+  s.add("pulsation period T [h]", est.pulsation_period / 3600);
+  s.add("pulsation period standard error [h]", est.pulsation_period_std_error / 3600);
+  s.add("node spacing T/2 [h]", est.node_spacing / 3600);
+  s.add("schuler period [min]", est.schuler_period / 60);
+  s.add("fit rms residual [rad]", est.rms_residual);
+  s.add("samples", est.samples);
+  s.add("record duration [h]", est.duration / 3600);
+  s.add("latitude [deg]", o.latitude_deg);
+  std::cout << "gyro horizon: imbalance estimate from " << o.estimate_delta << "\n";
+  s.print(std::cout);
+  if (!o.summary.empty()) s.write_json(o.summary);
+  return gyro::cli::kExitOk;
+}
+
+int run(const Options& o) {
+  if (!o.estimate_delta.empty()) return estimate(o);
+  validate_latitude_deg(o.latitude_deg);
+  gyro::detail::require_finite("longitude-deg", o.longitude_deg);
+  gyro::detail::require_finite("course-deg", o.course_deg);
+  gyro::detail::require_non_negative("speed", o.speed);
+  gyro::detail::require_positive("t-end", o.t_end);
+  gyro::detail::require_positive("dt-out", o.dt_out);
+  gyro::detail::require_positive("rtol", o.rtol);
+  gyro::detail::require_finite("tilt0-arcmin", o.tilt0_arcmin);
+  gyro::detail::require_finite("tilt0-azimuth-deg", o.tilt0_azimuth_deg);
+  if (o.start != "ideal" && o.start != "steady")
+    throw gyro::InvalidParameter("start", "ideal (1.5) or steady (the imbalanced compass's quasi-steady state)",
+                                 "'" + o.start + "'");
+  if (o.start == "steady" && o.tilt0_arcmin != 0)
+    throw gyro::InvalidParameter("tilt0-arcmin", "0 with --start steady", gyro::detail::format_value(o.tilt0_arcmin));
+
+  const gyro::EarthParameters E;
+  gyro::HorizonCompassParameters p;
+  p.earth = E;
+  p.delta = o.delta;
+  p.detuning = o.detuning;
+  const gyro::HorizonCompass<double> compass(p, make_base(o, E));
+  const double tilt = deg(o.tilt0_arcmin / 60), az0 = deg(o.tilt0_azimuth_deg);
+  const auto x0 = o.start == "steady" ? compass.steady_start(0)
+                                      : compass.tilted_start(0, tilt * std::cos(az0), tilt * std::sin(az0));
+
+  gyro::cli::CsvWriter csv(o.out, {"t", "tilt_n", "tilt_e", "azimuth_error", "latitude_deg", "longitude_deg",
+                                   "norm_r_minus_1", "h_dot_r"});
+  gyro::cli::Progress progress(0, o.t_end);
+  const auto ship = [&](double t) {
+    const auto b = compass.base().sample(t);
+    // geographic position from the inertial r1 and the Earth's rotation angle U t
+    const double lon = std::atan2(b.r1.y(), b.r1.x()) - E.rotation_rate * t;
+    return std::pair{std::asin(std::clamp(b.r1.z(), -1.0, 1.0)) * 180 / std::numbers::pi,
+                     std::remainder(lon, 2 * std::numbers::pi) * 180 / std::numbers::pi};
+  };
+  double max_tilt = 0, max_az = 0, max_norm = 0, max_hr = 0, t_last = 0;
+  gyro::HorizonIntegrationOptions hopt;
+  hopt.dt_out = o.dt_out;
+  hopt.rtol = o.rtol;
+  const auto wall0 = std::chrono::steady_clock::now();
+  try {
+    gyro::integrate_horizon(compass, 0, x0, o.t_end, [&](double t, const auto& x) {
+      const auto ob = gyro::horizon_observables(compass.base().sample(t), x);
+      const auto [m_norm, m_hr] = compass.monitors(x);
+      const auto [lat, lon] = ship(t);
+      csv.row({t, ob.tilt_n, ob.tilt_e, ob.azimuth_error, lat, lon, m_norm, m_hr});
+      max_tilt = std::max(max_tilt, std::hypot(ob.tilt_n, ob.tilt_e));
+      max_az = std::max(max_az, std::abs(ob.azimuth_error));
+      max_norm = std::max(max_norm, std::abs(m_norm));
+      max_hr = std::max(max_hr, std::abs(m_hr));
+      t_last = t;
+      progress.update(t);
+      return !gyro::cli::interrupted();
+    }, hopt);
+  } catch (const gyro::SolverError&) {
+    progress.finish();
+    std::cerr << "gyro horizon: run stopped at t = " << t_last << " s; " << csv.rows() << " complete rows written\n";
+    throw;
+  }
+  progress.finish();
+  csv.flush();
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  const bool stopped = gyro::cli::interrupted() && t_last < o.t_end;
+
+  const double phi = deg(o.latitude_deg);
+  gyro::cli::Summary s;
+  s.add("model", "gyrohorizoncompass (seed 002, eqs. 1.2, 4.1, 6.1)");
+  s.add("route", o.route);
+  s.add("manoeuvre", o.manoeuvre);
+  s.add("delta [rad]", o.delta);
+  s.add("start", o.tilt0_arcmin != 0 ? std::string("tilted") : o.start);
+  s.add("t_end [s]", t_last);
+  s.add("max |tilt| [rad]", max_tilt);
+  s.add("max |azimuth error| [rad]", max_az);
+  s.add("max ||r| - 1|", max_norm);
+  s.add("max |H.r|/|H|", max_hr);
+  s.add("schuler period [min]", gyro::schuler_period(E) / 60);
+  if (std::sin(phi) != 0) s.add("pulsation period (6.6) at start [h]", gyro::imbalance_pulsation_period(E, phi, o.delta) / 3600);
+  s.add("rows written", csv.rows());
+  s.add("wall time [s]", wall);
+  s.add("status", stopped ? "interrupted" : "completed");
+  if (stopped) std::cerr << "gyro horizon: interrupted at t = " << t_last << " s\n";
+  std::cerr << "gyro horizon summary:\n";
+  s.print(std::cerr);
+  if (!o.summary.empty()) s.write_json(o.summary);
+  return stopped ? gyro::cli::kExitInterrupted : gyro::cli::kExitOk;
+}
+
+const bool registered = gyro::cli::register_command(
+    {"horizon", "the gyrohorizoncompass on a manoeuvring ship (seed 002); --estimate-delta FILE inverts (6.6)",
+     [](CLI::App& sub) -> gyro::cli::RunFn {
+       auto o = std::make_shared<Options>();
+       sub.add_option("--latitude-deg", o->latitude_deg, "start latitude [deg], |.| < 90")->capture_default_str();
+       sub.add_option("--longitude-deg", o->longitude_deg, "start longitude [deg]")->capture_default_str();
+       sub.add_option("--speed", o->speed, "ship speed over ground [m/s] (0: at rest)")->capture_default_str();
+       sub.add_option("--course-deg", o->course_deg, "course [deg from north, clockwise]")->capture_default_str();
+       sub.add_option("--route", o->route, "rhumb or great-circle")
+           ->check(CLI::IsMember({"rhumb", "great-circle"}))
+           ->capture_default_str();
+       sub.add_option("--manoeuvre", o->manoeuvre, "none, speed-change, turn or circulation")
+           ->check(CLI::IsMember({"none", "speed-change", "turn", "circulation"}))
+           ->capture_default_str();
+       sub.add_option("--manoeuvre-start", o->manoeuvre_start, "start of the speed change or turn [s]")
+           ->capture_default_str();
+       sub.add_option("--speed-final", o->speed_final, "speed after the speed change [m/s]")->capture_default_str();
+       sub.add_option("--manoeuvre-duration", o->manoeuvre_duration, "duration of the speed change [s]")
+           ->capture_default_str();
+       sub.add_option("--turn-angle-deg", o->turn_angle_deg, "turn angle [deg] (> 0: to starboard)")
+           ->capture_default_str();
+       sub.add_option("--turn-rate-deg-s", o->turn_rate_deg_s, "turn rate of a turn or circulation [deg/s] "
+                                                               "(circulation: > 0 clockwise)")
+           ->capture_default_str();
+       sub.add_option("--delta", o->delta, "generalized imbalance delta (6.3) [rad]")->capture_default_str();
+       sub.add_option("--detuning", o->detuning, "relative error of the rate H/(amR) about H")->capture_default_str();
+       sub.add_option("--tilt0-arcmin", o->tilt0_arcmin, "initial tilt of the compass vertical [arcmin]")
+           ->capture_default_str();
+       sub.add_option("--tilt0-azimuth-deg", o->tilt0_azimuth_deg, "direction of the initial tilt [deg from north]")
+           ->capture_default_str();
+       sub.add_option("--start", o->start, "ideal: the exact start (1.5); steady: the imbalanced quasi-steady state")
+           ->capture_default_str();
+       sub.add_option("--t-end", o->t_end, "end time [s]")->capture_default_str();
+       sub.add_option("--dt-out", o->dt_out, "output interval [s]")->capture_default_str();
+       sub.add_option("--rtol", o->rtol, "relative tolerance of DOP853")->capture_default_str();
+       sub.add_option("--out", o->out, "CSV t,tilt_n,tilt_e,azimuth_error,... [s, rad] (- = stdout)")
+           ->capture_default_str();
+       sub.add_option("--summary", o->summary, "write the summary as JSON");
+       sub.add_option("--estimate-delta", o->estimate_delta,
+                      "estimate delta from a fixed-base CSV record with columns t, azimuth_error "
+                      "(needs --latitude-deg); prints delta and its standard error");
+       return [o] { return run(*o); };
+     }});
+
+}  // namespace
