@@ -37,6 +37,22 @@ double max_growth_near(double center, double rel, double mu, int n) {
   return worst;
 }
 
+/// The averaged slow mode for p ≫ ω: x1″ + (ν² − μ²ω² sin²ωt) x1 = 0 (period 2π/ω taken as the full period).
+struct SlowMode {
+  using Scalar = double;
+  static constexpr int kStateSize = 2;
+  using State = Eigen::Vector2d;
+  double nu, mu, omega;
+  Eigen::Matrix2d A(double t) const {
+    const double f = mu * omega * std::sin(omega * t);
+    Eigen::Matrix2d a;
+    a << 0, 1, -(nu * nu - f * f), 0;
+    return a;
+  }
+  double period() const { return 2 * 3.14159265358979323846 / omega; }
+  void rhs(double t, const State& x, State& dx) const { dx = A(t) * x; }
+};
+
 }  // namespace
 
 TEST_CASE("the combination tongue (nu+p)/omega = 1 is a complex quadruplet of width O(mu)",
@@ -149,4 +165,25 @@ TEST_CASE("bad chart and scan input is rejected with named errors", "[analysis][
   CHECK_THROWS_WITH(gyro::stability_chart(q, GridAxis{0.5, 1, 3}, GridAxis{0, 0.1, 2}),
                     "p: expected a finite value > 0, got -1");
   CHECK_THROWS_WITH(gyro::tongues_in_omega(kBase, GridAxis{0.5, 1, 3}, 0), "xtol: expected a finite value > 0, got 0");
+}
+
+TEST_CASE("for p >> omega the slow mode obeys a Mathieu equation with stiffness nu^2 - mu^2 omega^2 sin^2",
+          "[analysis][resonance][example]") {
+  // Eliminating the fast (x3, x4) mode: g x3 + f x1 ≈ 0, so x2′ = −ν²x1/g − f x3 ≈ −(ν² − f²) x1/g and
+  // x1″ + (ν² − f²) x1 = 0, f = μω sin ωt. At the paper's example (ν/ω = 0.0474, μ = 0.0971) the mean stiffness
+  // ν² − μ²ω²/2 < 0: the compass is unstable for every p ≫ ω. The averaging error is O((ω/p)²): it must fall
+  // ~4× when p doubles.
+  auto q = gyro::Gyrocompass<double>::params_of(gyro::GyrocompassPhysical{});
+  const double slow = gyro::floquet(SlowMode{q.nu, q.mu, q.omega}).max_abs_multiplier;
+  CHECK(slow > 1.3);  // ≈ exp(2π √(μ²/2 − (ν/ω)²)) = 1.37
+  std::vector<double> err;
+  for (double r : {10.0, 20.0, 40.0}) {
+    q.p = r * q.omega;
+    const auto pt = gyro::gyrocompass_stability(q);
+    CHECK(pt.stability == Stability::real_pair);
+    err.push_back(std::abs(pt.max_abs_multiplier - slow));
+  }
+  CHECK(err[2] < 2e-3);
+  CHECK(err[0] / err[1] > 3);
+  CHECK(err[1] / err[2] > 3);
 }
