@@ -4,17 +4,24 @@
 #include <cvode/cvode.h>
 
 #include <cstdlib>
+#include <string_view>
 
 #include "gyro/ode/detail/sundials.hpp"
 
 namespace gyro::detail {
 
-void capture_sundials_error(int error_code, const char* module, const char* function, char* msg,
-                            void* user_data) {
+void capture_sundials_error(int error_code, const char* module, const char* function, char* msg, void* user_data) {
   auto* capture = static_cast<ErrorCapture*>(user_data);
   if (capture == nullptr) return;
-  capture->message = std::string(module ? module : "?") + "::" + (function ? function : "?") + " (" +
+  std::string text = std::string(module ? module : "?") + "::" + (function ? function : "?") + " (" +
                      std::to_string(error_code) + "): " + (msg ? msg : "");
+  if (error_code > 0) {  // CV_WARNING, ARK_WARNING
+    if (msg != nullptr && std::string_view(msg).find("t + h = t") != std::string_view::npos)
+      ++capture->round_off_warnings;
+    capture->warning = std::move(text);
+  } else {
+    capture->message = std::move(text);
+  }
 }
 
 namespace {
@@ -33,6 +40,14 @@ SunContext::SunContext() {
     throw SolverError("SUNContext_Create", std::to_string(flag), 0.0);
 }
 SunContext::~SunContext() { SUNContext_Free(&ctx_); }
+
+SolverError stalled_error(const std::string& call, const std::string& prefix, double t, long recoverable_failures,
+                          const ErrorCapture& capture) {
+  const bool rhs = recoverable_failures > 0;
+  return SolverError(call, prefix + (rhs ? "REPTD_RHSFUNC_ERR" : "TOO_MUCH_WORK"), t,
+                     std::string(rhs ? "the right-hand side kept returning non-finite values and " : "") +
+                         "the step size fell below round-off (t + h = t); last warning: " + capture.warning);
+}
 
 SolverError sundials_error(const std::string& call, int flag, std::string (*name_of)(int), double t,
                            const ErrorCapture& capture) {

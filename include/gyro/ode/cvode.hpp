@@ -14,6 +14,8 @@
 #include <sunmatrix/sunmatrix_dense.h>
 #include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 
+#include <algorithm>
+#include <cmath>
 #include <memory>
 #include <string>
 #include <vector>
@@ -126,9 +128,8 @@ struct CvodeDeleter {
 /// @throws InvalidParameter for bad options or initial values.
 /// @throws SolverError for any failed SUNDIALS call, naming the call, the flag and the time reached.
 template <OdeModel M, class Observer = NoObserver>
-SolveResult<double, M::kStateSize> integrate_cvode(const M& model, double t0, const typename M::State& x0,
-                                                     double t_end, Observer&& observer = {},
-                                                     const CvodeOptions& opt = {}) {
+SolveResult<double, M::kStateSize> integrate_cvode(const M& model, double t0, const typename M::State& x0, double t_end,
+                                                   Observer&& observer = {}, const CvodeOptions& opt = {}) {
   static_assert(std::is_same_v<typename M::Scalar, realtype>,
                 "integrate_cvode needs a double model (SUNDIALS is built in double); use integrate_dop853 "
                 "for long double");
@@ -138,7 +139,8 @@ SolveResult<double, M::kStateSize> integrate_cvode(const M& model, double t0, co
   detail::Stopwatch clock;
 
   detail::SunContext ctx;
-  detail::Callbacks<M> cb{&model, nullptr, {}};
+  detail::Callbacks<M> cb;
+  cb.model = &model;
   const auto check = [&](int flag, const char* call) {
     if (cb.error) std::rethrow_exception(cb.error);
     if (flag < 0) throw detail::sundials_error(call, flag, detail::cvode_flag_name, t0, cb.capture);
@@ -154,6 +156,8 @@ SolveResult<double, M::kStateSize> integrate_cvode(const M& model, double t0, co
   check(CVodeSetErrHandlerFn(cv, detail::capture_sundials_error, &cb.capture), "CVodeSetErrHandlerFn");
   check(CVodeInit(cv, detail::rhs_trampoline<M>, t0, y.get()), "CVodeInit");
   check(CVodeSetUserData(cv, &cb), "CVodeSetUserData");
+  check(CVodeSetMaxHnilWarns(cv, 1000000),
+        "CVodeSetMaxHnilWarns");  // every "t + h = t" warning reaches the stall check
 
   detail::NVectorPtr atolv;
   if (opt.tolerances.atol_vector.empty()) {
@@ -195,13 +199,21 @@ SolveResult<double, M::kStateSize> integrate_cvode(const M& model, double t0, co
   }
 
   SolveResult<double, N> result{t0, x0, {}, Termination::reached_end};
-  long steps_before = 0;
+  // Steps in chunks of kStepChunk: between chunks, a parked exception is rethrown and a solver whose
+  // step fell below round-off (it only warns, then crawls on) is stopped with a SolverError.
   const auto evolve = [&](double tout, bool one_step, double* t) {
-    CVodeGetNumSteps(cv, &steps_before);
-    const long left = opt.max_steps - steps_before;
-    if (left <= 0) return CV_TOO_MUCH_WORK;
-    CVodeSetMaxNumSteps(cv, left);
-    return CVode(cv, tout, y.get(), t, one_step ? CV_ONE_STEP : CV_NORMAL);
+    while (true) {
+      long steps = 0;
+      CVodeGetNumSteps(mem.get(), &steps);
+      const long left = opt.max_steps - steps;
+      if (left <= 0) return CV_TOO_MUCH_WORK;
+      CVodeSetMaxNumSteps(mem.get(), std::min(left, detail::kStepChunk));
+      const long warnings_before = cb.capture.round_off_warnings;
+      const int flag = CVode(mem.get(), tout, y.get(), t, one_step ? CV_ONE_STEP : CV_NORMAL);
+      if (flag != CV_TOO_MUCH_WORK || cb.error || left <= detail::kStepChunk) return flag;
+      if (cb.capture.round_off_warnings - warnings_before >= 10)
+        throw detail::stalled_error("CVode", "CV_", *t, cb.recoverable_failures, cb.capture);
+    }
   };
   const auto root_info = [&](int* found) { return CVodeGetRootInfo(cv, found); };
   const auto collect = [&] {

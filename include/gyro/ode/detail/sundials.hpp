@@ -19,13 +19,15 @@
 
 namespace gyro::detail {
 
-/// Captures the last message SUNDIALS' error handler reported, so SolverError can quote it.
+/// Captures the last message SUNDIALS' error handler reported, so SolverError can quote it, and counts
+/// the "t + h = t" warnings (the step size fell below round-off: the solver no longer advances).
 struct ErrorCapture {
-  std::string message;
+  std::string message;  ///< the last error
+  std::string warning;  ///< the last warning
+  long round_off_warnings = 0;
 };
 /// An error handler for CVodeSetErrHandlerFn / ERKStepSetErrHandlerFn; user_data is an ErrorCapture*.
-void capture_sundials_error(int error_code, const char* module, const char* function, char* msg,
-                            void* user_data);
+void capture_sundials_error(int error_code, const char* module, const char* function, char* msg, void* user_data);
 std::string cvode_flag_name(int flag);
 std::string arkode_flag_name(int flag);
 
@@ -72,22 +74,36 @@ Eigen::Map<Eigen::Matrix<realtype, N, 1>> view(N_Vector v) {
 /// What the trampolines need: the model, and where an exception thrown by it is parked.
 template <class M>
 struct Callbacks {
-  const M* model;
+  const M* model = nullptr;
   std::exception_ptr error;
   ErrorCapture capture;
+  long recoverable_failures = 0;  ///< RHS calls that returned a non-finite derivative
 };
+
+/// A SUNDIALS solver called with a step budget: at most this many steps per call, so that the driver
+/// can check between calls for a parked exception or a stalled solver.
+inline constexpr long kStepChunk = 2000;
+
+/// The error for a solver whose step size fell below round-off while it kept running (SUNDIALS 6.4.1
+/// only warns "t + h = t ... will continue anyway" and would crawl on until max_steps). `prefix` is
+/// "CV_" or "ARK_". A right-hand side that kept returning non-finite values is the usual cause.
+SolverError stalled_error(const std::string& call, const std::string& prefix, double t, long recoverable_failures,
+                          const ErrorCapture& capture);
 
 /// RHS trampoline: 0 ok, +1 (recoverable: the solver retries with a smaller step) when the model
 /// returned a non-finite derivative, -1 (fatal) when it threw; no exception crosses into C.
 template <class M>
 int rhs_trampoline(realtype t, N_Vector y, N_Vector ydot, void* user_data) noexcept {
   auto* cb = static_cast<Callbacks<M>*>(user_data);
+  if (cb->error) return -1;  // an exception is parked: stay failed until the solver returns
   try {
     typename M::State x = view<M::kStateSize>(y);
     typename M::State dx;
     cb->model->rhs(t, x, dx);
     view<M::kStateSize>(ydot) = dx;
-    return dx.allFinite() ? 0 : 1;
+    if (dx.allFinite()) return 0;
+    ++cb->recoverable_failures;
+    return 1;
   } catch (...) {
     cb->error = std::current_exception();
     return -1;
@@ -95,8 +111,8 @@ int rhs_trampoline(realtype t, N_Vector y, N_Vector ydot, void* user_data) noexc
 }
 
 template <class M>
-int jacobian_trampoline(realtype t, N_Vector y, N_Vector /*fy*/, SUNMatrix J, void* user_data,
-                        N_Vector, N_Vector, N_Vector) noexcept;
+int jacobian_trampoline(realtype t, N_Vector y, N_Vector /*fy*/, SUNMatrix J, void* user_data, N_Vector, N_Vector,
+                        N_Vector) noexcept;
 
 template <class M>
 int events_trampoline(realtype t, N_Vector y, realtype* gout, void* user_data) noexcept {
