@@ -97,7 +97,8 @@ TEST_CASE("on a fixed base at the equator the tilt oscillates at 2π√(R/g) acr
           "[analysis][horizon][schuler]") {
   // At the equator the horizontal axes do not turn about r1 (U sin φ = 0), so a tilt north (⊥ v1) and a
   // tilt east (∥ v1) are separate modes. Tolerance 1e-5: crossings are timed to ~1e-3 s over ~10 periods and
-  // the amplitude 1e-4 rad shifts the frequency by O(1e-8); the θv1 term shifts the east one by 8.6e-4.
+  // the amplitude 1e-4 rad shifts the frequency by O(1e-8); the θv1 term lengthens the east one by
+  // 1/√(1 - U²R/g) - 1 = 1.73e-3 (the 0.17 % of the physics notes; 0.17 % cos² φ elsewhere).
   constexpr double kPeriodTol = 1e-5;
   const auto base = gyro::at_rest<double>(kEarth, {0, 0});
   const double Ts = gyro::schuler_period(kEarth);
@@ -107,7 +108,7 @@ TEST_CASE("on a fixed base at the equator the tilt oscillates at 2π√(R/g) acr
   CHECK(Ts / 60 == Approx(84.39).margin(0.01));
   CHECK(period_from_crossings(north.t, north.tilt_n) / Ts == Approx(1).margin(kPeriodTol));
   CHECK(period_from_crossings(east.t, east.tilt_e) / Ts_along == Approx(1).margin(kPeriodTol));
-  CHECK(period_from_crossings(east.t, east.tilt_e) / Ts - 1 > 5e-4);  // the refinement is needed
+  CHECK(period_from_crossings(east.t, east.tilt_e) / Ts - 1 > 1.6e-3);  // the refinement is needed
 }
 
 TEST_CASE("on a fixed base the azimuth pulsates with period 2π/(U sin φ) around the refined Schuler frequency",

@@ -178,6 +178,73 @@ TEST_CASE("a multi-day run at one-minute output takes well under a second", "[mo
   CHECK(seconds < 2.0);  // generous for a loaded CI machine; ~0.05 s here
 }
 
+namespace {
+/// (3.2) in the variables (v, r): v̇ = f - r [v² ± r·f], ṙ = v; sign +1 is the corrected bracket.
+struct Eq32 {
+  using Scalar = double;
+  static constexpr int kStateSize = 6;
+  using State = Eigen::Matrix<double, 6, 1>;
+  gyro::ShipTrajectory<double> base;
+  double sign;
+  void rhs(double t, const State& x, State& dx) const {
+    const auto b = base.sample(t);
+    const gyro::Vector3<double> v = x.head<3>(), r = x.tail<3>();
+    const gyro::Vector3<double> f = b.a1 + kEarth.gravity / kEarth.radius * b.r1;
+    dx.head<3>() = f - r * (v.squaredNorm() + sign * r.dot(f));
+    dx.tail<3>() = v;
+  }
+};
+}  // namespace
+
+TEST_CASE("(3.2) keeps |r| = 1 only with the bracket [v² + r·f] (the printed minus is a slip)", "[models][horizon][slip]") {
+  // d(r·v)/dt = v² + r·v̇ = (1 - |r|²) v² + r·f (1 ∓ |r|²): zero with the + sign on |r| = 1, 2 r·f ≈ 2g/R
+  // with the printed minus, so |r| leaves 1 at once. The corrected form also reproduces (1.2): r(t) of both
+  // agree to the integration error (rtol 1e-12, one hour).
+  const auto base = gyro::straight_run<double>(kEarth, {deg(50), 0}, deg(30), 10);
+  const auto b0 = base.sample(0);
+  const auto [e, n] = gyro::local_east_north<double>(b0.r1);
+  Eq32::State x0;
+  const gyro::Vector3<double> r0 = (b0.r1 + 1e-4 * n).normalized();
+  x0 << b0.v1 - r0 * r0.dot(b0.v1), r0;  // v ⊥ r
+  gyro::Dop853Options opt;
+  opt.tolerances.rtol = 1e-12;
+  opt.tolerances.atol = 1e-16;
+  const auto good = gyro::integrate_dop853(Eq32{base, +1}, 0.0, x0, 3600.0, gyro::NoObserver{}, opt);
+  const auto bad = gyro::integrate_dop853(Eq32{base, -1}, 0.0, x0, 3600.0, gyro::NoObserver{}, opt);
+  CHECK(std::abs(good.x.tail<3>().norm() - 1) < 1e-12);
+  CHECK(std::abs(bad.x.tail<3>().norm() - 1) > 1e-3);
+  const HorizonCompass<double> c(HorizonCompassParameters{}, base);
+  const auto amR = c.parameters().amR();
+  HorizonCompass<double>::State y0;
+  y0 << amR * r0.cross(x0.head<3>()), r0;  // H = amR r × v (1.3)
+  const auto ref = gyro::integrate_dop853(c, 0.0, y0, 3600.0, gyro::NoObserver{}, opt);
+  CHECK((ref.x.tail<3>() - good.x.tail<3>()).norm() < 1e-10);
+}
+
+TEST_CASE("(3.3) holds with θ = -u·ρ/k (the printed sign is a slip)", "[models][horizon][slip]") {
+  // v ⊥ r with r = ρ + k r1, v = u + θ r1 gives ρ·u + kθ = 0. Checked on a disturbed compass state.
+  HorizonCompassParameters p;
+  p.delta = 1e-3;
+  const auto base = gyro::straight_run<double>(kEarth, {deg(50), 0}, deg(30), 10);
+  const HorizonCompass<double> c(p, base);
+  gyro::HorizonIntegrationOptions opt;
+  double worst = 0, worst_printed = 0, theta_max = 0;
+  gyro::integrate_horizon(c, 0, c.tilted_start(0, 3e-3, -2e-3), 7200, [&](double t, const auto& x) {
+    const auto b = base.sample(t);
+    const gyro::Vector3<double> H = x.template head<3>(), r = x.template tail<3>();
+    const gyro::Vector3<double> v = H.cross(r) / p.amR();
+    const double k = r.dot(b.r1), theta = v.dot(b.r1);
+    const gyro::Vector3<double> rho = r - k * b.r1, u = v - theta * b.r1;
+    const double scale = u.norm() * rho.norm();  // |θ| ≤ |u||ρ|/k
+    worst = std::max(worst, std::abs(theta + u.dot(rho) / k) / scale);
+    worst_printed = std::max(worst_printed, std::abs(theta - u.dot(rho) / k) / scale);
+    theta_max = std::max(theta_max, std::abs(theta));
+  }, opt);
+  CHECK(worst < 1e-9);          // H·r = 0 holds to ~1e-15, relative to |u||ρ| ~ 1e-7
+  CHECK(worst_printed > 0.5);   // +u·ρ/k is wrong by 2|θ|
+  CHECK(theta_max > 1e-8);      // θ is not trivially zero
+}
+
 TEST_CASE("bad compass parameters and spans are refused", "[models][horizon][errors]") {
   using Catch::Matchers::Contains;
   const auto base = gyro::at_rest<double>(kEarth, {deg(45), 0});
