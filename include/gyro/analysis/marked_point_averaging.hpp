@@ -1,0 +1,441 @@
+#pragma once
+/// @file
+/// The marked-point averaging driver (seed 000, section 5): follow only the marked points of the first
+/// kind and step over the nutation loops.
+///
+/// At a first-kind marked point the state is fixed by the position alone: the velocity is tangent to
+/// the level line of F and its size follows from the energy (1.4) — the rates (4.1). So the first-kind
+/// points form the orbit x_{k+1} = Π(x_k) of a near-identity map of the plane (α, β), with the time
+/// t_{k+1} = t_k + τ(x_k). Both methods below evaluate Π by short micro-integrations of the full
+/// equations (any driver of the common interface, marked points located by its root finding):
+///
+/// - `Macro::paper`: the paper's method. Integrate M nutation cycles from a first-kind point, fit the
+///   mean drift velocity (r, s) of the first-kind points by least squares, extrapolate over
+///   t1 = N nutation periods, accept the new point if it lies in G_ω⁺ (K > 0), else halve t1. Euler's
+///   method in time: its error grows with t1.
+/// - `Macro::adaptive`: the orbit is the time-k flow of a smooth vector field G(α, β) (dα/dk, dβ/dk,
+///   dt/dk) with G = log Π. G is estimated from M + 1 consecutive first-kind points by the derivative
+///   at k = 0 of their least-squares polynomial of degree q (error O(ε^{q+1}), ε the drift per cycle),
+///   and the flow in k is integrated by gyro's DOP853 driver with step-size control from its error
+///   estimate (the user gives `macro_tol`); a stage outside G_ω⁺ returns NaN, which makes the driver
+///   reject and shrink the step — the "halve" of the paper done by the controller.
+/// Near t_end both methods hand over to a direct integration, so the final first-kind point is a real one.
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "gyro/analysis/cardan_analysis.hpp"
+#include "gyro/analysis/marked_points.hpp"
+#include "gyro/models/cardan_gyro.hpp"
+#include "gyro/ode/driver.hpp"
+
+namespace gyro {
+
+/// Options of marked_point_average. Defaults in brackets.
+struct AveragingOptions {
+  enum class Macro { paper, adaptive };
+  Macro macro = Macro::adaptive;  ///< [adaptive]
+  int micro_cycles = 4;           ///< M: first-kind points after the start in each micro-integration [4]
+  double t1_periods = 150;        ///< paper: extrapolation span t1 in nutation periods [150]
+  double macro_tol = 1e-8;        ///< adaptive: tolerance of the macro flow in (α, β) [rad] [1e-8]
+  int fit_degree = 3;             ///< adaptive: degree q of the least-squares fit (< M + 1) [3]
+  DriverOptions micro = default_micro();  ///< the micro-integrator [dop853, rtol = atol = 1e-13]
+  long max_macro_steps = 1'000'000;       ///< [1e6]
+  int max_halvings = 30;                  ///< paper: halvings of t1 before giving up [30]
+  double handover_periods = 3;  ///< direct integration over the last this-many nutation periods [3]
+  /// When the method's premise fails (no marked points because the nutation is below resolution, or a
+  /// macro step that keeps failing), integrate directly and say so in AveragingResult::fallback [true]
+  bool fallback_to_direct = true;
+
+  static DriverOptions default_micro() {
+    Dop853Options o;
+    o.tolerances.rtol = 1e-13;
+    o.tolerances.atol = 1e-13;
+    return o;
+  }
+  void validate() const {
+    if (micro_cycles < 2 || micro_cycles > 100)
+      throw InvalidParameter("micro-cycles", "an integer in 2..100", std::to_string(micro_cycles));
+    detail::require_positive("t1-periods", t1_periods);
+    detail::require_positive("macro-tol", macro_tol);
+    if (fit_degree < 1 || fit_degree > micro_cycles)
+      throw InvalidParameter("fit_degree", "1..micro-cycles", std::to_string(fit_degree));
+    detail::require_positive("handover_periods", handover_periods);
+  }
+};
+
+/// A point of the marked trajectory of the first kind, with the rates (4.1) set there.
+struct MacroPoint {
+  double t, alpha, beta, alpha_dot, beta_dot;
+};
+
+struct AveragingResult {
+  std::vector<MacroPoint> macro_points;              ///< the marked trajectory of the first kind (macro steps)
+  std::vector<MarkedPoint<double>> first_kind;        ///< first-kind points met in direct/micro integrations
+  std::vector<MarkedPoint<double>> second_kind;       ///< second-kind points met in direct/micro integrations
+  MarkedPoint<double> final_point{};                  ///< the last first-kind point at or before t_end
+  double strip_width = 0;        ///< largest distance from a first-kind point to the next second-kind one [rad]
+  std::optional<double> return_time;  ///< t_N: the marked trajectory's first complete return [s]
+  long macro_steps = 0, rejected_macro_steps = 0;
+  long micro_cycles = 0;         ///< nutation cycles integrated (micro + direct parts)
+  double skipped_cycles = 0;     ///< nutation cycles stepped over
+  double wall_seconds = 0;
+  std::string fallback;          ///< empty, or why (part of) the run was integrated directly
+};
+
+namespace detail {
+
+/// Everything the two macro methods share: the reconstruction (4.1), the micro-integration and the
+/// bookkeeping of marked points.
+class MarkedPointStepper {
+ public:
+  using State = CardanGyro<double>::State;
+
+  MarkedPointStepper(const CardanGyro<double>& g, const CardanInitial& ic, const AveragingOptions& opt,
+                     AveragingResult& res)
+      : g_(g), ic_(ic), opt_(opt), res_(res), events_(marked_point_events(g)) {}
+
+  /// The state at a first-kind marked point at (α, β): rates (4.1). NaN rates outside G_ω⁺ (K ≤ 0).
+  State state_at(double al, double be) const {
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    if (!(std::abs(be) < std::numbers::pi / 2) || !(energy_function_K(g_, ic_, al, be) > 0))
+      return State(al, be, nan, nan);
+    const auto r = marked_point_rates(g_, ic_, al, be);
+    return State(al, be, r[0], r[1]);
+  }
+
+  double period_at(double be) const { return 2 * std::numbers::pi / std::abs(g_.nutation_frequency(be)); }
+
+  /// Integrates from a first-kind point (t0, x0) until `count` further first-kind points (or t_stop),
+  /// recording every marked point; returns the first-kind points including the start.
+  std::vector<MarkedPoint<double>> micro(double t0, const State& x0, int count, double t_stop,
+                                         bool record = true) {
+    std::vector<MarkedPoint<double>> pts{{t0, x0[0], x0[1], x0[2], x0[3], MarkKind::first, g_.F(x0[0], x0[1])}};
+    const double T = period_at(x0[1]);
+    const double t_end = std::min(t_stop, t0 + (count + 2) * 1.5 * T);
+    std::size_t last_first = 0;  // index: pts may reallocate
+    double width = 0;
+    auto obs = observe([](double, const State&) {},
+                       [&](const Event<double, 4>& e) {
+                         const auto m = to_marked_point(g_, e);
+                         if (m.t - t0 < 0.25 * T) return true;  // the start itself, seen again by round-off
+                         if (m.kind == MarkKind::first) {
+                           pts.push_back(m);
+                           last_first = pts.size() - 1;
+                           if (record) res_.first_kind.push_back(m);
+                           return static_cast<int>(pts.size()) <= count;
+                         }
+                         width = std::max(width, std::hypot(m.alpha - pts[last_first].alpha, m.beta - pts[last_first].beta));
+                         if (record) res_.second_kind.push_back(m);
+                         return true;
+                       });
+    const auto r = integrate(events_, t0, x0, t_end, obs, opt_.micro);
+    res_.micro_cycles += static_cast<long>(pts.size()) - 1;
+    res_.strip_width = std::max(res_.strip_width, width);
+    (void)r;
+    return pts;
+  }
+
+  /// True when the first-kind points come once per nutation cycle: each interval within 25 % of the local
+  /// period 2π/A. Round-off crossings of dF/dt (nutation below resolution) fail this test.
+  bool regular(const std::vector<MarkedPoint<double>>& pts) const {
+    for (std::size_t k = 1; k < pts.size(); ++k) {
+      const double T = period_at(pts[k - 1].beta), dt = pts[k].t - pts[k - 1].t;
+      if (!(std::abs(dt / T - 1) < 0.25)) return false;
+    }
+    return pts.size() > 1;
+  }
+  const CardanGyro<double>& gyro() const { return g_; }
+  const CardanInitial& initial() const { return ic_; }
+
+ private:
+  const CardanGyro<double>& g_;
+  CardanInitial ic_;
+  const AveragingOptions& opt_;
+  AveragingResult& res_;
+  decltype(marked_point_events(std::declval<const CardanGyro<double>&>())) events_;
+};
+
+/// Least-squares polynomial of degree q through (k, y_k), k = 0..n−1: its derivative at k = 0.
+inline double fitted_slope_at_zero(const std::vector<double>& y, int q) {
+  const int n = static_cast<int>(y.size());
+  Eigen::MatrixXd V(n, q + 1);
+  Eigen::VectorXd b(n);
+  for (int k = 0; k < n; ++k) {
+    double p = 1;
+    for (int j = 0; j <= q; ++j, p *= k) V(k, j) = p;
+    b[k] = y[static_cast<std::size_t>(k)];
+  }
+  const Eigen::VectorXd c = V.colPivHouseholderQr().solve(b);
+  return c[1];
+}
+
+/// The macro flow in k for DOP853: state (α, β, t), G(α, β) from a micro-integration.
+class MarkedPointFlow {
+ public:
+  using Scalar = double;
+  static constexpr int kStateSize = 3;
+  using State = Eigen::Matrix<double, 3, 1>;
+  static constexpr int kEventCount = 2;  // t − t_handover (terminal), α − α_return (complete return)
+
+  /// `section`: (α_r, β_r, v_α, v_β): the return is the rising zero of (α − α_r) v_α + (β − β_r) v_β, the
+  /// line through the start across the initial drift (α_r = α0 + 2π for an open line).
+  MarkedPointFlow(MarkedPointStepper& st, const AveragingOptions& opt, double t_handover, Eigen::Vector4d section)
+      : st_(st), opt_(opt), t_handover_(t_handover), section_(section) {}
+
+  void rhs(double, const State& y, State& dy) const {
+    const auto x = st_.state_at(y[0], y[1]);
+    if (!x.allFinite()) {  // outside G_ω⁺: the driver rejects the step and shrinks it
+      dy.setConstant(std::numeric_limits<double>::quiet_NaN());
+      return;
+    }
+    const auto pts = st_.micro(0.0, x, opt_.micro_cycles, std::numeric_limits<double>::infinity(), false);
+    if (static_cast<int>(pts.size()) < opt_.micro_cycles + 1 || !st_.regular(pts)) {
+      dy.setConstant(std::numeric_limits<double>::quiet_NaN());
+      return;
+    }
+    std::vector<double> a, b, t;
+    for (const auto& p : pts) a.push_back(p.alpha), b.push_back(p.beta), t.push_back(p.t);
+    dy << fitted_slope_at_zero(a, opt_.fit_degree), fitted_slope_at_zero(b, opt_.fit_degree),
+        fitted_slope_at_zero(t, opt_.fit_degree);
+  }
+  void events(double, const State& y, Eigen::Matrix<double, 2, 1>& g) const {
+    g << y[2] - t_handover_, (y[0] - section_[0]) * section_[2] + (y[1] - section_[1]) * section_[3];
+  }
+  int event_direction(int) const { return +1; }
+  void set_section(const Eigen::Vector4d& s) { section_ = s; }
+
+ private:
+  MarkedPointStepper& st_;
+  const AveragingOptions& opt_;
+  double t_handover_;
+  Eigen::Vector4d section_;
+};
+
+}  // namespace detail
+
+/// Follows the first-kind marked points of the Cardan gyro from `ic` to t_end (see the file comment).
+/// @throws InvalidParameter for bad options, an end time before the first marked point, or a start
+///         whose first marked point lies outside G_ω⁺.
+/// @throws SolverError when the macro step keeps failing (the controller's step underflows).
+inline AveragingResult marked_point_average(const CardanGyro<double>& g, const CardanInitial& ic, double t_end,
+                                            const AveragingOptions& opt = {}) {
+  opt.validate();
+  ic.validate();
+  detail::require_positive("t-end", t_end);
+  const auto clock0 = std::chrono::steady_clock::now();
+  AveragingResult res;
+  detail::MarkedPointStepper st(g, ic, opt, res);
+
+  // 1. the first first-kind marked point, by integrating the full equations from the initial conditions
+  const auto x0 = ic.state(g);
+  std::optional<MarkedPoint<double>> first;
+  {
+    const double T = st.period_at(ic.beta0);
+    auto obs = observe([](double, const CardanGyro<double>::State&) {},
+                       [&](const Event<double, 4>& e) {
+                         const auto m = to_marked_point(g, e);
+                         (m.kind == MarkKind::first ? res.first_kind : res.second_kind).push_back(m);
+                         if (m.kind == MarkKind::first) first = m;
+                         return m.kind != MarkKind::first;
+                       });
+    integrate(marked_point_events(g), 0.0, x0, std::min(t_end, 3 * T), obs, opt.micro);
+  }
+  const auto direct = [&](double t0, const CardanGyro<double>::State& x, std::string reason) {
+    // the direct part: from (t0, x) to t_end, recording marked points; the last first-kind one is final
+    if (!reason.empty()) res.fallback = std::move(reason);
+    res.final_point = {t0, x[0], x[1], x[2], x[3], MarkKind::first, g.F(x[0], x[1])};
+    const double T = st.period_at(x[1]);
+    auto obs = observe([](double, const CardanGyro<double>::State&) {},
+                       [&](const Event<double, 4>& e) {
+                         const auto m = to_marked_point(g, e);
+                         if (m.t - t0 < 0.25 * T) return true;
+                         (m.kind == MarkKind::first ? res.first_kind : res.second_kind).push_back(m);
+                         if (m.kind == MarkKind::first) {
+                           res.final_point = m;
+                           ++res.micro_cycles;
+                         }
+                         return true;
+                       });
+    if (t0 < t_end) integrate(marked_point_events(g), t0, x, t_end, obs, opt.micro);
+    res.skipped_cycles = std::max(0.0, t_end / st.period_at(ic.beta0) - static_cast<double>(res.micro_cycles));
+    res.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - clock0).count();
+    return res;
+  };
+  if (!first) {
+    if (t_end < 3 * st.period_at(ic.beta0))
+      throw InvalidParameter("t-end", "an end time after the first marked point of the first kind",
+                             detail::format_value(t_end) + " s (no first-kind point found before it)");
+    res.first_kind.clear(), res.second_kind.clear();
+    return direct(0.0, x0, "no first-kind marked point within 3 nutation periods (the nutation is below "
+                           "resolution, e.g. after the compensating push): integrated directly");
+  }
+  res.micro_cycles = 1;
+  // at a marked point the exact state and the reconstruction (4.1) agree: the start of the macro flow
+  const auto x_first = st.state_at(first->alpha, first->beta);
+  if (!x_first.allFinite())
+    throw InvalidParameter("alpha0/beta0", "a start whose first marked point lies in G_omega+ (K > 0)",
+                           "K <= 0 there");
+  res.macro_points.push_back({first->t, first->alpha, first->beta, x_first[2], x_first[3]});
+  // the premise: one first-kind point per nutation cycle. It fails when the nutation is O(μ²) (e.g. after
+  // the compensating push), where the slow modulation of F competes with the nutation.
+  if (!st.regular(st.micro(first->t, x_first, opt.micro_cycles, t_end, false))) {
+    res.first_kind.clear(), res.second_kind.clear(), res.macro_points.clear();
+    res.micro_cycles = 0;
+    return direct(0.0, x0, "the first-kind marked points do not come once per nutation cycle (the nutation "
+                           "is too small to step over, e.g. after the compensating push): integrated directly");
+  }
+
+  const bool open = level_line_is_open(g, g.Phi(ic.alpha0, ic.beta0));
+  double t = first->t, al = first->alpha, be = first->beta;
+  const double t_handover = t_end - opt.handover_periods * st.period_at(be);
+
+  try {
+  if (opt.macro == AveragingOptions::Macro::paper) {
+    double t1 = opt.t1_periods * st.period_at(be);
+    const double alpha_start = al, beta_start = be;
+    Eigen::Vector4d section = Eigen::Vector4d::Zero();
+    bool have_section = false;
+    while (t < t_handover) {
+      if (res.macro_steps + res.rejected_macro_steps >= opt.max_macro_steps)
+        throw SolverError("marked_point_average", "too many macro steps", t);
+      const auto pts = st.micro(t, st.state_at(al, be), opt.micro_cycles, t_end);
+      if (static_cast<int>(pts.size()) < opt.micro_cycles + 1) break;  // near the end: hand over
+      if (!st.regular(pts))
+        throw SolverError("marked_point_average", "irregular marked points (nutation below resolution)", t);
+      // least-squares lines through the first-kind points against their index k: α = α̂ + r_k (k − k̄),
+      // β = β̂ + s_k (k − k̄), t = t̂ + τ̄ (k − k̄); (r, s) = (r_k, s_k)/τ̄ is the paper's mean drift velocity.
+      // Extrapolating over a whole number n of mean periods keeps the new point a first-kind point of the
+      // same trajectory (t1 = n τ̄), so the final point can be compared with a direct run's.
+      const double n = static_cast<double>(pts.size()), kbar = (n - 1) / 2;
+      double am = 0, bm = 0, tm = 0;
+      for (const auto& p : pts) am += p.alpha, bm += p.beta, tm += p.t;
+      am /= n, bm /= n, tm /= n;
+      double skk = 0, ska = 0, skb = 0, skt = 0;
+      for (std::size_t k = 0; k < pts.size(); ++k) {
+        const double dk = static_cast<double>(k) - kbar;
+        skk += dk * dk, ska += dk * (pts[k].alpha - am), skb += dk * (pts[k].beta - bm), skt += dk * (pts[k].t - tm);
+      }
+      const double rk = ska / skk, sk = skb / skk, tau = skt / skk;
+      const double t_last = pts.back().t, k_last = n - 1;
+      double cycles = std::floor(std::min(t1, t_handover - t_last) / tau);
+      if (cycles < 1) break;  // near the end: hand over
+      int halvings = 0;
+      double a_new = 0, b_new = 0, step = 0;
+      while (true) {
+        a_new = am + rk * (k_last + cycles - kbar);
+        b_new = bm + sk * (k_last + cycles - kbar);
+        step = tm + tau * (k_last + cycles - kbar) - t_last;
+
+        if (st.state_at(a_new, b_new).allFinite()) break;  // in G_ω⁺
+        if (++halvings > opt.max_halvings || cycles < 2)
+          throw SolverError("marked_point_average", "the extrapolated point stays outside G_omega+ (K <= 0)", t_last,
+                            "t1 halved " + std::to_string(halvings) + " times");
+        cycles = std::floor(cycles / 2);
+        ++res.rejected_macro_steps;
+      }
+      // complete return: the rising crossing of the line through the start across the initial drift
+      if (!have_section) {
+        const double shift = open ? 2 * std::numbers::pi * (rk > 0 ? 1 : -1) : 0.0;
+        section = Eigen::Vector4d(alpha_start + shift, beta_start, rk, sk);
+        have_section = true;
+      }
+      const auto side = [&](double a, double b) { return (a - section[0]) * section[2] + (b - section[1]) * section[3]; };
+      if (!res.return_time && t - res.macro_points.front().t > 0.25 * g.return_time() && side(al, be) < 0 &&
+          side(a_new, b_new) >= 0)
+        res.return_time = t + (t_last + step - t) * (-side(al, be)) / (side(a_new, b_new) - side(al, be));
+      t = t_last + step, al = a_new, be = b_new;
+      const auto x = st.state_at(al, be);
+      res.macro_points.push_back({t, al, be, x[2], x[3]});
+      ++res.macro_steps;
+      t1 = std::max(step, opt.t1_periods * st.period_at(be));
+    }
+  } else {
+    detail::MarkedPointFlow flow(st, opt, t_handover, Eigen::Vector4d(al, be, 0, 0));
+    detail::MarkedPointFlow::State y0(al, be, t);
+    {  // the return section: across the initial drift direction dα/dk, dβ/dk
+      detail::MarkedPointFlow::State dy;
+      flow.rhs(0, y0, dy);
+      const double shift = open ? 2 * std::numbers::pi * (dy[0] > 0 ? 1 : -1) : 0.0;
+      flow.set_section(Eigen::Vector4d(al + shift, be, dy[0], dy[1]));
+    }
+    if (t < t_handover) {
+      Dop853Options mo;
+      mo.tolerances.rtol = opt.macro_tol;
+      mo.tolerances.atol = opt.macro_tol;
+      mo.max_steps = opt.max_macro_steps;
+      mo.output = OutputSchedule::every_step();
+      mo.event_subdivisions = 1;  // the macro flow is slow: one sign check per step suffices
+      // k is bounded by the number of cycles left; the handover event stops it first
+      const double k_max = 2 * (t_end - t) / st.period_at(be) + 10;
+      const auto r = integrate_dop853(
+          flow, 0.0, y0, k_max,
+          observe([&](double, const detail::MarkedPointFlow::State& y) {
+                    const auto x = st.state_at(y[0], y[1]);
+                    res.macro_points.push_back({y[2], y[0], y[1], x[2], x[3]});
+                  },
+                  [&](const Event<double, 3>& e) {
+                    if (e.index == 1) {
+                      if (!res.return_time && e.x[2] - first->t > 0.25 * g.return_time()) res.return_time = e.x[2];
+                      return true;
+                    }
+                    return false;  // handover
+                  }),
+          mo);
+      res.macro_steps = r.stats.steps;
+      res.rejected_macro_steps = r.stats.error_test_failures;
+      // the handover time falls between two first-kind points: finish the flow at the next whole k, so
+      // the direct part continues from a marked point of the same trajectory
+      detail::MarkedPointFlow::State y = r.x;
+      const double k_int = std::ceil(r.t);
+      if (k_int > r.t) {
+        Dop853Options last = mo;
+        last.output = OutputSchedule::end_only();
+        detail::MarkedPointFlow tail(st, opt, std::numeric_limits<double>::infinity(), Eigen::Vector4d::Zero());
+        const auto r2 = integrate_dop853(tail, r.t, y, k_int, NoObserver{}, last);
+        y = r2.x;
+        res.macro_steps += r2.stats.steps;
+      }
+      al = y[0], be = y[1], t = y[2];
+      res.macro_points.push_back({t, al, be, st.state_at(al, be)[2], st.state_at(al, be)[3]});
+    }
+  }
+
+  } catch (const SolverError& e) {
+    if (!opt.fallback_to_direct) throw;
+    // (4.1) may not reconstruct the state where the premise broke down: start again from the initial state
+    res.first_kind.clear(), res.second_kind.clear(), res.macro_points.clear();
+    res.micro_cycles = 0, res.return_time.reset();
+    return direct(0.0, x0, std::string("the macro step kept failing (") + e.what() + "): integrated directly");
+  }
+
+  // 3. hand over: a direct integration over the last nutation periods gives the final first-kind point
+  return direct(t, st.state_at(al, be), "");
+}
+
+/// The time t_N of the first complete return of a direct run's first-kind marked points: the rising
+/// crossing of the line through the first point across the initial drift (after a quarter of T, by
+/// linear interpolation).
+inline std::optional<double> marked_return_time(const CardanGyro<double>& g, const std::vector<MarkedPoint<double>>& first_kind,
+                                                bool open) {
+  if (first_kind.size() < 3) return std::nullopt;
+  const auto& p0 = first_kind.front();
+  const double va = first_kind[1].alpha - p0.alpha, vb = first_kind[1].beta - p0.beta;
+  const double a0 = p0.alpha + (open ? 2 * std::numbers::pi * (va > 0 ? 1 : -1) : 0.0);
+  const auto side = [&](const MarkedPoint<double>& p) { return (p.alpha - a0) * va + (p.beta - p0.beta) * vb; };
+  for (std::size_t i = 1; i + 1 < first_kind.size(); ++i) {
+    const auto &a = first_kind[i], &b = first_kind[i + 1];
+    if (a.t - p0.t < 0.25 * g.return_time()) continue;
+    if (side(a) < 0 && side(b) >= 0) return a.t + (b.t - a.t) * (-side(a)) / (side(b) - side(a));
+  }
+  return std::nullopt;
+}
+
+}  // namespace gyro

@@ -1,0 +1,156 @@
+#include "gyro/analysis/marked_point_averaging.hpp"
+
+#include <catch2/catch.hpp>
+#include <cmath>
+
+using gyro::AveragingOptions;
+using gyro::CardanGyro;
+using gyro::CardanInitial;
+using gyro::CardanParameters;
+
+namespace {
+
+struct Direct {
+  std::vector<gyro::MarkedPoint<double>> first_kind;
+  double wall = 0;
+};
+
+/// The reference: a direct run of the same model at tight tolerance, all first-kind points recorded.
+Direct direct_run(const CardanGyro<double>& g, const CardanInitial& ic, double t_end) {
+  Direct d;
+  gyro::Dop853Options o;
+  o.tolerances.rtol = o.tolerances.atol = 1e-13;
+  const auto r = gyro::integrate_dop853(gyro::marked_point_events(g), 0.0, ic.state(g), t_end,
+                                        gyro::observe([](double, const auto&) {},
+                                                      [&](const gyro::Event<double, 4>& e) {
+                                                        const auto m = gyro::to_marked_point(g, e);
+                                                        if (m.kind == gyro::MarkKind::first) d.first_kind.push_back(m);
+                                                      }),
+                                        o);
+  d.wall = r.stats.wall_seconds;
+  return d;
+}
+
+CardanGyro<double> gyro_at(double mu, double a) {
+  CardanParameters p;
+  p.a = a, p.omega = 1, p.Omega = 1 / mu;
+  return CardanGyro<double>(p);
+}
+
+double distance(const gyro::MarkedPoint<double>& p, const gyro::MarkedPoint<double>& q) {
+  return std::hypot(p.alpha - q.alpha, p.beta - q.beta);
+}
+
+}  // namespace
+
+TEST_CASE("the adaptive averaged driver ends on the direct run's final first-kind point", "[analysis][averaging]") {
+  // released gyro, balanced and unbalanced, μ = 1e-3 and 1e-4, one base revolution
+  for (double mu : {1e-3, 1e-4})
+    for (double a : {0.0, 0.3}) {
+      const auto g = gyro_at(mu, a);
+      const auto ic = CardanInitial::released(0.3, 0.2);
+      const double t_end = 2 * M_PI;
+      const auto ref = direct_run(g, ic, t_end);
+      AveragingOptions opt;
+      opt.macro_tol = 1e-6;
+      const auto avg = gyro::marked_point_average(g, ic, t_end, opt);
+      INFO("mu " << mu << " a " << a << ": " << avg.macro_steps << " macro steps, " << avg.micro_cycles
+                 << " cycles integrated of " << ref.first_kind.size());
+      CHECK(avg.fallback.empty());
+      // the same cycle (times agree to far less than a nutation period) and the same place
+      CHECK(std::abs(avg.final_point.t - ref.first_kind.back().t) < 1e-3 * 2 * M_PI / g.nutation_frequency(0.2));
+      CHECK(distance(avg.final_point, ref.first_kind.back()) < 1e-4);
+      if (mu < 1e-3) CHECK(avg.micro_cycles < static_cast<long>(ref.first_kind.size()) / 3);
+    }
+}
+
+TEST_CASE("the adaptive driver's error falls with its tolerance", "[analysis][averaging]") {
+  const auto g = gyro_at(1e-4, 0.0);
+  const auto ic = CardanInitial::released(0.3, 0.2);
+  const auto ref = direct_run(g, ic, 2 * M_PI);
+  std::vector<double> err;
+  for (double tol : {1e-3, 1e-5, 1e-7}) {
+    AveragingOptions opt;
+    opt.macro_tol = tol;
+    err.push_back(distance(gyro::marked_point_average(g, ic, 2 * M_PI, opt).final_point, ref.first_kind.back()));
+  }
+  INFO("errors " << err[0] << " " << err[1] << " " << err[2]);
+  CHECK(err[0] < 1e-3 * 10);  // within an order of the requested tolerance
+  CHECK(err[2] < err[0]);
+}
+
+TEST_CASE("the paper's method halves t1 until its Euler step stays in G_omega+, else falls back to direct",
+          "[analysis][averaging][paper]") {
+  // Measured: the region K > 0 around the first-kind marked trajectory is ~1e-5 rad wide at μ = 1e-4,
+  // and the least-squares line through M + 1 points already misses it by ~c M² (c: the curvature term),
+  // so the literal method cannot take a step here; it must say so and give the direct answer.
+  for (double a : {0.0, 0.3}) {
+    const auto g = gyro_at(1e-4, a);
+    const auto ic = CardanInitial::released(0.3, 0.2);
+    const auto ref = direct_run(g, ic, 2 * M_PI);
+    AveragingOptions opt;
+    opt.macro = AveragingOptions::Macro::paper;
+    const auto avg = gyro::marked_point_average(g, ic, 2 * M_PI, opt);
+    INFO("a " << a << ": " << avg.macro_steps << " macro steps, " << avg.rejected_macro_steps << " halvings, fallback '"
+              << avg.fallback << "'");
+    CHECK(avg.fallback.find("outside G_omega+ (K <= 0)") != std::string::npos);
+    CHECK(distance(avg.final_point, ref.first_kind.back()) < 1e-9);
+    opt.fallback_to_direct = false;
+    CHECK_THROWS_WITH(gyro::marked_point_average(g, ic, 2 * M_PI, opt),
+                      Catch::Matchers::Contains("the extrapolated point stays outside G_omega+ (K <= 0)"));
+  }
+}
+
+TEST_CASE("the marked trajectory returns at t_N = 2pi/(omega Phi0) within the strip's resolution",
+          "[analysis][averaging]") {
+  for (double a : {0.0, 0.3}) {
+    const auto g = gyro_at(1e-4, a);
+    const auto ic = CardanInitial::released(0.3, 0.2);
+    const double T = g.return_time(), t_end = 1.25 * T;
+    AveragingOptions opt;
+    opt.macro_tol = 1e-6;
+    const auto avg = gyro::marked_point_average(g, ic, t_end, opt);
+    const auto ref = direct_run(g, ic, t_end);
+    const auto tN_direct = gyro::marked_return_time(g, ref.first_kind, false);
+    REQUIRE(avg.return_time);
+    REQUIRE(tN_direct);
+    // resolution: the strip between the marked trajectories, crossed at the drift speed ~ ω|χ*|
+    const double speed = std::hypot(ref.first_kind[1].alpha - ref.first_kind[0].alpha,
+                                    ref.first_kind[1].beta - ref.first_kind[0].beta) /
+                         (ref.first_kind[1].t - ref.first_kind[0].t);
+    const double resolution = avg.strip_width / speed;
+    INFO("a " << a << ": t_N averaged " << *avg.return_time << ", direct " << *tN_direct << ", T " << T
+              << ", resolution " << resolution);
+    CHECK(std::abs(*avg.return_time - *tN_direct) < resolution);
+    CHECK(std::abs(*avg.return_time - T) < resolution);
+  }
+}
+
+TEST_CASE("after the compensating push the averaged driver falls back to direct integration and says so",
+          "[analysis][averaging][errors]") {
+  // the nutation is O(μ²): marked points are not once per cycle, the premise of the method fails
+  for (double a : {0.0, 0.3}) {
+    const auto g = gyro_at(1e-3, a);
+    const auto ic = CardanInitial::compensating(g, 0.3, 0.2);
+    const auto ref = direct_run(g, ic, 2 * M_PI);
+    const auto avg = gyro::marked_point_average(g, ic, 2 * M_PI);
+    CHECK_FALSE(avg.fallback.empty());
+    if (!ref.first_kind.empty()) CHECK(distance(avg.final_point, ref.first_kind.back()) < 1e-9);
+    AveragingOptions strict;
+    strict.fallback_to_direct = false;
+    if (a != 0) CHECK_THROWS_AS(gyro::marked_point_average(g, ic, 2 * M_PI, strict), gyro::SolverError);
+  }
+}
+
+TEST_CASE("the averaged driver rejects bad options and an end before the first marked point",
+          "[analysis][averaging][errors]") {
+  const auto g = gyro_at(1e-3, 0.0);
+  const auto ic = CardanInitial::released(0.3, 0.2);
+  AveragingOptions opt;
+  opt.micro_cycles = 1;
+  CHECK_THROWS_WITH(gyro::marked_point_average(g, ic, 1.0, opt), "micro-cycles: expected an integer in 2..100, got 1");
+  opt = {};
+  opt.macro_tol = -1;
+  CHECK_THROWS_WITH(gyro::marked_point_average(g, ic, 1.0, opt), "macro-tol: expected a finite value > 0, got -1");
+  CHECK_THROWS_WITH(gyro::marked_point_average(g, ic, 1e-4), Catch::Matchers::StartsWith("t-end: expected an end time after the first marked point"));
+}
