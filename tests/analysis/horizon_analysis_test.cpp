@@ -96,10 +96,10 @@ TEST_CASE("inverting (6.6) with the printed 24 h and 144 biases δ by about 1e-5
 TEST_CASE("on a fixed base at the equator the tilt oscillates at 2π√(R/g) across v1 and 2π/√(g/R - v1²) along it",
           "[analysis][horizon][schuler]") {
   // At the equator the horizontal axes do not turn about r1 (U sin φ = 0), so a tilt north (⊥ v1) and a
-  // tilt east (∥ v1) are separate modes. Tolerance 1e-5: crossings are timed to ~1e-3 s over ~10 periods and
-  // the amplitude 1e-4 rad shifts the frequency by O(1e-8); the θv1 term lengthens the east one by
+  // tilt east (∥ v1) are separate modes. Tolerance 1e-7: crossings are timed to ~1e-3 s over ~10 periods
+  // (2e-8) and the amplitude 1e-4 rad shifts the frequency by O(1e-8) (measured: 7e-10); the θv1 term lengthens the east one by
   // 1/√(1 - U²R/g) - 1 = 1.73e-3 (the 0.17 % of the physics notes; 0.17 % cos² φ elsewhere).
-  constexpr double kPeriodTol = 1e-5;
+  constexpr double kPeriodTol = 1e-7;
   const auto base = gyro::at_rest<double>(kEarth, {0, 0});
   const double Ts = gyro::schuler_period(kEarth);
   const double Ts_along = gyro::schuler_period_along_v1(kEarth, kEarth.rotation_rate);
