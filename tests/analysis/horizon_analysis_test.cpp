@@ -1,8 +1,8 @@
 #include "gyro/analysis/horizon_analysis.hpp"
 
-#include <catch2/catch.hpp>
 #include <algorithm>
 #include <array>
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <numbers>
 #include <vector>
@@ -39,13 +39,16 @@ Record simulate(const Base& base, double delta, double tilt_n, double tilt_e, do
   opt.dt_out = dt;
   opt.rtol = 1e-11;
   const auto x0 = steady ? c.steady_start(0) : c.tilted_start(0, tilt_n, tilt_e);
-  gyro::integrate_horizon(c, 0, x0, t_end, [&](double t, const auto& x) {
-    const auto o = gyro::horizon_observables(c.base().sample(t), x);
-    rec.t.push_back(t);
-    rec.tilt_n.push_back(o.tilt_n);
-    rec.tilt_e.push_back(o.tilt_e);
-    rec.az.push_back(o.azimuth_error);
-  }, opt);
+  gyro::integrate_horizon(
+      c, 0, x0, t_end,
+      [&](double t, const auto& x) {
+        const auto o = gyro::horizon_observables(c.base().sample(t), x);
+        rec.t.push_back(t);
+        rec.tilt_n.push_back(o.tilt_n);
+        rec.tilt_e.push_back(o.tilt_e);
+        rec.az.push_back(o.azimuth_error);
+      },
+      opt);
   return rec;
 }
 
@@ -75,7 +78,8 @@ TEST_CASE("the constants of (6.6) and (6.7) are 2π/U = 23.934 h, g/(2RU²) = 14
   // (6.6) in hours with the exact constants is the printed formula with 23.934 and 144.8
   const double phi = deg(60), delta = 3e-4;
   CHECK(gyro::imbalance_pulsation_period(kEarth, phi, delta) / 3600 ==
-        Approx(2 * kPi / U / 3600 / std::abs(std::sin(phi) + g / (2 * R * U * U) * delta / std::cos(phi))).epsilon(1e-14));
+        Approx(2 * kPi / U / 3600 / std::abs(std::sin(phi) + g / (2 * R * U * U) * delta / std::cos(phi)))
+            .epsilon(1e-14));
   CHECK(gyro::pulsation_node_spacing(kEarth, phi, delta) == gyro::imbalance_pulsation_period(kEarth, phi, delta) / 2);
 }
 
@@ -97,8 +101,8 @@ TEST_CASE("on a fixed base at the equator the tilt oscillates at 2π√(R/g) acr
           "[analysis][horizon][schuler]") {
   // At the equator the horizontal axes do not turn about r1 (U sin φ = 0), so a tilt north (⊥ v1) and a
   // tilt east (∥ v1) are separate modes. Tolerance 1e-7: crossings are timed to ~1e-3 s over ~10 periods
-  // (2e-8) and the amplitude 1e-4 rad shifts the frequency by O(1e-8) (measured: 7e-10); the θv1 term lengthens the east one by
-  // 1/√(1 - U²R/g) - 1 = 1.73e-3 (the 0.17 % of the physics notes; 0.17 % cos² φ elsewhere).
+  // (2e-8) and the amplitude 1e-4 rad shifts the frequency by O(1e-8) (measured: 7e-10); the θv1 term lengthens the
+  // east one by 1/√(1 - U²R/g) - 1 = 1.73e-3 (the 0.17 % of the physics notes; 0.17 % cos² φ elsewhere).
   constexpr double kPeriodTol = 1e-7;
   const auto base = gyro::at_rest<double>(kEarth, {0, 0});
   const double Ts = gyro::schuler_period(kEarth);
@@ -215,8 +219,8 @@ TEST_CASE("after a speed change on an east-west course the antinode drift follow
       const double v1_after = kEarth.rotation_rate * std::cos(phi) + sign * V1 / R;
       const double expected = gyro::antinode_drift(kEarth, phi, delta, (V1 - V0) / R / v1_before);
       CHECK(drift / expected == Approx(1).margin(kDriftTol));
-      const double refined = std::sqrt(kEarth.gravity / R) * delta * (V1 - V0) / R /
-                             ((v1_before + v1_after) / 2 * v1_after);
+      const double refined =
+          std::sqrt(kEarth.gravity / R) * delta * (V1 - V0) / R / ((v1_before + v1_after) / 2 * v1_after);
       CHECK(drift / refined == Approx(1).margin(kRefinedTol));
     }
 }
@@ -260,15 +264,15 @@ TEST_CASE("the corrected (6.5) is (6.4) eliminated; the printed (6.5) is not", "
   opt.tolerances.atol = 1e-18;
   opt.output = gyro::OutputSchedule::uniform(600);
   std::vector<gyro::Vector3<double>> w_lin, w_ell, w_pr;
-  gyro::integrate_dop853(lin, 0.0, x0, kDay, [&](double t, const auto& x) {
-    w_lin.push_back(x.template tail<3>() - base.sample(t).v1);
-  }, opt);
-  gyro::integrate_dop853(ell, 0.0, ell.from_linear(0, x0), kDay, [&](double, const auto& x) {
-    w_ell.push_back(x.template head<3>());
-  }, opt);
-  gyro::integrate_dop853(printed, 0.0, ell.from_linear(0, x0), kDay, [&](double, const auto& x) {
-    w_pr.push_back(x.template head<3>());
-  }, opt);
+  gyro::integrate_dop853(
+      lin, 0.0, x0, kDay, [&](double t, const auto& x) { w_lin.push_back(x.template tail<3>() - base.sample(t).v1); },
+      opt);
+  gyro::integrate_dop853(
+      ell, 0.0, ell.from_linear(0, x0), kDay, [&](double, const auto& x) { w_ell.push_back(x.template head<3>()); },
+      opt);
+  gyro::integrate_dop853(
+      printed, 0.0, ell.from_linear(0, x0), kDay, [&](double, const auto& x) { w_pr.push_back(x.template head<3>()); },
+      opt);
   REQUIRE(w_lin.size() == w_ell.size());
   double scale = 0, d_ell = 0, d_pr = 0;
   for (std::size_t i = 0; i < w_lin.size(); ++i) {
@@ -297,9 +301,10 @@ TEST_CASE("the linearised models follow the nonlinear compass; the θv1 term mak
     gyro::HorizonIntegrationOptions hopt;
     hopt.dt_out = 300;
     const auto x0 = c.tilted_start(0, tilt, 0);
-    gyro::integrate_horizon(c, 0, x0, kDay, [&](double t, const auto& x) {
-      az_nl.push_back(gyro::horizon_observables(base.sample(t), x).azimuth_error);
-    }, hopt);
+    gyro::integrate_horizon(
+        c, 0, x0, kDay,
+        [&](double t, const auto& x) { az_nl.push_back(gyro::horizon_observables(base.sample(t), x).azimuth_error); },
+        hopt);
     std::array<double, 2> worst{0, 0};
     double scale = 0;
     for (int with_theta = 0; with_theta < 2; ++with_theta) {
@@ -309,17 +314,22 @@ TEST_CASE("the linearised models follow the nonlinear compass; the θv1 term mak
       opt.tolerances.atol = 1e-16;
       opt.output = gyro::OutputSchedule::uniform(300);
       std::size_t i = 0;
-      gyro::integrate_dop853(lin, 0.0, lin.state_from_compass(0, x0, p.amR()), kDay, [&](double t, const auto& x) {
-        const double az = lin.observables(t, x).azimuth_error;
-        scale = std::max(scale, std::abs(az_nl[i]));
-        worst[static_cast<std::size_t>(with_theta)] = std::max(worst[static_cast<std::size_t>(with_theta)], std::abs(az - az_nl[i]));
-        ++i;
-      }, opt);
+      gyro::integrate_dop853(
+          lin, 0.0, lin.state_from_compass(0, x0, p.amR()), kDay,
+          [&](double t, const auto& x) {
+            const double az = lin.observables(t, x).azimuth_error;
+            scale = std::max(scale, std::abs(az_nl[i]));
+            worst[static_cast<std::size_t>(with_theta)] =
+                std::max(worst[static_cast<std::size_t>(with_theta)], std::abs(az - az_nl[i]));
+            ++i;
+          },
+          opt);
     }
     return std::array<double, 2>{worst[0] / scale, worst[1] / scale};
   };
-  for (const auto& base : {gyro::AnyBaseTrajectory<double>(gyro::at_rest<double>(kEarth, {phi, 0})),
-                           gyro::AnyBaseTrajectory<double>(gyro::straight_run<double>(kEarth, {phi, 0}, deg(45), 15))}) {
+  for (const auto& base :
+       {gyro::AnyBaseTrajectory<double>(gyro::at_rest<double>(kEarth, {phi, 0})),
+        gyro::AnyBaseTrajectory<double>(gyro::straight_run<double>(kEarth, {phi, 0}, deg(45), 15))}) {
     const auto ideal = compare(base, 0, kArcmin), ideal_small = compare(base, 0, kArcmin / 10);
     CAPTURE(ideal[0], ideal[1], ideal_small[1]);
     CHECK(ideal[0] > 0.01);
@@ -336,9 +346,11 @@ TEST_CASE("the linearised models follow the nonlinear compass; the θv1 term mak
 
 TEST_CASE("analysis functions refuse bad latitudes and values", "[analysis][horizon][errors]") {
   using Catch::Matchers::Contains;
-  CHECK_THROWS_WITH(gyro::fixed_base_pulsation_period(kEarth, deg(90)), Contains("latitude: expected |latitude| < pi/2"));
+  CHECK_THROWS_WITH(gyro::fixed_base_pulsation_period(kEarth, deg(90)),
+                    Contains("latitude: expected |latitude| < pi/2"));
   CHECK_THROWS_WITH(gyro::imbalance_pulsation_period(kEarth, deg(-95), 0), Contains("latitude"));
-  CHECK_THROWS_WITH(gyro::imbalance_pulsation_period(kEarth, deg(45), std::nan("")), Contains("delta: expected a finite value"));
+  CHECK_THROWS_WITH(gyro::imbalance_pulsation_period(kEarth, deg(45), std::nan("")),
+                    Contains("delta: expected a finite value"));
   CHECK_THROWS_WITH(gyro::delta_from_pulsation_period(kEarth, deg(45), -1), Contains("pulsation period"));
   CHECK_THROWS_WITH(gyro::delta_from_pulsation_period(kEarth, 0, 1e5), Contains("off the equator"));
   CHECK_THROWS_WITH(gyro::schuler_period_along_v1(kEarth, 1.0), Contains("v1: expected v1² < g/R"));

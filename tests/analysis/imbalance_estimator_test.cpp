@@ -46,10 +46,13 @@ AzimuthRecord simulated_record(double latitude, double delta, double duration) {
   AzimuthRecord rec;
   gyro::HorizonIntegrationOptions opt;
   opt.rtol = 1e-11;
-  gyro::integrate_horizon(c, 0, c.tilted_start(0, kArcmin, 0), duration, [&](double t, const auto& x) {
-    rec.t.push_back(t);
-    rec.azimuth_error.push_back(gyro::horizon_observables(c.base().sample(t), x).azimuth_error);
-  }, opt);
+  gyro::integrate_horizon(
+      c, 0, c.tilted_start(0, kArcmin, 0), duration,
+      [&](double t, const auto& x) {
+        rec.t.push_back(t);
+        rec.azimuth_error.push_back(gyro::horizon_observables(c.base().sample(t), x).azimuth_error);
+      },
+      opt);
   return rec;
 }
 
@@ -99,7 +102,8 @@ TEST_CASE("the estimator recovers δ from a noisy 2-day record within its stated
   }
 }
 
-TEST_CASE("the estimator's standard error matches the scatter of estimates over noise draws", "[analysis][estimator][.slow]") {
+TEST_CASE("the estimator's standard error matches the scatter of estimates over noise draws",
+          "[analysis][estimator][.slow]") {
   // 40 draws: the sample standard deviation of δ̂ estimates σ_δ to ±11 % (1/√(2·40)); accept 0.7..1.4.
   const double lat = deg(60), delta = 2e-4;
   const auto clean = simulated_record(lat, delta, 2 * kDay);
@@ -120,9 +124,9 @@ TEST_CASE("the estimator's standard error matches the scatter of estimates over 
 TEST_CASE("the estimator refuses a record shorter than a node spacing", "[analysis][estimator][errors]") {
   // At 60° the node spacing at δ = 0 is π/(U sin 60°) = 13.8 h; a 6 h record cannot separate the two lines.
   const auto rec = simulated_record(deg(60), 1e-4, 6 * 3600);
-  CHECK_THROWS_WITH(gyro::estimate_imbalance(rec, deg(60)),
-                    Contains("record duration: expected at least one node spacing") && Contains("13.82 h") &&
-                        Contains("got 6 h"));
+  CHECK_THROWS_WITH(
+      gyro::estimate_imbalance(rec, deg(60)),
+      Contains("record duration: expected at least one node spacing") && Contains("13.82 h") && Contains("got 6 h"));
 }
 
 TEST_CASE("the estimator refuses bad latitudes, malformed and sparse records", "[analysis][estimator][errors]") {
@@ -136,21 +140,25 @@ TEST_CASE("the estimator refuses bad latitudes, malformed and sparse records", "
   CHECK_THROWS_WITH(gyro::estimate_imbalance(rec, 0), Contains("latitude: expected a latitude off the equator"));
   auto bad = rec;
   bad.azimuth_error[7] = std::nan("");
-  CHECK_THROWS_WITH(gyro::estimate_imbalance(bad, deg(60)), Contains("record sample 7 azimuth_error: expected a finite value"));
+  CHECK_THROWS_WITH(gyro::estimate_imbalance(bad, deg(60)),
+                    Contains("record sample 7 azimuth_error: expected a finite value"));
   bad = rec;
   bad.t[9] = bad.t[8];
   CHECK_THROWS_WITH(gyro::estimate_imbalance(bad, deg(60)), Contains("record sample 9 t: expected t > 480"));
   bad = rec;
   bad.azimuth_error.pop_back();
-  CHECK_THROWS_WITH(gyro::estimate_imbalance(bad, deg(60)), Contains("record: expected as many times as azimuth errors"));
+  CHECK_THROWS_WITH(gyro::estimate_imbalance(bad, deg(60)),
+                    Contains("record: expected as many times as azimuth errors"));
   AzimuthRecord tiny{{0, 1, 2}, {0, 0, 0}};
   CHECK_THROWS_WITH(gyro::estimate_imbalance(tiny, deg(60)), Contains("record: expected at least 16 samples, got 3"));
   AzimuthRecord sparse;
   for (int i = 0; i < 40; ++i) sparse.t.push_back(3600.0 * i), sparse.azimuth_error.push_back(0);
-  CHECK_THROWS_WITH(gyro::estimate_imbalance(sparse, deg(60)), Contains("record sampling: expected samples at most T_schuler/4"));
+  CHECK_THROWS_WITH(gyro::estimate_imbalance(sparse, deg(60)),
+                    Contains("record sampling: expected samples at most T_schuler/4"));
 }
 
-TEST_CASE("an azimuth record is read from CSV by column name, and malformed rows are refused", "[analysis][estimator][csv]") {
+TEST_CASE("an azimuth record is read from CSV by column name, and malformed rows are refused",
+          "[analysis][estimator][csv]") {
   std::istringstream ok("# a comment\nt,tilt_n,tilt_e,azimuth_error\n0,1,2,3e-4\n\n60, 1, 2, -1.5e-4\n");
   const auto rec = gyro::read_azimuth_record(ok);
   REQUIRE(rec.t.size() == 2);
@@ -159,11 +167,14 @@ TEST_CASE("an azimuth record is read from CSV by column name, and malformed rows
   CHECK(rec.azimuth_error[1] == -1.5e-4);
 
   std::istringstream no_col("t,tilt_n\n0,1\n");
-  CHECK_THROWS_WITH(gyro::read_azimuth_record(no_col), Contains("record header: expected a column named 'azimuth_error'"));
+  CHECK_THROWS_WITH(gyro::read_azimuth_record(no_col),
+                    Contains("record header: expected a column named 'azimuth_error'"));
   std::istringstream word("t,azimuth_error\n0,1\nabc,2\n");
-  CHECK_THROWS_WITH(gyro::read_azimuth_record(word), Contains("record line 3: expected a number in column 't', got 'abc'"));
+  CHECK_THROWS_WITH(gyro::read_azimuth_record(word),
+                    Contains("record line 3: expected a number in column 't', got 'abc'"));
   std::istringstream trailing("t,azimuth_error\n0,1x\n");
-  CHECK_THROWS_WITH(gyro::read_azimuth_record(trailing), Contains("record line 2: expected a number in column 'azimuth_error'"));
+  CHECK_THROWS_WITH(gyro::read_azimuth_record(trailing),
+                    Contains("record line 2: expected a number in column 'azimuth_error'"));
   std::istringstream fields("t,azimuth_error\n0,1,2\n");
   CHECK_THROWS_WITH(gyro::read_azimuth_record(fields, "f.csv"), Contains("f.csv line 2: expected 2 fields, got 3"));
   std::istringstream empty("");

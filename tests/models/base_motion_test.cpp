@@ -86,7 +86,7 @@ TEST_CASE("a rhumb line keeps its course and speed", "[models][base]") {
   const auto run = gyro::straight_run<double>(kEarth, {deg(40), deg(-10)}, deg(35), 12, Route::rhumb_line);
   for (double t : {0.0, 20000.0, 86400.0}) {
     const auto [ve, vn] = ground_velocity_en(run.sample(t));
-    CHECK(std::hypot(ve, vn) == Approx(12).epsilon(1e-9));   // double round-off of R·(ṙ1 - U ẑ×r1)
+    CHECK(std::hypot(ve, vn) == Approx(12).epsilon(1e-9));  // double round-off of R·(ṙ1 - U ẑ×r1)
     CHECK(std::atan2(ve, vn) == Approx(deg(35)).margin(1e-9));
   }
   // the latitude grows linearly: φ(t) = φ0 + V cos χ t / R
@@ -143,7 +143,8 @@ TEST_CASE("a turn changes the course by its angle and a circulation closes its c
   CHECK(back.longitude == Approx(deg(20)).margin(1e-12));
   // half a lap to starboard from a northward start: due east by the diameter 2 R β
   CHECK(half.latitude == Approx(deg(50)).margin(1e-9));
-  CHECK((half.longitude - deg(20)) * std::cos(deg(50)) * kEarth.radius == Approx(2 * kEarth.radius * beta).epsilon(1e-4));
+  CHECK((half.longitude - deg(20)) * std::cos(deg(50)) * kEarth.radius ==
+        Approx(2 * kEarth.radius * beta).epsilon(1e-4));
 }
 
 namespace {

@@ -156,13 +156,14 @@ TEST_CASE("the compass integrates in long double and agrees with double", "[mode
   long double az_l = 0;
   gyro::HorizonIntegrationOptions opt;
   opt.dt_out = 3600;
-  gyro::integrate_horizon(cd, 0, cd.tilted_start(0, 1e-3, 0), 7200, [&](double t, const auto& x) {
-    az_d = gyro::horizon_observables(cd.base().sample(t), x).azimuth_error;
-  }, opt);
+  gyro::integrate_horizon(
+      cd, 0, cd.tilted_start(0, 1e-3, 0), 7200,
+      [&](double t, const auto& x) { az_d = gyro::horizon_observables(cd.base().sample(t), x).azimuth_error; }, opt);
   opt.rtol = 1e-15;
-  gyro::integrate_horizon(cl, 0, cl.tilted_start(0, 1e-3L, 0), 7200, [&](long double t, const auto& x) {
-    az_l = gyro::horizon_observables(cl.base().sample(t), x).azimuth_error;
-  }, opt);
+  gyro::integrate_horizon(
+      cl, 0, cl.tilted_start(0, 1e-3L, 0), 7200,
+      [&](long double t, const auto& x) { az_l = gyro::horizon_observables(cl.base().sample(t), x).azimuth_error; },
+      opt);
   CHECK(std::abs(az_d - double(az_l)) < 1e-10);  // double at rtol 1e-12 over 1.4 Schuler periods
   CHECK(std::abs(az_d) > 1e-5);
 }
@@ -196,7 +197,8 @@ struct Eq32 {
 };
 }  // namespace
 
-TEST_CASE("(3.2) keeps |r| = 1 only with the bracket [v² + r·f] (the printed minus is a slip)", "[models][horizon][slip]") {
+TEST_CASE("(3.2) keeps |r| = 1 only with the bracket [v² + r·f] (the printed minus is a slip)",
+          "[models][horizon][slip]") {
   // d(r·v)/dt = v² + r·v̇ = (1 - |r|²) v² + r·f (1 ∓ |r|²): zero with the + sign on |r| = 1, 2 r·f ≈ 2g/R
   // with the printed minus, so |r| leaves 1 at once. The corrected form also reproduces (1.2): r(t) of both
   // agree to the integration error (rtol 1e-12, one hour).
@@ -229,20 +231,23 @@ TEST_CASE("(3.3) holds with θ = -u·ρ/k (the printed sign is a slip)", "[model
   const HorizonCompass<double> c(p, base);
   gyro::HorizonIntegrationOptions opt;
   double worst = 0, worst_printed = 0, theta_max = 0;
-  gyro::integrate_horizon(c, 0, c.tilted_start(0, 3e-3, -2e-3), 7200, [&](double t, const auto& x) {
-    const auto b = base.sample(t);
-    const gyro::Vector3<double> H = x.template head<3>(), r = x.template tail<3>();
-    const gyro::Vector3<double> v = H.cross(r) / p.amR();
-    const double k = r.dot(b.r1), theta = v.dot(b.r1);
-    const gyro::Vector3<double> rho = r - k * b.r1, u = v - theta * b.r1;
-    const double scale = u.norm() * rho.norm();  // |θ| ≤ |u||ρ|/k
-    worst = std::max(worst, std::abs(theta + u.dot(rho) / k) / scale);
-    worst_printed = std::max(worst_printed, std::abs(theta - u.dot(rho) / k) / scale);
-    theta_max = std::max(theta_max, std::abs(theta));
-  }, opt);
-  CHECK(worst < 1e-9);          // H·r = 0 holds to ~1e-15, relative to |u||ρ| ~ 1e-7
-  CHECK(worst_printed > 0.5);   // +u·ρ/k is wrong by 2|θ|
-  CHECK(theta_max > 1e-8);      // θ is not trivially zero
+  gyro::integrate_horizon(
+      c, 0, c.tilted_start(0, 3e-3, -2e-3), 7200,
+      [&](double t, const auto& x) {
+        const auto b = base.sample(t);
+        const gyro::Vector3<double> H = x.template head<3>(), r = x.template tail<3>();
+        const gyro::Vector3<double> v = H.cross(r) / p.amR();
+        const double k = r.dot(b.r1), theta = v.dot(b.r1);
+        const gyro::Vector3<double> rho = r - k * b.r1, u = v - theta * b.r1;
+        const double scale = u.norm() * rho.norm();  // |θ| ≤ |u||ρ|/k
+        worst = std::max(worst, std::abs(theta + u.dot(rho) / k) / scale);
+        worst_printed = std::max(worst_printed, std::abs(theta - u.dot(rho) / k) / scale);
+        theta_max = std::max(theta_max, std::abs(theta));
+      },
+      opt);
+  CHECK(worst < 1e-9);         // H·r = 0 holds to ~1e-15, relative to |u||ρ| ~ 1e-7
+  CHECK(worst_printed > 0.5);  // +u·ρ/k is wrong by 2|θ|
+  CHECK(theta_max > 1e-8);     // θ is not trivially zero
 }
 
 TEST_CASE("bad compass parameters and spans are refused", "[models][horizon][errors]") {
@@ -259,7 +264,8 @@ TEST_CASE("bad compass parameters and spans are refused", "[models][horizon][err
   CHECK_THROWS_WITH(ideal_on<double>(base, p), Contains("height_variation: expected |height_variation| < 1"));
   const auto c = ideal_on<double>(base);
   const auto noop = [](double, const auto&) {};
-  CHECK_THROWS_WITH(gyro::integrate_horizon(c, 0, c.ideal_start(0), -10, noop), Contains("t_end: expected t_end >= t0"));
+  CHECK_THROWS_WITH(gyro::integrate_horizon(c, 0, c.ideal_start(0), -10, noop),
+                    Contains("t_end: expected t_end >= t0"));
   gyro::HorizonIntegrationOptions bad;
   bad.dt_out = 0;
   CHECK_THROWS_WITH(gyro::integrate_horizon(c, 0, c.ideal_start(0), 10, noop, bad), Contains("dt_out"));

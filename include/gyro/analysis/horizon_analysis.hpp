@@ -144,13 +144,13 @@ Vector3<S> horizontal_acceleration(const BaseSample<S>& b) {
 
 /// Options of the linearised models.
 struct LinearHorizonOptions {
-  double delta = 0;           ///< δ of (6.4) [rad]; 0 gives (3.7)
-  bool theta_v1_term = false; ///< keep the θv1 term of (3.6) (dropped by (3.7) and (6.4))
+  double delta = 0;            ///< δ of (6.4) [rad]; 0 gives (3.7)
+  bool theta_v1_term = false;  ///< keep the θv1 term of (3.6) (dropped by (3.7) and (6.4))
 };
 
 /// The linearised compass (3.7)/(6.4), state (ρ, u) in inertial components [rad, 1/s].
 template <class S = double, BaseTrajectory Base = AnyBaseTrajectory<S>>
-  requires std::same_as<typename Base::Scalar, S>
+requires std::same_as<typename Base::Scalar, S>
 class LinearHorizonCompass {
  public:
   using Scalar = S;
@@ -204,7 +204,7 @@ class LinearHorizonCompass {
 
 /// The corrected (6.5): the second-order equation of w = u - v1, state (w, w') [1/s, 1/s²].
 template <class S = double, BaseTrajectory Base = AnyBaseTrajectory<S>>
-  requires std::same_as<typename Base::Scalar, S>
+requires std::same_as<typename Base::Scalar, S>
 class ImbalanceEllipseModel {
  public:
   using Scalar = S;

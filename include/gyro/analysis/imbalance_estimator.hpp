@@ -78,7 +78,8 @@ inline double two_tone_linear(const std::vector<double>& tau, const std::vector<
 inline TwoToneFit fit_two_tone(const std::vector<double>& t, const std::vector<double>& y, double center,
                                double center_range, double half_sep_min, double half_sep_max) {
   if (t.size() != y.size())
-    throw InvalidParameter("record", "as many times as values", std::to_string(t.size()) + " and " + std::to_string(y.size()));
+    throw InvalidParameter("record", "as many times as values",
+                           std::to_string(t.size()) + " and " + std::to_string(y.size()));
   if (t.size() < 16) throw InvalidParameter("record", "at least 16 samples", std::to_string(t.size()));
   detail::require_positive("center frequency", center);
   detail::require_non_negative("center range", center_range);
@@ -189,7 +190,7 @@ struct ImbalanceEstimate {
   double schuler_period = 0;              ///< 2π/ω̄ [s]
   double rms_residual = 0;                ///< of the fit [rad]
   long samples = 0;
-  double duration = 0;                    ///< t_last - t_first [s]
+  double duration = 0;  ///< t_last - t_first [s]
 };
 
 /// Options of estimate_imbalance.
@@ -233,7 +234,8 @@ inline ImbalanceEstimate estimate_imbalance(const AzimuthRecord& rec, double lat
   double max_gap = 0;
   for (std::size_t i = 1; i < rec.t.size(); ++i) max_gap = std::max(max_gap, rec.t[i] - rec.t[i - 1]);
   if (max_gap > Ts / 4)
-    throw InvalidParameter("record sampling", "samples at most T_schuler/4 = " + detail::format_value(Ts / 4) + " s apart",
+    throw InvalidParameter("record sampling",
+                           "samples at most T_schuler/4 = " + detail::format_value(Ts / 4) + " s apart",
                            detail::format_value(max_gap) + " s");
   const double duration = rec.t.back() - rec.t.front();
   const double node0 = std::numbers::pi / U_sin;  // the node spacing at δ = 0
@@ -262,7 +264,8 @@ inline ImbalanceEstimate estimate_imbalance(const AzimuthRecord& rec, double lat
   // dδ/dω_T = (ω_T/Ω) 2uR/g on the refined branch (Ω = √(ω_T² - κ²))
   const double k = schuler_modes(E, u).half_split();
   const double Om = std::sqrt(std::max(0.0, f.half_difference * f.half_difference - k * k));
-  est.delta_std_error = f.half_difference_se * (f.half_difference / std::max(Om, 1e-300)) * 2 * u * E.radius / E.gravity;
+  est.delta_std_error =
+      f.half_difference_se * (f.half_difference / std::max(Om, 1e-300)) * 2 * u * E.radius / E.gravity;
   est.schuler_period = 2 * std::numbers::pi / f.mean;
   est.rms_residual = f.rms_residual;
   est.samples = static_cast<long>(rec.t.size());
@@ -309,7 +312,8 @@ inline AzimuthRecord read_azimuth_record(std::istream& in, const std::string& so
     const auto cells = split(line);
     const std::string where = source + " line " + std::to_string(lineno);
     if (cells.size() != header.size())
-      throw InvalidParameter(where, std::to_string(header.size()) + " fields", std::to_string(cells.size()) + " in '" + line + "'");
+      throw InvalidParameter(where, std::to_string(header.size()) + " fields",
+                             std::to_string(cells.size()) + " in '" + line + "'");
     double v[2];
     const std::size_t idx[2] = {it, ia};
     for (int k = 0; k < 2; ++k) {

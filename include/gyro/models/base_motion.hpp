@@ -75,7 +75,9 @@ concept HasBreakpoints = BaseTrajectory<B> && requires(const B& b) {
 
 /// A trajectory that can say whether it is defined up to a time (throws InvalidParameter if not).
 template <class B>
-concept HasSpanCheck = BaseTrajectory<B> && requires(const B& b, double t) { b.check_span(t); };
+concept HasSpanCheck = BaseTrajectory<B> && requires(const B& b, double t) {
+  b.check_span(t);
+};
 
 /// A point on the Earth [rad].
 struct GeoPoint {
@@ -154,8 +156,7 @@ class PathSegment {
         if (dphi == S(0)) {
           dpsi_over_dphi = S(1) / std::cos(phi0_);
         } else {
-          const S x = S(2) * std::cos(phi0_ + dphi / 2) * std::sin(dphi / 2) /
-                      (S(1) - std::sin(phi0_) * std::sin(phi));
+          const S x = S(2) * std::cos(phi0_ + dphi / 2) * std::sin(dphi / 2) / (S(1) - std::sin(phi0_) * std::sin(phi));
           dpsi_over_dphi = std::atanh(x) / dphi;
         }
         const S lambda = lambda0_ + schi * (s / R_) * dpsi_over_dphi;
@@ -195,10 +196,10 @@ enum class Route { rhumb_line, great_circle };
 ///   V(t) = V0 + (V1 - V0) (1 - cos(π x)) / 2,  x = (t - t_start)/duration in [0, 1],
 /// then V1 (continuous acceleration, so r̈1 is continuous; its derivative jumps at the two ends).
 struct SpeedProfile {
-  double speed0 = 0;          ///< V0 [m/s]
-  double speed1 = 0;          ///< V1 [m/s]
-  double t_start = 0;         ///< start of the change [s]
-  double duration = 0;        ///< length of the change [s]; 0 = constant speed V0
+  double speed0 = 0;    ///< V0 [m/s]
+  double speed1 = 0;    ///< V1 [m/s]
+  double t_start = 0;   ///< start of the change [s]
+  double duration = 0;  ///< length of the change [s]; 0 = constant speed V0
 
   static SpeedProfile constant(double v) { return {v, v, 0, 0}; }
 
@@ -253,8 +254,7 @@ class ShipTrajectory {
   };
 
   /// @throws InvalidParameter for a bad start, course, speed profile or leg.
-  ShipTrajectory(const EarthParameters& earth, GeoPoint start, double course, SpeedProfile speed,
-                 std::vector<Leg> legs)
+  ShipTrajectory(const EarthParameters& earth, GeoPoint start, double course, SpeedProfile speed, std::vector<Leg> legs)
       : earth_(earth), speed_(speed) {
     earth.validate();
     detail::validate_geo(start);
@@ -271,8 +271,8 @@ class ShipTrajectory {
     for (std::size_t i = 0; i < legs.size(); ++i) {
       const Leg& leg = legs[i];
       if (!(leg.length > 0)) throw InvalidParameter("leg length", "a value > 0", detail::format_value(leg.length));
-      if (leg.kind == Kind::small_circle && !(std::isfinite(leg.beta) && leg.beta != 0 &&
-                                              std::abs(leg.beta) < std::numbers::pi / 2))
+      if (leg.kind == Kind::small_circle &&
+          !(std::isfinite(leg.beta) && leg.beta != 0 && std::abs(leg.beta) < std::numbers::pi / 2))
         throw InvalidParameter("small circle radius", "0 < |beta| < pi/2 rad", detail::format_value(leg.beta));
       segments_.emplace_back(leg.kind, p, t, R, S(leg.beta));
       starts_.push_back(s0);
@@ -301,7 +301,9 @@ class ShipTrajectory {
     const Vector3<S> v_rel = qd + U * zx(q);
     const Vector3<S> a_rel = qdd + S(2) * U * zx(qd) + U * U * zx(zx(q));
     const S ang = U * t, c = std::cos(ang), sn = std::sin(ang);
-    const auto rot = [&](const Vector3<S>& v) { return Vector3<S>(c * v.x() - sn * v.y(), sn * v.x() + c * v.y(), v.z()); };
+    const auto rot = [&](const Vector3<S>& v) {
+      return Vector3<S>(c * v.x() - sn * v.y(), sn * v.x() + c * v.y(), v.z());
+    };
     return {rot(q), rot(v_rel), rot(a_rel)};
   }
 
@@ -335,8 +337,7 @@ class ShipTrajectory {
     for (std::size_t k = 0; k < segments_.size(); ++k) {
       const S len = std::min(s, starts_[k + 1]) - starts_[k];
       if (len > 0 && len >= segments_[k].max_length())
-        throw InvalidParameter("t_end", "a time before the rhumb line reaches a pole",
-                               detail::format_value(t_end));
+        throw InvalidParameter("t_end", "a time before the rhumb line reaches a pole", detail::format_value(t_end));
     }
   }
 
@@ -430,8 +431,11 @@ template <class S = double>
 ShipTrajectory<S> circulation(const EarthParameters& earth, GeoPoint start, double course, double speed,
                               double turn_rate) {
   const double beta = detail::small_circle_beta(earth, speed, turn_rate);
-  return {earth, start, course, SpeedProfile::constant(speed), {{ShipTrajectory<S>::Kind::small_circle,
-                                                                 std::numeric_limits<double>::infinity(), beta}}};
+  return {earth,
+          start,
+          course,
+          SpeedProfile::constant(speed),
+          {{ShipTrajectory<S>::Kind::small_circle, std::numeric_limits<double>::infinity(), beta}}};
 }
 
 /// A type-erased base trajectory (for choosing the motion at run time). Holds a shared immutable copy.
@@ -440,8 +444,9 @@ class AnyBaseTrajectory {
  public:
   using Scalar = S;
   template <BaseTrajectory B>
-    requires(!std::same_as<std::decay_t<B>, AnyBaseTrajectory> && std::same_as<typename B::Scalar, S>)
-  AnyBaseTrajectory(B b) : impl_(std::make_shared<Model<B>>(std::move(b))) {}  // NOLINT: implicit on purpose
+  requires(!std::same_as<std::decay_t<B>, AnyBaseTrajectory> && std::same_as<typename B::Scalar, S>)
+      AnyBaseTrajectory(B b)
+      : impl_(std::make_shared<Model<B>>(std::move(b))) {}  // NOLINT: implicit on purpose
 
   BaseSample<S> sample(S t) const { return impl_->sample(t); }
   std::vector<double> breakpoints() const { return impl_->breakpoints(); }

@@ -52,8 +52,7 @@ struct HorizonCompassParameters {
     detail::require_finite("delta", delta);
     if (!(std::abs(delta) < 0.1)) throw InvalidParameter("delta", "|delta| < 0.1 rad", detail::format_value(delta));
     detail::require_finite("detuning", detuning);
-    if (!(std::abs(detuning) < 1))
-      throw InvalidParameter("detuning", "|detuning| < 1", detail::format_value(detuning));
+    if (!(std::abs(detuning) < 1)) throw InvalidParameter("detuning", "|detuning| < 1", detail::format_value(detuning));
     detail::require_finite("height_variation", height_variation);
     if (!(std::abs(height_variation) < 1))
       throw InvalidParameter("height_variation", "|height_variation| < 1", detail::format_value(height_variation));
@@ -82,7 +81,7 @@ struct NoPerturbation {
 /// The gyrohorizoncompass model (an OdeModel with a first integral |r|²).
 /// @tparam Base a BaseTrajectory; @tparam Perturbation callable (t, H, r, base) -> PerturbationTerms.
 template <class S = double, BaseTrajectory Base = AnyBaseTrajectory<S>, class Perturbation = NoPerturbation>
-  requires std::same_as<typename Base::Scalar, S>
+requires std::same_as<typename Base::Scalar, S>
 class HorizonCompass {
  public:
   using Scalar = S;
@@ -203,7 +202,8 @@ long integrate_horizon(const Model& model, double t0, const typename Model::Stat
   using S = typename Model::Scalar;
   detail::require_finite("t0", t0);
   detail::require_finite("t_end", t_end);
-  if (!(t_end >= t0)) throw InvalidParameter("t_end", "t_end >= t0 = " + detail::format_value(t0), detail::format_value(t_end));
+  if (!(t_end >= t0))
+    throw InvalidParameter("t_end", "t_end >= t0 = " + detail::format_value(t0), detail::format_value(t_end));
   detail::require_positive("dt_out", opt.dt_out);
   if constexpr (HasSpanCheck<std::decay_t<decltype(model.base())>>) model.base().check_span(t_end);
   std::vector<double> bps;
