@@ -14,7 +14,9 @@
 int main(int argc, char** argv) {
   const unsigned threads = argc > 1 ? unsigned(std::atoi(argv[1])) : std::max(1u, std::thread::hardware_concurrency());
   const gyro::GyrocompassParams<double> base{1.0, 0.3, 0.8, 0.0, 1.0};  // nondimensional (g = 1)
-  const auto seconds = [](auto t0) { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
+  const auto seconds = [](auto t0) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  };
 
   auto t0 = std::chrono::steady_clock::now();
   const auto one = gyro::stability_chart(base, {0.2, 2.0, 150}, {0.0, 0.3, 20}, 1);

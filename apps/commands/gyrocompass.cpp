@@ -25,7 +25,9 @@ namespace {
 
 /// "LO:HI:N" -> GridAxis. @throws InvalidParameter naming the option.
 gyro::GridAxis parse_range(const std::string& option, const std::string& text) {
-  const auto bad = [&] { return gyro::InvalidParameter(option, "LO:HI:N with finite LO < HI and N >= 2", "'" + text + "'"); };
+  const auto bad = [&] {
+    return gyro::InvalidParameter(option, "LO:HI:N with finite LO < HI and N >= 2", "'" + text + "'");
+  };
   const auto c1 = text.find(':');
   const auto c2 = c1 == std::string::npos ? c1 : text.find(':', c1 + 1);
   if (c2 == std::string::npos) throw bad();
@@ -89,7 +91,8 @@ int run_gyrocompass(const Options& o) {
   if (!o.omega_range.empty()) omega_axis = parse_range("omega-range", o.omega_range), omegas = axis_values(*omega_axis);
   if (!o.mu_range.empty()) mus = axis_values(parse_range("mu-range", o.mu_range));
   if (!o.p_range.empty()) p_axis = parse_range("p-range", o.p_range), ps = axis_values(*p_axis);
-  if (omegas.front() <= 0) throw gyro::InvalidParameter("omega-range", "LO > 0", gyro::detail::format_value(omegas.front()));
+  if (omegas.front() <= 0)
+    throw gyro::InvalidParameter("omega-range", "LO > 0", gyro::detail::format_value(omegas.front()));
   if (ps.front() <= 0) throw gyro::InvalidParameter("p-range", "LO > 0", gyro::detail::format_value(ps.front()));
 
   std::vector<gyro::GyrocompassParams<double>> pts;
@@ -121,8 +124,8 @@ int run_gyrocompass(const Options& o) {
     const bool st = r.stability == gyro::Stability::stable;
     unstable += !st;
     missed_by_41 += !st && r.criterion_41;
-    std::vector<double> row{r.params.omega, r.params.mu, r.invariants.a, r.invariants.b, r.max_abs_multiplier,
-                            st ? 1.0 : 0.0};
+    std::vector<double> row{r.params.omega, r.params.mu,          r.invariants.a,
+                            r.invariants.b, r.max_abs_multiplier, st ? 1.0 : 0.0};
     for (int i = 0; i < 4; ++i) row.push_back(r.multipliers[i].real()), row.push_back(r.multipliers[i].imag());
     row.push_back(r.params.p);
     row.push_back(double(static_cast<int>(r.stability)));

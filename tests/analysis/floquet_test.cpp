@@ -134,13 +134,12 @@ TEST_CASE("the monodromy of a constant system is exp(A T)", "[analysis][floquet]
   CHECK(std::abs(r.exponents[0].real()) < 1e-12);
 }
 
-TEST_CASE("det W equals exp of the integrated trace for a non-conservative system (Liouville)",
-          "[analysis][floquet]") {
+TEST_CASE("det W equals exp of the integrated trace for a non-conservative system (Liouville)", "[analysis][floquet]") {
   const auto r = gyro::floquet(Damped{});
   const double expected = std::exp(-0.3 * 2 * kPi);
   CHECK(std::abs(r.W.determinant() / expected - 1) < 1e-11);  // DOP853 at rtol 1e-12
   CHECK(r.liouville_residual < 1e-11);
-  CHECK_FALSE(r.palindromic_verdict);  // det W ≠ 1: not palindromic, the modulus decides
+  CHECK_FALSE(r.palindromic_verdict);       // det W ≠ 1: not palindromic, the modulus decides
   CHECK(r.stability == Stability::stable);  // |λ| < 1: damped
   CHECK(r.max_abs_multiplier < 1);
 }

@@ -52,8 +52,8 @@ TEST_CASE("the printed x31 line and the x34 label of (2.10) are OCR slips", "[an
   const Gyrocompass<double> m(kBase);
   const double t = 2.9;
   const auto X = gyro::series_terms<1>(m, t);
-  CHECK(std::abs(X[1](2, 3)) < 1e-14);   // x34 ≡ 0 (diagonal block of X1)
-  CHECK(std::abs(X[1](1, 3)) > 0.1);     // x24 ≠ 0
+  CHECK(std::abs(X[1](2, 3)) < 1e-14);  // x34 ≡ 0 (diagonal block of X1)
+  CHECK(std::abs(X[1](1, 3)) > 0.1);    // x24 ≠ 0
   const auto& q = kBase;
   const double w = q.omega, nu = q.nu, p = q.p, wmn = w - nu, wpn = w + nu;
   const double literal = 1 / (2 * q.g) * (w * nu * wmn - p * p) / (p * wmn * wmn - p * p) *
@@ -79,8 +79,8 @@ TEST_CASE("the paper's (3.3)-(3.4) are the invariants of the truncated W0 + mu W
     const auto w = gyro::gyrocompass_w1_w2(q);
     CHECK(std::abs(paper.a0 - corr.a0) < 1e-14);  // the μ⁰ terms are right
     CHECK(std::abs(paper.b0 - corr.b0) < 1e-14);
-    CHECK(paper.a2 == 0);                          // printed: no μ² term in a
-    CHECK(std::abs(corr.a2) > 0.1);                // but tr W2 ≠ 0
+    CHECK(paper.a2 == 0);            // printed: no μ² term in a
+    CHECK(std::abs(corr.a2) > 0.1);  // but tr W2 ≠ 0
     // printed b2 = −tr(W1²)/4: the X2 contribution is missing
     CHECK(std::abs(paper.b2 + (w[0] * w[0]).trace() / 4) < 1e-12 * std::abs(paper.b2));
     CHECK(std::abs(paper.b2 - corr.b2) > 0.1);

@@ -55,8 +55,7 @@ struct SlowMode {
 
 }  // namespace
 
-TEST_CASE("the combination tongue (nu+p)/omega = 1 is a complex quadruplet of width O(mu)",
-          "[analysis][resonance]") {
+TEST_CASE("the combination tongue (nu+p)/omega = 1 is a complex quadruplet of width O(mu)", "[analysis][resonance]") {
   const double c = kBase.nu + kBase.p;
   const auto t1 = tongue_near(c, 0.15, 0.05), t2 = tongue_near(c, 0.15, 0.1);
   CHECK(t1.kind == Stability::complex_quadruplet);
@@ -85,20 +84,20 @@ TEST_CASE("odd k of (4.4)-(4.5), even k of the sum and the difference resonances
   // the spacing 0.03 %): all stable, multipliers on the circle to the integration accuracy.
   constexpr double kOnCircle = 1e-9;
   const double nu = kBase.nu, p = kBase.p;
-  CHECK(max_growth_near(2 * p / 1, 0.02, 0.1, 121) < kOnCircle);   // (4.4) k = 1
-  CHECK(max_growth_near(2 * p / 3, 0.02, 0.1, 121) < kOnCircle);   // (4.4) k = 3
-  CHECK(max_growth_near(2 * nu / 1, 0.02, 0.1, 121) < kOnCircle);  // (4.5) k = 1
+  CHECK(max_growth_near(2 * p / 1, 0.02, 0.1, 121) < kOnCircle);     // (4.4) k = 1
+  CHECK(max_growth_near(2 * p / 3, 0.02, 0.1, 121) < kOnCircle);     // (4.4) k = 3
+  CHECK(max_growth_near(2 * nu / 1, 0.02, 0.1, 121) < kOnCircle);    // (4.5) k = 1
   CHECK(max_growth_near((nu + p) / 2, 0.02, 0.1, 121) < kOnCircle);  // sum, k = 2
-  CHECK(max_growth_near(p - nu, 0.02, 0.1, 121) < kOnCircle);      // difference, k = 1
+  CHECK(max_growth_near(p - nu, 0.02, 0.1, 121) < kOnCircle);        // difference, k = 1
 }
 
 TEST_CASE("a point where (4.1) says stable and the multipliers say unstable", "[analysis][resonance][criterion]") {
   auto q = kBase;
   q.omega = kBase.nu + kBase.p;  // inside the combination tongue
   const auto pt = gyro::gyrocompass_stability(q);
-  CHECK(pt.criterion_41);                          // |Re λ| < 1 for all four
+  CHECK(pt.criterion_41);  // |Re λ| < 1 for all four
   CHECK(pt.stability == Stability::complex_quadruplet);
-  CHECK(pt.max_abs_multiplier > 1.001);            // growth far above the integration error
+  CHECK(pt.max_abs_multiplier > 1.001);  // growth far above the integration error
   for (int i = 0; i < 4; ++i) CHECK(std::abs(pt.multipliers[i].imag()) > 0.1);  // none real
   // at the parametric tongue (4.1) does notice: a real multiplier beyond −1 or 1
   q.omega = tongue_near(kBase.p, 0.03, 0.1).center();  // the tongue is shifted O(μ²) off ω = p

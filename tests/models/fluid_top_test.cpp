@@ -12,9 +12,9 @@ using gyro::FluidTopParams;
 TEST_CASE("the printed cubic has the eigenvalues of the variational system as roots", "[models][fluid_top]") {
   // Companion-matrix roots vs eigenvalues of B/ω: two QR iterations on 3×3 matrices, both backward stable, so
   // simple roots agree to ~1e-13 of the coefficient scale.
-  for (const FluidTopParams& q : {FluidTopParams{}, FluidTopParams{1.0, 1.5, 0.2, 0.3, 0.1, 2.0, 1.0},
-                                  FluidTopParams{2.0, 0.8, 0.5, 0.4, 0.35, 1.0, 4.0},
-                                  FluidTopParams{1.0, 1.2, 0.1, 0.1, 0.7, -0.5, 2.0}}) {
+  for (const FluidTopParams& q :
+       {FluidTopParams{}, FluidTopParams{1.0, 1.5, 0.2, 0.3, 0.1, 2.0, 1.0},
+        FluidTopParams{2.0, 0.8, 0.5, 0.4, 0.35, 1.0, 4.0}, FluidTopParams{1.0, 1.2, 0.1, 0.1, 0.7, -0.5, 2.0}}) {
     const FluidTop top(q);
     const auto a = top.cubic_roots(), b = top.eigen_roots();
     CAPTURE(q.A, q.C, q.mu, q.R, q.omega);

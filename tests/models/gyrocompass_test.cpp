@@ -19,8 +19,7 @@ TEST_CASE("the paper's example gives mu = 0.097 and a 4-minute circulation perio
   // 30 kn, T_c = 4 min, φ = 70° (section 2): μ = v/(RU cos φ) = 15.433/(6.371e6 · 7.292e-5 · 0.342) = 0.0971
   const auto q = Gyrocompass<double>::params_of(GyrocompassPhysical{});
   CHECK(std::abs(q.mu - 0.097) < 5e-4);  // the paper prints three decimals
-  CHECK(std::abs(q.mu - 15.4333333333333 / (6.371e6 * 7.2921150e-5 * std::cos(70 * std::numbers::pi / 180))) <
-        1e-12);
+  CHECK(std::abs(q.mu - 15.4333333333333 / (6.371e6 * 7.2921150e-5 * std::cos(70 * std::numbers::pi / 180))) < 1e-12);
   CHECK(std::abs(q.omega - 2 * std::numbers::pi / 240) < 1e-15);
   CHECK(std::abs(q.nu - std::sqrt(9.81 / 6.371e6)) < 1e-18);  // g = ν²R
 }

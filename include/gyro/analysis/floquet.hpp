@@ -95,7 +95,8 @@ MatrixOf<M> fundamental_matrix(const M& model, typename M::Scalar t, const Floqu
   detail::require_non_negative("t", t);
   detail::MatrixOdeModel<M> mm(model);
   const MatrixOf<M> I = MatrixOf<M>::Identity();
-  const typename detail::MatrixOdeModel<M>::State x0 = Eigen::Map<const typename detail::MatrixOdeModel<M>::State>(I.data());
+  const typename detail::MatrixOdeModel<M>::State x0 =
+      Eigen::Map<const typename detail::MatrixOdeModel<M>::State>(I.data());
   const auto r = integrate(mm, Scalar(0), x0, t, NoObserver{}, opt.driver);
   return Eigen::Map<const MatrixOf<M>>(r.x.data());
 }
@@ -139,9 +140,12 @@ enum class Stability {
 
 inline std::string_view to_string(Stability s) {
   switch (s) {
-    case Stability::stable: return "stable";
-    case Stability::real_pair: return "unstable (real pair: parametric)";
-    case Stability::complex_quadruplet: return "unstable (complex quadruplet: combination)";
+    case Stability::stable:
+      return "stable";
+    case Stability::real_pair:
+      return "unstable (real pair: parametric)";
+    case Stability::complex_quadruplet:
+      return "unstable (complex quadruplet: combination)";
   }
   return "?";
 }
@@ -179,16 +183,16 @@ struct FloquetResult {
   using Matrix = Eigen::Matrix<Scalar, N, N>;
   using ComplexVector = Eigen::Matrix<std::complex<Scalar>, N, 1>;
   Scalar period = 0;
-  Matrix W;                         ///< monodromy matrix X(T)
-  ComplexVector multipliers;        ///< eigenvalues λ of W, sorted by decreasing |λ|
-  ComplexVector exponents;          ///< Floquet exponents log(λ)/T (principal branch)
-  Scalar max_abs_multiplier = 0;    ///< max |λ|
+  Matrix W;                       ///< monodromy matrix X(T)
+  ComplexVector multipliers;      ///< eigenvalues λ of W, sorted by decreasing |λ|
+  ComplexVector exponents;        ///< Floquet exponents log(λ)/T (principal branch)
+  Scalar max_abs_multiplier = 0;  ///< max |λ|
   Stability stability = Stability::stable;
-  bool criterion_41 = true;         ///< the paper's (4.1) (insufficient; for comparison)
+  bool criterion_41 = true;                  ///< the paper's (4.1) (insufficient; for comparison)
   PalindromicInvariants<Scalar> invariants;  ///< a, b (meaningful for N = 4; for N = 2, a = tr W/2)
-  bool palindromic_verdict = false; ///< the verdict came from u = λ + 1/λ (N = 2 or 4, palindromic W)
-  Scalar liouville_residual = 0;    ///< |det W / exp(∫₀ᵀ tr A) − 1|
-  Scalar palindromy_residual = 0;   ///< max_k |c_k − c_{N−k}| of det(λE − W) = Σ c_k λ^k (c_N = 1)
+  bool palindromic_verdict = false;          ///< the verdict came from u = λ + 1/λ (N = 2 or 4, palindromic W)
+  Scalar liouville_residual = 0;             ///< |det W / exp(∫₀ᵀ tr A) − 1|
+  Scalar palindromy_residual = 0;            ///< max_k |c_k − c_{N−k}| of det(λE − W) = Σ c_k λ^k (c_N = 1)
   Scalar symplecticity_residual = std::numeric_limits<Scalar>::quiet_NaN();  ///< ‖WᵀJW − J‖∞/‖J‖∞, if J declared
 };
 
@@ -239,8 +243,8 @@ Eigen::Matrix<Scalar, N, N> balanced(Eigen::Matrix<Scalar, N, N> A) {
 
 /// Analyses a monodromy matrix already computed (the verdict and residuals; `trace_integral` = ∫₀ᵀ tr A).
 template <class Scalar, int N>
-FloquetResult<Scalar, N> analyze_monodromy(const Eigen::Matrix<Scalar, N, N>& W, Scalar period,
-                                           Scalar trace_integral, Scalar tol) {
+FloquetResult<Scalar, N> analyze_monodromy(const Eigen::Matrix<Scalar, N, N>& W, Scalar period, Scalar trace_integral,
+                                           Scalar tol) {
   FloquetResult<Scalar, N> r;
   r.period = period;
   r.W = W;
@@ -299,7 +303,7 @@ FloquetResult<typename M::Scalar, M::kStateSize> floquet(const M& model, const F
   opt.validate();
   const auto W = monodromy(model, opt);
   auto r = analyze_monodromy<S, M::kStateSize>(W, model.period(), trace_integral(model, opt.liouville_points),
-                                                S(opt.stability_tolerance));
+                                               S(opt.stability_tolerance));
   if constexpr (HasSymplecticForm<M>) {
     const MatrixOf<M> J = model.symplectic_form();
     r.symplecticity_residual =

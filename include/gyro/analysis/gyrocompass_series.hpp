@@ -48,7 +48,7 @@ Eigen::Matrix<S, 4, 4> gyrocompass_x1(const GyrocompassParams<S>& q, S t) {
   using std::sin;
   const S g = q.g, nu = q.nu, p = q.p, w = q.omega;
   const S wmn = w - nu, wpn = w + nu, wmp = w - p, wpp = w + p;
-  const S Dnm = wmn * wmn - p * p, Dnp = wpn * wpn - p * p;   // (ω ∓ ν)² − p²
+  const S Dnm = wmn * wmn - p * p, Dnp = wpn * wpn - p * p;      // (ω ∓ ν)² − p²
   const S Dpm = wmp * wmp - nu * nu, Dpp = wpp * wpp - nu * nu;  // (ω ∓ p)² − ν²
   // the building blocks of (2.11)
   const S sn_m = wmn * sin(p * t) - p * sin(wmn * t), sn_p = wpn * sin(p * t) - p * sin(wpn * t);
@@ -118,9 +118,9 @@ struct GyrocompassEigenbasis {
     using C = std::complex<S>;
     const C i(0, 1);
     V.setZero();
-    V(0, 0) = q.g, V(1, 0) = i * q.nu;             // A0 (g, iν, 0, 0) = iν (g, iν, 0, 0)
+    V(0, 0) = q.g, V(1, 0) = i * q.nu;  // A0 (g, iν, 0, 0) = iν (g, iν, 0, 0)
     V(0, 1) = q.g, V(1, 1) = -i * q.nu;
-    V(2, 2) = 1, V(3, 2) = -i * q.g / q.p;          // A0 (0, 0, 1, −ig/p) = ip (…)
+    V(2, 2) = 1, V(3, 2) = -i * q.g / q.p;  // A0 (0, 0, 1, −ig/p) = ip (…)
     V(2, 3) = 1, V(3, 3) = i * q.g / q.p;
     d << i * q.nu, -i * q.nu, i * q.p, -i * q.p;
     Vinv = V.inverse();
@@ -141,7 +141,8 @@ std::array<Eigen::Matrix<S, 4, 4>, K + 1> series_terms(const Gyrocompass<S>& mod
   for (int i = 0; i < 4; ++i) x0[5 * i] = 1;  // X0(0) = E, Xk(0) = 0
   const auto r = integrate(ode, S(0), x0, t, NoObserver{}, opt);
   std::array<Eigen::Matrix<S, 4, 4>, K + 1> out;
-  for (int k = 0; k <= K; ++k) out[static_cast<std::size_t>(k)] = Eigen::Map<const Eigen::Matrix<S, 4, 4>>(r.x.data() + 16 * k);
+  for (int k = 0; k <= K; ++k)
+    out[static_cast<std::size_t>(k)] = Eigen::Map<const Eigen::Matrix<S, 4, 4>>(r.x.data() + 16 * k);
   return out;
 }
 

@@ -36,7 +36,7 @@ struct StabilityPoint {
   PalindromicInvariants<double> invariants;
   double max_abs_multiplier = 0;
   Stability stability = Stability::stable;
-  bool criterion_41 = true;   ///< the paper's (4.1) (insufficient)
+  bool criterion_41 = true;  ///< the paper's (4.1) (insufficient)
   Eigen::Vector4cd multipliers = Eigen::Vector4cd::Zero();
 };
 
@@ -48,10 +48,10 @@ inline StabilityPoint gyrocompass_stability(const GyrocompassParams<double>& q, 
 
 /// An interval of a scanned parameter where the zero solution is unstable.
 struct UnstableInterval {
-  double lo = 0, hi = 0;           ///< edges, located by bisection
+  double lo = 0, hi = 0;                  ///< edges, located by bisection
   Stability kind = Stability::real_pair;  ///< the kind at the most unstable scanned point
-  double max_abs_multiplier = 1;   ///< the largest max |λ| among the scanned points inside
-  double at = 0;                   ///< where that was
+  double max_abs_multiplier = 1;          ///< the largest max |λ| among the scanned points inside
+  double at = 0;                          ///< where that was
   double width() const { return hi - lo; }
   double center() const { return (lo + hi) / 2; }
 };
@@ -66,7 +66,8 @@ struct GridAxis {
     detail::require_finite(std::string(name) + " hi", hi);
     if (n < 1) throw InvalidParameter(std::string(name) + " n", "an integer >= 1", std::to_string(n));
     if (n > 1 && !(hi > lo))
-      throw InvalidParameter(std::string(name) + " hi", "hi > lo = " + detail::format_value(lo), detail::format_value(hi));
+      throw InvalidParameter(std::string(name) + " hi", "hi > lo = " + detail::format_value(lo),
+                             detail::format_value(hi));
   }
 };
 
@@ -144,7 +145,7 @@ inline std::vector<UnstableInterval> tongues_in_p(const GyrocompassParams<double
 
 /// A resonance ω = (frequency)/k of the unperturbed system, and whether theory says it destabilises.
 struct ResonanceCandidate {
-  std::string family;   ///< "(4.4) p/w=k/2", "(4.5) nu/w=k/2", "(nu+p)/w=k", "|nu-p|/w=k"
+  std::string family;  ///< "(4.4) p/w=k/2", "(4.5) nu/w=k/2", "(nu+p)/w=k", "|nu-p|/w=k"
   int k = 0;
   double omega = 0;
   bool destabilises = false;  ///< even k for (4.4)/(4.5), odd k for the sum, never for the difference

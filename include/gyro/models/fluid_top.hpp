@@ -30,13 +30,13 @@
 namespace gyro {
 
 struct FluidTopParams {
-  double A = 1.0;     ///< equatorial moment of inertia of the shell [kg·m²] (> 0)
-  double C = 1.5;     ///< polar moment of inertia of the shell [kg·m²] (> 0)
-  double A2 = 0.2;    ///< equatorial moment of the fluid [kg·m²] (>= 0)
-  double C2 = 0.3;    ///< polar moment of the fluid [kg·m²] (>= 0)
-  double mu = 0.1;    ///< cavity parameter [-] (>= 0)
-  double R = 1.0;     ///< gravity-moment parameter [N·m] (finite)
-  double omega = 3.0; ///< spin rate [rad/s] (> 0)
+  double A = 1.0;      ///< equatorial moment of inertia of the shell [kg·m²] (> 0)
+  double C = 1.5;      ///< polar moment of inertia of the shell [kg·m²] (> 0)
+  double A2 = 0.2;     ///< equatorial moment of the fluid [kg·m²] (>= 0)
+  double C2 = 0.3;     ///< polar moment of the fluid [kg·m²] (>= 0)
+  double mu = 0.1;     ///< cavity parameter [-] (>= 0)
+  double R = 1.0;      ///< gravity-moment parameter [N·m] (finite)
+  double omega = 3.0;  ///< spin rate [rad/s] (> 0)
 };
 
 class FluidTop {
@@ -56,7 +56,7 @@ class FluidTop {
     detail::require_positive("omega", q.omega);
     const double Cs = q.C + q.C2;
     B_ << q.omega * (Cs - q.A - q.A2 * q.mu) / q.A, -q.omega * q.A2 * (1 - q.mu) / q.A, -q.R / q.A,  //
-        q.omega * q.mu, -q.omega * q.mu, 0,                                                           //
+        q.omega * q.mu, -q.omega * q.mu, 0,                                                          //
         1, 0, -q.omega;
   }
 
@@ -67,8 +67,7 @@ class FluidTop {
   /// The printed cubic's coefficients (c3, c2, c1, c0) in λ1 = λ/ω.
   Eigen::Vector4d cubic() const {
     const double A = q_.A, A2 = q_.A2, mu = q_.mu, Cs = q_.C + q_.C2, r = q_.R / (q_.omega * q_.omega);
-    return {A, A * (2 + mu) + A2 * mu - Cs, r + A * (1 + 2 * mu) + 2 * A2 * mu - Cs * (1 + mu),
-            mu * (r + A + A2 - Cs)};
+    return {A, A * (2 + mu) + A2 * mu - Cs, r + A * (1 + 2 * mu) + 2 * A2 * mu - Cs * (1 + mu), mu * (r + A + A2 - Cs)};
   }
 
   /// The cubic's discriminant 18abcd − 4b³d + b²c² − 4ac³ − 27a²d² (≥ 0 ⇔ three real roots).

@@ -26,22 +26,22 @@ namespace gyro {
 /// The parameters of (2.1), all in SI units.
 template <class Scalar = double>
 struct GyrocompassParams {
-  Scalar g = Scalar(9.81);          ///< gravity [m/s²], g = ν²R
-  Scalar nu = Scalar(1.2409e-3);    ///< Schuler frequency ν = √(g/R) [rad/s]
-  Scalar p = Scalar(0.02);          ///< compass frequency p = √(Pls)/(2B sin ε0) [rad/s]
-  Scalar mu = Scalar(0);            ///< circulation parameter μ = v/(RU cos φ) [-]
-  Scalar omega = Scalar(0.0261799); ///< circulation frequency ω = 2π/T_c [rad/s]
+  Scalar g = Scalar(9.81);           ///< gravity [m/s²], g = ν²R
+  Scalar nu = Scalar(1.2409e-3);     ///< Schuler frequency ν = √(g/R) [rad/s]
+  Scalar p = Scalar(0.02);           ///< compass frequency p = √(Pls)/(2B sin ε0) [rad/s]
+  Scalar mu = Scalar(0);             ///< circulation parameter μ = v/(RU cos φ) [-]
+  Scalar omega = Scalar(0.0261799);  ///< circulation frequency ω = 2π/T_c [rad/s]
 };
 
 /// The physical description of the same problem: ship, manoeuvre, latitude and the compass frequency.
 struct GyrocompassPhysical {
-  double speed_kn = 30;          ///< ship speed v [knots]
-  double circulation_min = 4;    ///< circulation period T_c [min]
-  double latitude_deg = 70;      ///< latitude φ [deg], |φ| < 90
-  double p = 0.02;               ///< compass frequency [rad/s] (see compass_frequency)
-  double earth_radius = 6.371e6; ///< R [m]
+  double speed_kn = 30;              ///< ship speed v [knots]
+  double circulation_min = 4;        ///< circulation period T_c [min]
+  double latitude_deg = 70;          ///< latitude φ [deg], |φ| < 90
+  double p = 0.02;                   ///< compass frequency [rad/s] (see compass_frequency)
+  double earth_radius = 6.371e6;     ///< R [m]
   double earth_rate = 7.2921150e-5;  ///< U [rad/s]
-  double gravity = 9.81;         ///< g [m/s²]
+  double gravity = 9.81;             ///< g [m/s²]
 };
 
 /// p = √(P l s)/(2 B sin ε0) (1.4): P [N], l [m], s [N·m], B [N·m·s], ε0 [rad] (sin ε0 ≈ sin φ).
@@ -132,8 +132,8 @@ class Gyrocompass {
   /// The same model in another scalar type.
   template <class NewScalar>
   Gyrocompass<NewScalar> cast() const {
-    return Gyrocompass<NewScalar>({NewScalar(prm_.g), NewScalar(prm_.nu), NewScalar(prm_.p), NewScalar(prm_.mu),
-                                   NewScalar(prm_.omega)});
+    return Gyrocompass<NewScalar>(
+        {NewScalar(prm_.g), NewScalar(prm_.nu), NewScalar(prm_.p), NewScalar(prm_.mu), NewScalar(prm_.omega)});
   }
 
  private:
