@@ -4,6 +4,7 @@
 #include <iostream>
 #include <memory>
 #include <numbers>
+#include <algorithm>
 #include <optional>
 #include <string>
 
@@ -11,6 +12,7 @@
 #include "cli/csv.hpp"
 #include "cli/run_control.hpp"
 #include "cli/summary.hpp"
+#include "gyro/analysis/marked_point_averaging.hpp"
 #include "gyro/analysis/marked_points.hpp"
 #include "gyro/models/cardan_gyro.hpp"
 #include "gyro/ode/driver.hpp"
@@ -41,7 +43,7 @@ struct Options {
   std::string scenario = "none";
   CardanParameters par;
   double alpha0 = 0.3, beta0 = 0.2;
-  std::string push = "compensating";
+  std::string push;  // default: compensating (direct), released (averaged)
   std::optional<double> chi1, chi2;
   std::optional<double> t_end, revolutions;
   double dt_out = 0;  // 0: chosen from the span
@@ -49,7 +51,70 @@ struct Options {
   std::string driver = "auto";
   std::string out = "-", marks, summary;
   long max_steps = 1'000'000'000;
+  // --driver averaged
+  std::string macro = "adaptive";
+  double t1_periods = 150, macro_tol = 1e-8;
+  int micro_cycles = 4;
 };
+
+/// `--driver averaged`: the marked-point averaging driver (include/gyro/analysis/marked_point_averaging.hpp).
+int run_averaged(const Options& o, const CardanGyro<double>& gyro, const CardanInitial& ic, double t_end,
+                 const gyro::Tolerances& tol) {
+  gyro::AveragingOptions ao;
+  if (o.macro == "paper") ao.macro = gyro::AveragingOptions::Macro::paper;
+  else if (o.macro != "adaptive") throw gyro::InvalidParameter("macro", "paper or adaptive", "'" + o.macro + "'");
+  ao.t1_periods = o.t1_periods;
+  ao.micro_cycles = o.micro_cycles;
+  ao.macro_tol = o.macro_tol;
+  ao.fit_degree = std::min(3, o.micro_cycles);
+  gyro::Dop853Options micro;
+  micro.tolerances = tol;
+  micro.max_steps = o.max_steps;
+  ao.micro = micro;
+  // open the outputs before the run, so a bad path fails first
+  gyro::cli::CsvWriter csv(o.out, {"t", "alpha", "beta", "alpha_dot", "beta_dot", "first_integral_residual"});
+  std::unique_ptr<gyro::cli::CsvWriter> marks;
+  if (!o.marks.empty())
+    marks = std::make_unique<gyro::cli::CsvWriter>(o.marks, std::vector<std::string>{"t", "alpha", "beta", "kind", "F"}, "marks");
+  const auto res = gyro::marked_point_average(gyro, ic, t_end, ao);
+  const double E0 = gyro.first_integral(0, ic.state(gyro));
+  const auto row = [&](double t, double a, double b, double ad, double bd) {
+    csv.row({t, a, b, ad, bd, gyro.first_integral(t, CardanGyro<double>::State(a, b, ad, bd)) - E0});
+  };
+  for (const auto& m : res.macro_points) row(m.t, m.alpha, m.beta, m.alpha_dot, m.beta_dot);
+  const auto& f = res.final_point;
+  if (res.macro_points.empty() || f.t > res.macro_points.back().t) row(f.t, f.alpha, f.beta, f.alpha_dot, f.beta_dot);
+  if (marks) {
+    std::vector<gyro::MarkedPoint<double>> all(res.first_kind);
+    all.insert(all.end(), res.second_kind.begin(), res.second_kind.end());
+    std::sort(all.begin(), all.end(), [](const auto& x, const auto& y) { return x.t < y.t; });
+    for (const auto& m : all) marks->row({m.t, m.alpha, m.beta, static_cast<double>(static_cast<int>(m.kind)), m.F});
+  }
+  gyro::cli::Summary s;
+  s.add("model", "cardan gyro (seed 000), marked-point averaging (section 5)");
+  s.add("scenario", o.scenario);
+  s.add("driver", "averaged (" + o.macro + " macro step; micro: dop853)");
+  s.add("mu = omega/Omega", gyro.parameters().mu());
+  s.add("t_end [s]", t_end);
+  s.add("final first-kind point t [s]", f.t);
+  s.add("final alpha [rad]", f.alpha);
+  s.add("final beta [rad]", f.beta);
+  s.add("return time t_N [s]", res.return_time ? *res.return_time : std::nan(""));
+  s.add("return time T = 2pi/(omega Phi0) [s]", gyro.return_time());
+  s.add("strip width [rad]", res.strip_width);
+  s.add("macro steps", res.macro_steps);
+  s.add("rejected macro steps", res.rejected_macro_steps);
+  s.add("micro cycles integrated", res.micro_cycles);
+  s.add("nutation cycles skipped", res.skipped_cycles);
+  s.add("fallback", res.fallback.empty() ? "none" : res.fallback);
+  s.add("rows written", csv.rows());
+  s.add("wall time [s]", res.wall_seconds);
+  s.add("status", "completed");
+  std::cerr << "gyro cardan summary:\n";
+  s.print(std::cerr);
+  if (!o.summary.empty()) s.write_json(o.summary);
+  return gyro::cli::kExitOk;
+}
 
 int run(const Options& o) {
   CardanParameters par = o.par;
@@ -60,9 +125,9 @@ int run(const Options& o) {
   if (o.chi1 || o.chi2) {
     if (!(o.chi1 && o.chi2)) throw gyro::InvalidParameter("chi1/chi2", "both --chi1 and --chi2", "only one");
     ic = {o.alpha0, o.beta0, *o.chi1, *o.chi2};
-  } else if (o.push == "compensating") {
+  } else if (o.push == "compensating" || (o.push.empty() && o.driver != "averaged")) {
     ic = CardanInitial::compensating(gyro, o.alpha0, o.beta0);
-  } else if (o.push == "released") {
+  } else if (o.push == "released" || o.push.empty()) {
     ic = CardanInitial::released(o.alpha0, o.beta0);
   } else {
     throw gyro::InvalidParameter("push", "compensating or released", "'" + o.push + "'");
@@ -84,6 +149,7 @@ int run(const Options& o) {
   tol.rtol = o.rtol;
   tol.atol = o.atol;
   tol.validate(4);
+  if (o.driver == "averaged") return run_averaged(o, gyro, ic, t_end, tol);
   // dop853 is the fastest driver for this non-stiff model at every tolerance (bench/nutation_throughput)
   const std::string driver = o.driver == "auto" ? "dop853" : o.driver;
   gyro::DriverOptions dopt = gyro::driver_options(driver, tol);
@@ -173,8 +239,9 @@ const bool registered = gyro::cli::register_command(
        sub.add_option("--Omega", o->par.Omega, "rotor axial rate Omega [rad/s], != 0")->capture_default_str();
        sub.add_option("--alpha0", o->alpha0, "alpha(0) [rad]")->capture_default_str();
        sub.add_option("--beta0", o->beta0, "beta(0) [rad], |beta0| < pi/2")->capture_default_str();
-       sub.add_option("--push", o->push, "initial rates: compensating (chi = chi*) or released (chi = 0)")
-           ->capture_default_str();
+       sub.add_option("--push", o->push,
+                      "initial rates: compensating (chi = chi*) or released (chi = 0); default: compensating, "
+                      "released with --driver averaged (the compensating push leaves no nutation to step over)");
        sub.add_option("--chi1", o->chi1, "alpha_dot(0)/omega (with --chi2, overrides --push)");
        sub.add_option("--chi2", o->chi2, "beta_dot(0)/omega");
        sub.add_option("--t-end", o->t_end, "end time [s] (default: one base revolution; earth: 600 s)");
@@ -183,9 +250,17 @@ const bool registered = gyro::cli::register_command(
        sub.add_option("--rtol", o->rtol, "relative tolerance")->capture_default_str();
        sub.add_option("--atol", o->atol, "absolute tolerance")->capture_default_str();
        sub.add_option("--driver", o->driver, "auto, dop853, cvode-adams, cvode-adams-fixed-point, cvode-bdf, "
-                                             "arkode-fehlberg78, arkode-verner65, arkode-dp745")
+                                             "arkode-fehlberg78, arkode-verner65, arkode-dp745, or averaged "
+                                             "(marked-point averaging, section 5)")
            ->capture_default_str();
        sub.add_option("--max-steps", o->max_steps, "step limit")->capture_default_str();
+       sub.add_option("--macro", o->macro, "averaged: paper (Euler step over t1) or adaptive (error-controlled)")
+           ->capture_default_str();
+       sub.add_option("--t1-periods", o->t1_periods, "averaged, paper: extrapolation span in nutation periods")
+           ->capture_default_str();
+       sub.add_option("--micro-cycles", o->micro_cycles, "averaged: nutation cycles per micro-integration")
+           ->capture_default_str();
+       sub.add_option("--macro-tol", o->macro_tol, "averaged, adaptive: macro tolerance [rad]")->capture_default_str();
        sub.add_option("--out", o->out, "trajectory CSV (- = stdout)")->capture_default_str();
        sub.add_option("--marks", o->marks, "marked points CSV: t,alpha,beta,kind,F (kind 1: min of F, 2: max)");
        sub.add_option("--summary", o->summary, "write the summary as JSON");

@@ -50,3 +50,13 @@ gyro_cli_test("SIGINT stops the run, exits 130 and leaves a valid CSV" 130 "inte
               --csv ${OUT}/int.csv 6 -- timeout --preserve-status -s INT 1 ${GYRO} cardan --Omega 1e5 --revolutions 50 --dt-out 1e-4 --out ${OUT}/int.csv)
 gyro_cli_test("the marked points CSV has the documented columns" 0 "marked points, first kind"
               --csv ${OUT}/marks.csv 5 -- ${GYRO} cardan --push released --t-end 0.05 --out ${OUT}/m.csv --marks ${OUT}/marks.csv)
+gyro_cli_test("the averaged driver writes the marked trajectory and the marked points" 0 "macro steps"
+              --csv ${OUT}/avg.csv 6 -- ${GYRO} cardan --driver averaged --Omega 1e4 --out ${OUT}/avg.csv --marks ${OUT}/avg-marks.csv)
+gyro_cli_test("the averaged driver's marks CSV is valid" 0 "fallback +none"
+              --csv ${OUT}/avg-marks2.csv 5 -- ${GYRO} cardan --driver averaged --Omega 1e4 --out ${OUT}/avg2.csv --marks ${OUT}/avg-marks2.csv)
+gyro_cli_test("an unknown macro method is rejected" 2 "macro: expected paper or adaptive, got 'euler'"
+              -- ${GYRO} cardan --driver averaged --macro euler --out ${OUT}/x.csv)
+gyro_cli_test("too few micro cycles are rejected by name" 2 "micro-cycles: expected an integer in 2..100, got 1"
+              -- ${GYRO} cardan --driver averaged --micro-cycles 1 --out ${OUT}/x.csv)
+gyro_cli_test("the averaged driver says when it falls back to direct integration" 0 "fallback +(no first-kind marked point|the first-kind marked points do not come once)"
+              -- ${GYRO} cardan --driver averaged --push compensating --Omega 1e3 --out ${OUT}/avg3.csv)
