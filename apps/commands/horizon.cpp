@@ -29,11 +29,11 @@ struct Options {
   double speed = 0, course_deg = 0;
   std::string route = "rhumb";
   std::string manoeuvre = "none";
-  double manoeuvre_start = 3600;     // [s]
-  double speed_final = 10;           // speed-change [m/s]
-  double manoeuvre_duration = 600;   // speed-change [s]
-  double turn_angle_deg = 90;        // turn
-  double turn_rate_deg_s = 1;        // turn, circulation [deg/s]
+  double manoeuvre_start = 3600;    // [s]
+  double speed_final = 10;          // speed-change [m/s]
+  double manoeuvre_duration = 600;  // speed-change [s]
+  double turn_angle_deg = 90;       // turn
+  double turn_rate_deg_s = 1;       // turn, circulation [deg/s]
   double delta = 0, detuning = 0;
   double tilt0_arcmin = 0, tilt0_azimuth_deg = 0;
   std::string start = "ideal";
@@ -56,13 +56,12 @@ gyro::AnyBaseTrajectory<double> make_base(const Options& o, const gyro::EarthPar
     return gyro::straight_run<double>(E, start, course, o.speed, route);
   }
   if (o.manoeuvre == "speed-change")
-    return gyro::speed_change<double>(E, start, course, o.speed, o.speed_final, o.manoeuvre_start,
-                                      o.manoeuvre_duration, route);
+    return gyro::speed_change<double>(E, start, course, o.speed, o.speed_final, o.manoeuvre_start, o.manoeuvre_duration,
+                                      route);
   if (o.manoeuvre == "turn")
     return gyro::turn<double>(E, start, course, o.speed, o.manoeuvre_start, deg(o.turn_angle_deg),
                               deg(o.turn_rate_deg_s), route);
-  if (o.manoeuvre == "circulation")
-    return gyro::circulation<double>(E, start, course, o.speed, deg(o.turn_rate_deg_s));
+  if (o.manoeuvre == "circulation") return gyro::circulation<double>(E, start, course, o.speed, deg(o.turn_rate_deg_s));
   throw gyro::InvalidParameter("manoeuvre", "none, speed-change, turn or circulation", "'" + o.manoeuvre + "'");
 }
 
@@ -116,8 +115,8 @@ int run(const Options& o) {
   const auto x0 = o.start == "steady" ? compass.steady_start(0)
                                       : compass.tilted_start(0, tilt * std::cos(az0), tilt * std::sin(az0));
 
-  gyro::cli::CsvWriter csv(o.out, {"t", "tilt_n", "tilt_e", "azimuth_error", "latitude_deg", "longitude_deg",
-                                   "norm_r_minus_1", "h_dot_r"});
+  gyro::cli::CsvWriter csv(
+      o.out, {"t", "tilt_n", "tilt_e", "azimuth_error", "latitude_deg", "longitude_deg", "norm_r_minus_1", "h_dot_r"});
   gyro::cli::Progress progress(0, o.t_end);
   const auto ship = [&](double t) {
     const auto b = compass.base().sample(t);
@@ -132,19 +131,22 @@ int run(const Options& o) {
   hopt.rtol = o.rtol;
   const auto wall0 = std::chrono::steady_clock::now();
   try {
-    gyro::integrate_horizon(compass, 0, x0, o.t_end, [&](double t, const auto& x) {
-      const auto ob = gyro::horizon_observables(compass.base().sample(t), x);
-      const auto [m_norm, m_hr] = compass.monitors(x);
-      const auto [lat, lon] = ship(t);
-      csv.row({t, ob.tilt_n, ob.tilt_e, ob.azimuth_error, lat, lon, m_norm, m_hr});
-      max_tilt = std::max(max_tilt, std::hypot(ob.tilt_n, ob.tilt_e));
-      max_az = std::max(max_az, std::abs(ob.azimuth_error));
-      max_norm = std::max(max_norm, std::abs(m_norm));
-      max_hr = std::max(max_hr, std::abs(m_hr));
-      t_last = t;
-      progress.update(t);
-      return !gyro::cli::interrupted();
-    }, hopt);
+    gyro::integrate_horizon(
+        compass, 0, x0, o.t_end,
+        [&](double t, const auto& x) {
+          const auto ob = gyro::horizon_observables(compass.base().sample(t), x);
+          const auto [m_norm, m_hr] = compass.monitors(x);
+          const auto [lat, lon] = ship(t);
+          csv.row({t, ob.tilt_n, ob.tilt_e, ob.azimuth_error, lat, lon, m_norm, m_hr});
+          max_tilt = std::max(max_tilt, std::hypot(ob.tilt_n, ob.tilt_e));
+          max_az = std::max(max_az, std::abs(ob.azimuth_error));
+          max_norm = std::max(max_norm, std::abs(m_norm));
+          max_hr = std::max(max_hr, std::abs(m_hr));
+          t_last = t;
+          progress.update(t);
+          return !gyro::cli::interrupted();
+        },
+        hopt);
   } catch (const gyro::SolverError&) {
     progress.finish();
     std::cerr << "gyro horizon: run stopped at t = " << t_last << " s; " << csv.rows() << " complete rows written\n";
@@ -168,7 +170,8 @@ int run(const Options& o) {
   s.add("max ||r| - 1|", max_norm);
   s.add("max |H.r|/|H|", max_hr);
   s.add("schuler period [min]", gyro::schuler_period(E) / 60);
-  if (std::sin(phi) != 0) s.add("pulsation period (6.6) at start [h]", gyro::imbalance_pulsation_period(E, phi, o.delta) / 3600);
+  if (std::sin(phi) != 0)
+    s.add("pulsation period (6.6) at start [h]", gyro::imbalance_pulsation_period(E, phi, o.delta) / 3600);
   s.add("rows written", csv.rows());
   s.add("wall time [s]", wall);
   s.add("status", stopped ? "interrupted" : "completed");
@@ -200,8 +203,9 @@ const bool registered = gyro::cli::register_command(
            ->capture_default_str();
        sub.add_option("--turn-angle-deg", o->turn_angle_deg, "turn angle [deg] (> 0: to starboard)")
            ->capture_default_str();
-       sub.add_option("--turn-rate-deg-s", o->turn_rate_deg_s, "turn rate of a turn or circulation [deg/s] "
-                                                               "(circulation: > 0 clockwise)")
+       sub.add_option("--turn-rate-deg-s", o->turn_rate_deg_s,
+                      "turn rate of a turn or circulation [deg/s] "
+                      "(circulation: > 0 clockwise)")
            ->capture_default_str();
        sub.add_option("--delta", o->delta, "generalized imbalance delta (6.3) [rad]")->capture_default_str();
        sub.add_option("--detuning", o->detuning, "relative error of the rate H/(amR) about H")->capture_default_str();
