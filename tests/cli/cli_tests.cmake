@@ -60,3 +60,9 @@ gyro_cli_test("too few micro cycles are rejected by name" 2 "micro-cycles: expec
               -- ${GYRO} cardan --driver averaged --micro-cycles 1 --out ${OUT}/x.csv)
 gyro_cli_test("the averaged driver says when it falls back to direct integration" 0 "fallback +(no first-kind marked point|the first-kind marked points do not come once)"
               -- ${GYRO} cardan --driver averaged --push compensating --Omega 1e3 --out ${OUT}/avg3.csv)
+
+# the other subcommands' CLI tests live beside this file as tests/cli/<name>_cli.cmake
+file(GLOB GYRO_CLI_SNIPPETS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*_cli.cmake)
+foreach(snippet IN LISTS GYRO_CLI_SNIPPETS)
+  include(${snippet})
+endforeach()
