@@ -16,6 +16,11 @@ using gyro::EarthParameters;
 using gyro::HorizonCompass;
 using gyro::HorizonCompassParameters;
 
+static_assert(gyro::OdeModel<gyro::LinearHorizonCompass<double>>);
+static_assert(gyro::OdeModel<gyro::ImbalanceEllipseModel<double>>);
+template class gyro::LinearHorizonCompass<long double, gyro::ShipTrajectory<long double>>;  // every member compiles
+template class gyro::ImbalanceEllipseModel<long double, gyro::ShipTrajectory<long double>>;
+
 namespace {
 
 const EarthParameters kEarth{};

@@ -14,6 +14,12 @@ using gyro::HorizonCompass;
 using gyro::HorizonCompassParameters;
 using gyro::Route;
 
+static_assert(gyro::OdeModel<HorizonCompass<double>>);
+static_assert(gyro::HasFirstIntegral<HorizonCompass<double>>);
+static_assert(gyro::OdeModel<HorizonCompass<long double, gyro::ShipTrajectory<long double>>>);
+template class gyro::HorizonCompass<double, gyro::ShipTrajectory<double>>;  // every member compiles
+template class gyro::HorizonCompass<long double, gyro::AnyBaseTrajectory<long double>>;
+
 namespace {
 
 const EarthParameters kEarth{};
