@@ -69,7 +69,7 @@ TEST_CASE("the estimator recovers δ from a noiseless 2-day record to the first-
   // Without noise what is left is the model error: (6.6) with the θv1 refinement is first order in δ; the
   // nonlinear compass departs from it by ~1e-3 of the δ effect on Ω, i.e. |Δδ| ≲ 3e-3 |δ| (and the fit's
   // O(α²) residual, ~1e-7 in δ at a 1' tilt).
-  for (double lat : {30.0, 45.0, 60.0, 75.0})
+  for (double lat : {30.0, 45.0, 60.0, 75.0, -50.0})  // and the southern hemisphere (sin φ < 0 branch)
     for (double delta : {1e-5, 1e-4, -3e-4}) {
       INFO("latitude " << lat << ", delta " << delta);
       const auto est = gyro::estimate_imbalance(simulated_record(deg(lat), delta, 2 * kDay), deg(lat));

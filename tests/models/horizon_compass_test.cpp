@@ -90,6 +90,36 @@ TEST_CASE("the ideal compass started by (1.5) keeps r = r1 over a day on every m
   }
 }
 
+namespace {
+/// A simulator's own trajectory, written out by hand: the base moving east along the equator at 20 m/s
+/// (inertial rate U + V/R about z), with a slow sinusoidal north-south sway of 2 km amplitude.
+struct SwayingEquatorRun {
+  using Scalar = double;
+  double U = 7.292115e-5, R = 6.371e6, V = 20, amp = 2000.0 / 6.371e6, nu = 2 * std::numbers::pi / 3000;
+  gyro::BaseSample<double> sample(double t) const {
+    const double w = U + V / R, L = w * t, p = amp * std::sin(nu * t);
+    const double dp = amp * nu * std::cos(nu * t), ddp = -amp * nu * nu * std::sin(nu * t);
+    const double cp = std::cos(p), sp = std::sin(p), c = std::cos(L), s = std::sin(L);
+    const gyro::Vector3<double> r1(cp * c, cp * s, sp);
+    const gyro::Vector3<double> r_p(-sp * c, -sp * s, cp), r_L(-cp * s, cp * c, 0);
+    const gyro::Vector3<double> r_pp = -r1, r_pL(sp * s, -sp * c, 0), r_LL(-cp * c, -cp * s, 0);
+    return {r1, r_p * dp + r_L * w, r_pp * dp * dp + 2.0 * r_pL * dp * w + r_LL * w * w + r_p * ddp};
+  }
+};
+}  // namespace
+
+TEST_CASE("a compass on a simulator's own trajectory type keeps the ideal property", "[models][horizon]") {
+  // The trajectory is the template argument itself (no type erasure); as for the built-in ones, 1e-9.
+  const HorizonCompass<double, SwayingEquatorRun> c(HorizonCompassParameters{}, SwayingEquatorRun{});
+  Extremes ex = run(c, c.ideal_start(0), kDay);
+  CHECK(ex.tilt < 1e-9);
+  CHECK(ex.azimuth < 1e-9);
+  HorizonCompassParameters p;
+  p.delta = 1e-3;  // and the sway does disturb an imbalanced compass (the test can fail)
+  const HorizonCompass<double, SwayingEquatorRun> d(p, SwayingEquatorRun{});
+  CHECK(run(d, d.ideal_start(0), kDay / 4).tilt > 1e-7);
+}
+
 TEST_CASE("a 1 % detuned compass loses the ideal property at the arcminute level", "[models][horizon]") {
   // Detuning ε gives ṙ(0) = (1 + ε) ṙ1 instead of (1.5): a Schuler oscillation of w amplitude ε|v1|, i.e. an
   // azimuth amplitude ~ε = 0.01 rad and a tilt ~ε|v1|/ω_s = 0.01·U cos φ/√(g/R) ≈ 3e-4 rad at 60°.
