@@ -1,6 +1,7 @@
 #include "gyro/analysis/imbalance_estimator.hpp"
 
 #include <catch2/catch.hpp>
+#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <numbers>
@@ -100,6 +101,37 @@ TEST_CASE("the estimator recovers δ from a noisy 2-day record within its stated
     CHECK(est.rms_residual > 0.95 * 5e-5);
     CHECK(est.rms_residual < 1.5 * 5e-5);
   }
+}
+
+TEST_CASE("the estimator handles long and densely sampled records in bounded time", "[analysis][estimator]") {
+  // The grid search runs on the first 3 days, decimated; LM then widens the span. An 8-day record at 1 min
+  // and a 2-day record at 1 s must give the answer of the first test (model error 2e-7 + 3e-3 |δ|) and the
+  // longer record a smaller standard error (σ ∝ duration^-3/2 for a frequency).
+  const double lat = deg(60), delta = 1e-4;
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto long_rec = with_noise(simulated_record(lat, delta, 8 * kDay), 5e-5, 7);
+  const auto est8 = gyro::estimate_imbalance(long_rec, lat);
+  const auto est2 = gyro::estimate_imbalance(with_noise(simulated_record(lat, delta, 2 * kDay), 5e-5, 7), lat);
+  CHECK(std::abs(est8.delta - delta) < 2e-7 + 3e-3 * delta + 3 * est8.delta_std_error);
+  CHECK(est8.delta_std_error < est2.delta_std_error / 4);  // (8/2)^1.5 = 8 for a pure frequency
+  gyro::HorizonCompassParameters p;
+  p.delta = delta;
+  const gyro::HorizonCompass<double> c(p, gyro::at_rest<double>(kEarth, {lat, 0}));
+  AzimuthRecord dense;
+  gyro::HorizonIntegrationOptions opt;
+  opt.dt_out = 1;
+  gyro::integrate_horizon(
+      c, 0, c.tilted_start(0, kArcmin, 0), 2 * kDay,
+      [&](double t, const auto& x) {
+        dense.t.push_back(t);
+        dense.azimuth_error.push_back(gyro::horizon_observables(c.base().sample(t), x).azimuth_error);
+      },
+      opt);
+  const auto estd = gyro::estimate_imbalance(dense, lat);
+  CHECK(std::abs(estd.delta - delta) < 2e-7 + 3e-3 * delta);
+  CHECK(estd.samples == 172801);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  CHECK(seconds < 10);  // ~1 s here
 }
 
 TEST_CASE("the estimator's standard error matches the scatter of estimates over noise draws",

@@ -7,9 +7,10 @@
 /// direction ⊥ v1, which turns against the ellipse at the pulsation rate Ω = U sin φ + δ g/(2uR) (6.6). In
 /// the record this is two spectral lines, at ω̄ - Ω and ω̄ + Ω (ω̄ the Schuler frequency):
 ///   α(t) = c + a1 cos ω1 τ + b1 sin ω1 τ + a2 cos ω2 τ + b2 sin ω2 τ,   τ = t - t_mid.
-/// fit_two_tone finds the seven parameters by a grid search of (ω̄, Ω) (variable projection: the five linear
-/// ones by least squares at each node) and a Levenberg–Marquardt refinement; the standard errors come from
-/// σ² (JᵀJ)⁻¹ with σ² the residual variance (white noise assumed). Then T = 2π/Ω, and δ by inverting (6.6)
+/// fit_two_tone finds the seven parameters by a grid search of (ω̄, Ω) on the first three days (variable
+/// projection: the five linear ones by least squares at each node) and a Levenberg–Marquardt refinement over
+/// spans doubling up to the whole record (so the cost grows only linearly with the record); the standard errors come
+/// from σ² (JᵀJ)⁻¹ with σ² the residual variance (white noise assumed). Then T = 2π/Ω, and δ by inverting (6.6)
 /// (delta_from_pulsation_period), with σ_δ = σ_Ω 2uR/g.
 /// Two lines a resolution 2π/duration apart can be told apart only if the record is longer than a node
 /// spacing T/2 = π/Ω; shorter records are refused.
@@ -92,27 +93,40 @@ inline TwoToneFit fit_two_tone(const std::vector<double>& t, const std::vector<d
   std::vector<double> tau(N);
   for (std::size_t i = 0; i < N; ++i) tau[i] = t[i] - tmid;
 
-  // grid search (variable projection): steps of 1/4 of the resolution 2π/duration (LM polishes)
-  const double step = std::numbers::pi / (2 * duration);
+  // 1. Grid search (variable projection) on the first kGridSpan of the record, decimated to at most
+  //    kGridSamples samples (still >= 8 per Schuler period: no aliasing of the lines near ω̄), in steps of
+  //    1/4 of that span's resolution 2π/span. Its cost does not grow with the record.
+  constexpr double kGridSpan = 3 * 86400.0;
+  constexpr std::size_t kGridSamples = 4000;
+  const double grid_span = std::min(duration, kGridSpan);
+  std::size_t n_grid = N;
+  while (n_grid > 16 && t[n_grid - 1] - t.front() > grid_span) --n_grid;
+  std::size_t stride = std::max<std::size_t>(1, n_grid / kGridSamples);
+  while (stride > 1 && grid_span / static_cast<double>(n_grid / stride) > std::numbers::pi / (4 * center)) --stride;
+  std::vector<double> tau_g, y_g;
+  for (std::size_t i = 0; i < n_grid; i += stride) tau_g.push_back(tau[i]), y_g.push_back(y[i]);
+  const double step = std::numbers::pi / (2 * grid_span);
   double best = std::numeric_limits<double>::infinity(), best_c = center, best_h = half_sep_min;
   Eigen::Matrix<double, 5, 1> beta;
   const int nc = std::max(0, static_cast<int>(std::ceil(center * center_range / step)));
   for (int ic = -nc; ic <= nc; ++ic) {
     const double wc = center + ic * step;
     for (double h = half_sep_min; h <= half_sep_max + step / 2; h += step) {
-      const double rss = detail::two_tone_linear(tau, y, wc - h, wc + h, beta);
+      const double rss = detail::two_tone_linear(tau_g, y_g, wc - h, wc + h, beta);
       if (rss < best) best = rss, best_c = wc, best_h = h;
     }
   }
-  // Levenberg–Marquardt on p = (c, a1, b1, ω1, a2, b2, ω2)
+  // 2. Levenberg–Marquardt on p = (c, a1, b1, ω1, a2, b2, ω2) over the first n samples, n doubling the span
+  //    each time up to the whole record (each stage starts well inside the next one's resolution).
   using Vec7 = Eigen::Matrix<double, 7, 1>;
   using Mat7 = Eigen::Matrix<double, 7, 7>;
-  detail::two_tone_linear(tau, y, best_c - best_h, best_c + best_h, beta);
+  detail::two_tone_linear(tau_g, y_g, best_c - best_h, best_c + best_h, beta);
   Vec7 p;
   p << beta[0], beta[1], beta[2], best_c - best_h, beta[3], beta[4], best_c + best_h;
+  std::size_t n = n_grid;
   const auto rss_of = [&](const Vec7& q) {
     double s = 0;
-    for (std::size_t i = 0; i < N; ++i) {
+    for (std::size_t i = 0; i < n; ++i) {
       const double m = q[0] + q[1] * std::cos(q[3] * tau[i]) + q[2] * std::sin(q[3] * tau[i]) +
                        q[4] * std::cos(q[6] * tau[i]) + q[5] * std::sin(q[6] * tau[i]);
       s += (y[i] - m) * (y[i] - m);
@@ -122,7 +136,7 @@ inline TwoToneFit fit_two_tone(const std::vector<double>& t, const std::vector<d
   const auto normal = [&](const Vec7& q, Mat7& JtJ, Vec7& Jtr) {
     JtJ.setZero();
     Jtr.setZero();
-    for (std::size_t i = 0; i < N; ++i) {
+    for (std::size_t i = 0; i < n; ++i) {
       const double c1 = std::cos(q[3] * tau[i]), s1 = std::sin(q[3] * tau[i]);
       const double c2 = std::cos(q[6] * tau[i]), s2 = std::sin(q[6] * tau[i]);
       Vec7 J;
@@ -133,31 +147,39 @@ inline TwoToneFit fit_two_tone(const std::vector<double>& t, const std::vector<d
     }
     JtJ = JtJ.selfadjointView<Eigen::Lower>();
   };
-  double rss = rss_of(p), lambda = 1e-3;
+  double rss = 0;
   Mat7 JtJ;
   Vec7 Jtr;
   int it = 0;
-  bool converged = false;
-  for (; it < 100 && !converged; ++it) {
-    normal(p, JtJ, Jtr);
-    bool improved = false;
-    for (int k = 0; k < 30 && !improved; ++k) {
-      Mat7 A = JtJ;
-      A.diagonal() *= (1 + lambda);
-      const Vec7 dp = A.ldlt().solve(Jtr);
-      const Vec7 q = p + dp;
-      const double rq = rss_of(q);
-      if (rq <= rss) {
-        const double gain = rss - rq;
-        // converged when the phase moved by the step is negligible over the record, or RSS stalls
-        const double phase_step = std::max(std::abs(dp[3]), std::abs(dp[6])) * duration;
-        p = q, rss = rq, lambda = std::max(lambda / 10, 1e-12), improved = true;
-        if (phase_step < 1e-9 || gain <= 1e-12 * rss) converged = true;
-      } else {
-        lambda *= 10;
+  while (true) {
+    rss = rss_of(p);
+    double lambda = 1e-3;
+    const double span = t[n - 1] - t.front();
+    bool converged = false;
+    for (int stage_it = 0; stage_it < 100 && !converged; ++stage_it, ++it) {
+      normal(p, JtJ, Jtr);
+      bool improved = false;
+      for (int k = 0; k < 30 && !improved; ++k) {
+        Mat7 A = JtJ;
+        A.diagonal() *= (1 + lambda);
+        const Vec7 dp = A.ldlt().solve(Jtr);
+        const Vec7 q = p + dp;
+        const double rq = rss_of(q);
+        if (rq <= rss) {
+          const double gain = rss - rq;
+          // converged when the phase moved by the step is negligible over the span, or RSS stalls
+          const double phase_step = std::max(std::abs(dp[3]), std::abs(dp[6])) * span;
+          p = q, rss = rq, lambda = std::max(lambda / 10, 1e-12), improved = true;
+          if (phase_step < 1e-9 || gain <= 1e-12 * rss) converged = true;
+        } else {
+          lambda *= 10;
+        }
       }
+      if (!improved) break;
     }
-    if (!improved) break;
+    if (n == N) break;
+    const double next_span = 2 * span;
+    while (n < N && t[n] - t.front() <= next_span) ++n;
   }
   normal(p, JtJ, Jtr);
   const double s2 = rss / static_cast<double>(N - 7);
