@@ -306,4 +306,13 @@ TEST_CASE("bad compass parameters and spans are refused", "[models][horizon][err
   bad.dt_out = 0;
   CHECK_THROWS_WITH(gyro::integrate_horizon(c, 0, c.ideal_start(0), 10, noop, bad), Contains("dt_out"));
   CHECK_THROWS_WITH(gyro::integrate_horizon(c, 0, c.ideal_start(0), std::nan(""), noop), Contains("t_end"));
+  long calls = 0;
+  CHECK(gyro::integrate_horizon(c, 5, c.ideal_start(5), 5, [&](double, const auto&) { ++calls; }) == 1);
+  CHECK(calls == 1);  // an empty span reports its start once
+  calls = 0;
+  gyro::HorizonIntegrationOptions opt;
+  opt.dt_out = 60;
+  CHECK(gyro::integrate_horizon(
+            c, 0, c.ideal_start(0), 150, [&](double, const auto&) { ++calls; }, opt) == 4);
+  CHECK(calls == 4);  // 0, 60, 120 and t_end = 150
 }

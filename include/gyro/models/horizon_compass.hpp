@@ -217,7 +217,7 @@ long integrate_horizon(const Model& model, double t0, const typename Model::Stat
 
   typename Model::State x = x0;
   long outputs = 1;
-  if (!detail::notify_sample(observer, S(t0), x)) return outputs;
+  if (!detail::notify_sample(observer, S(t0), x) || t_end == t0) return outputs;
   double h_guess = 0;
   std::size_t ib = 0;
   for (long k = 1;; ++k) {
