@@ -9,6 +9,8 @@
 using gyro::FluidTop;
 using gyro::FluidTopParams;
 
+static_assert(gyro::OdeModel<FluidTop>);
+
 TEST_CASE("the printed cubic has the eigenvalues of the variational system as roots", "[models][fluid_top]") {
   // Companion-matrix roots vs eigenvalues of B/ω: two QR iterations on 3×3 matrices, both backward stable, so
   // simple roots agree to ~1e-13 of the coefficient scale.

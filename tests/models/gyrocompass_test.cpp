@@ -10,6 +10,13 @@ using gyro::Gyrocompass;
 using gyro::GyrocompassParams;
 using gyro::GyrocompassPhysical;
 
+// every member compiles in both scalar types, and the model has the capabilities Floquet detects
+template class gyro::Gyrocompass<double>;
+template class gyro::Gyrocompass<long double>;
+static_assert(gyro::LinearPeriodicModel<Gyrocompass<double>>);
+static_assert(gyro::HasHalfPeriodSymmetry<Gyrocompass<long double>>);
+static_assert(gyro::HasSymplecticForm<Gyrocompass<double>>);
+
 namespace {
 // Nondimensional (ω = 1, g = 1) and away from every resonance: 2ν, 2p, ν ± p not integers.
 const GyrocompassParams<double> kBase{1.0, 0.3, 0.8, 0.1, 1.0};

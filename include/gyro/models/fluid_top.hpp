@@ -26,6 +26,7 @@
 #include <complex>
 
 #include "gyro/errors.hpp"
+#include "gyro/ode/model.hpp"
 
 namespace gyro {
 
