@@ -80,15 +80,18 @@ TEST_CASE("the parametric tongues p/omega = 1 and nu/omega = 1 (even k of (4.4)-
 
 TEST_CASE("odd k of (4.4)-(4.5), even k of the sum and the difference resonances do not destabilise",
           "[analysis][resonance]") {
-  // μ = 0.1, 121 points within ±2 % of each predicted ω (the O(μ) and O(μ²) tongues above are wider than
+  // μ = 0.1 and 0.3, 121 points within ±2 % of each predicted ω (the O(μ) and O(μ²) tongues above are wider than
   // the spacing 0.03 %): all stable, multipliers on the circle to the integration accuracy.
   constexpr double kOnCircle = 1e-9;
   const double nu = kBase.nu, p = kBase.p;
-  CHECK(max_growth_near(2 * p / 1, 0.02, 0.1, 121) < kOnCircle);     // (4.4) k = 1
-  CHECK(max_growth_near(2 * p / 3, 0.02, 0.1, 121) < kOnCircle);     // (4.4) k = 3
-  CHECK(max_growth_near(2 * nu / 1, 0.02, 0.1, 121) < kOnCircle);    // (4.5) k = 1
-  CHECK(max_growth_near((nu + p) / 2, 0.02, 0.1, 121) < kOnCircle);  // sum, k = 2
-  CHECK(max_growth_near(p - nu, 0.02, 0.1, 121) < kOnCircle);        // difference, k = 1
+  for (double mu : {0.1, 0.3}) {  // the symmetry argument holds to all orders: also at μ = 0.3
+    CAPTURE(mu);
+    CHECK(max_growth_near(2 * p / 1, 0.02, mu, 121) < kOnCircle);     // (4.4) k = 1
+    CHECK(max_growth_near(2 * p / 3, 0.02, mu, 121) < kOnCircle);     // (4.4) k = 3
+    CHECK(max_growth_near(2 * nu / 1, 0.02, mu, 121) < kOnCircle);    // (4.5) k = 1
+    CHECK(max_growth_near((nu + p) / 2, 0.02, mu, 121) < kOnCircle);  // sum, k = 2
+    CHECK(max_growth_near(p - nu, 0.02, mu, 121) < kOnCircle);        // difference, k = 1
+  }
 }
 
 TEST_CASE("a point where (4.1) says stable and the multipliers say unstable", "[analysis][resonance][criterion]") {
