@@ -288,3 +288,26 @@ TEST_CASE("the motion is mirror-symmetric about alpha = j pi where beta_dot = 0 
     CHECK(std::abs(b2.x[1] - f2.x[1]) > 1e-3);
   }
 }
+
+TEST_CASE("the released balanced gyro obeys the lower bound of section 1, case (b)", "[analysis][cardan][estimates]") {
+  CardanParameters p = params(0, 1e-3);
+  p.S = -0.3;  // case (b): S < 0, α0 = π/2
+  const CardanGyro<double> g(p);
+  const auto ic = CardanInitial::released(M_PI / 2, 0.3);
+  auto o = tight(1e-12);
+  o.output = gyro::OutputSchedule::uniform(1e-3);
+  const double c0 = g.cos_gamma(M_PI / 2, 0.3);
+  long violations = 0, samples = 0;
+  double largest_bound = 0;
+  gyro::integrate_dop853(g, 0.0, ic.state(g), 2.0, [&](double, const State& x) {
+    const double c = g.cos_gamma(x[0], x[1]);
+    const double neglected = 0.5 * std::abs(g.mu()) * g.R() * std::abs(c * c - c0 * c0);  // as in case (a)
+    const double bound = gyro::released_error_lower_bound(g, x[0], true);
+    largest_bound = std::max(largest_bound, bound);
+    ++samples;
+    if ((c - c0) < bound - neglected - 1e-12) ++violations;
+  }, o);
+  CHECK(samples > 1000);
+  CHECK(largest_bound > 1e-5);  // the bound is not vacuous along this trajectory
+  CHECK(violations == 0);
+}
