@@ -64,7 +64,9 @@ class Dop853Stepper {
   static constexpr int N = M::kStateSize;
 
   Dop853Stepper(const M& model, const Dop853Options& opt, SolveStats& stats)
-      : model_(model), opt_(opt), stats_(stats) {}
+      : model_(model), opt_(opt), stats_(stats), rtol_(Scalar(opt.tolerances.rtol)) {
+    for (int i = 0; i < N; ++i) atol_[i] = Scalar(opt.tolerances.atol_of(i));
+  }
 
   void rhs(Scalar t, const State& x, State& dx) {
     model_.rhs(t, x, dx);
@@ -73,54 +75,53 @@ class Dop853Stepper {
 
   /// The 12 stages of one step from (t, x) with f(t, x) = k1; fills xnew_ and the error norm.
   /// Returns the scaled error (<= 1: accept); a non-finite stage gives +inf (reject and shrink).
-  Scalar attempt(Scalar t, const State& x, Scalar h, bool estimate_error) {
+  /// `flatten` inlines the model's RHS into the 12 stages whatever the caller's size: without it GCC 12
+  /// may keep the RHS out of line in a large translation unit (measured 30 % slower). Each stage is
+  /// x + sum (h a_ij) k_j with the newest k last, so a stage waits on the previous RHS for one multiply-add.
+  [[gnu::flatten]] Scalar attempt(Scalar t, const State& x, Scalar h, bool estimate_error) {
     namespace c = dop853;
     using S = Scalar;
-    y1_ = x + h * (S(c::a21) * k1_);
+    y1_ = x + (h * S(c::a21)) * k1_;
     rhs(t + S(c::c2) * h, y1_, k2_);
-    y1_ = x + h * (S(c::a31) * k1_ + S(c::a32) * k2_);
+    y1_ = x + (h * S(c::a31)) * k1_ + (h * S(c::a32)) * k2_;
     rhs(t + S(c::c3) * h, y1_, k3_);
-    y1_ = x + h * (S(c::a41) * k1_ + S(c::a43) * k3_);
+    y1_ = x + (h * S(c::a41)) * k1_ + (h * S(c::a43)) * k3_;
     rhs(t + S(c::c4) * h, y1_, k4_);
-    y1_ = x + h * (S(c::a51) * k1_ + S(c::a53) * k3_ + S(c::a54) * k4_);
+    y1_ = x + (h * S(c::a51)) * k1_ + (h * S(c::a53)) * k3_ + (h * S(c::a54)) * k4_;
     rhs(t + S(c::c5) * h, y1_, k5_);
-    y1_ = x + h * (S(c::a61) * k1_ + S(c::a64) * k4_ + S(c::a65) * k5_);
+    y1_ = x + (h * S(c::a61)) * k1_ + (h * S(c::a64)) * k4_ + (h * S(c::a65)) * k5_;
     rhs(t + S(c::c6) * h, y1_, k6_);
-    y1_ = x + h * (S(c::a71) * k1_ + S(c::a74) * k4_ + S(c::a75) * k5_ + S(c::a76) * k6_);
+    y1_ = x + (h * S(c::a71)) * k1_ + (h * S(c::a74)) * k4_ + (h * S(c::a75)) * k5_ + (h * S(c::a76)) * k6_;
     rhs(t + S(c::c7) * h, y1_, k7_);
-    y1_ = x + h * (S(c::a81) * k1_ + S(c::a84) * k4_ + S(c::a85) * k5_ + S(c::a86) * k6_ + S(c::a87) * k7_);
+    y1_ = x + (h * S(c::a81)) * k1_ + (h * S(c::a84)) * k4_ + (h * S(c::a85)) * k5_ + (h * S(c::a86)) * k6_ +
+          (h * S(c::a87)) * k7_;
     rhs(t + S(c::c8) * h, y1_, k8_);
-    y1_ = x + h * (S(c::a91) * k1_ + S(c::a94) * k4_ + S(c::a95) * k5_ + S(c::a96) * k6_ + S(c::a97) * k7_ +
-                   S(c::a98) * k8_);
+    y1_ = x + (h * S(c::a91)) * k1_ + (h * S(c::a94)) * k4_ + (h * S(c::a95)) * k5_ + (h * S(c::a96)) * k6_ +
+          (h * S(c::a97)) * k7_ + (h * S(c::a98)) * k8_;
     rhs(t + S(c::c9) * h, y1_, k9_);
-    y1_ = x + h * (S(c::a101) * k1_ + S(c::a104) * k4_ + S(c::a105) * k5_ + S(c::a106) * k6_ +
-                   S(c::a107) * k7_ + S(c::a108) * k8_ + S(c::a109) * k9_);
+    y1_ = x + (h * S(c::a101)) * k1_ + (h * S(c::a104)) * k4_ + (h * S(c::a105)) * k5_ + (h * S(c::a106)) * k6_ +
+          (h * S(c::a107)) * k7_ + (h * S(c::a108)) * k8_ + (h * S(c::a109)) * k9_;
     rhs(t + S(c::c10) * h, y1_, k10_);
-    y1_ = x + h * (S(c::a111) * k1_ + S(c::a114) * k4_ + S(c::a115) * k5_ + S(c::a116) * k6_ +
-                   S(c::a117) * k7_ + S(c::a118) * k8_ + S(c::a119) * k9_ + S(c::a1110) * k10_);
+    y1_ = x + (h * S(c::a111)) * k1_ + (h * S(c::a114)) * k4_ + (h * S(c::a115)) * k5_ + (h * S(c::a116)) * k6_ +
+          (h * S(c::a117)) * k7_ + (h * S(c::a118)) * k8_ + (h * S(c::a119)) * k9_ + (h * S(c::a1110)) * k10_;
     rhs(t + S(c::c11) * h, y1_, k11_);
-    y1_ = x + h * (S(c::a121) * k1_ + S(c::a124) * k4_ + S(c::a125) * k5_ + S(c::a126) * k6_ +
-                   S(c::a127) * k7_ + S(c::a128) * k8_ + S(c::a129) * k9_ + S(c::a1210) * k10_ +
-                   S(c::a1211) * k11_);
+    y1_ = x + (h * S(c::a121)) * k1_ + (h * S(c::a124)) * k4_ + (h * S(c::a125)) * k5_ + (h * S(c::a126)) * k6_ +
+          (h * S(c::a127)) * k7_ + (h * S(c::a128)) * k8_ + (h * S(c::a129)) * k9_ + (h * S(c::a1210)) * k10_ +
+          (h * S(c::a1211)) * k11_;
     rhs(t + h, y1_, k12_);
-    bsum_ = S(c::b1) * k1_ + S(c::b6) * k6_ + S(c::b7) * k7_ + S(c::b8) * k8_ + S(c::b9) * k9_ +
-            S(c::b10) * k10_ + S(c::b11) * k11_ + S(c::b12) * k12_;
+    bsum_ = S(c::b1) * k1_ + S(c::b6) * k6_ + S(c::b7) * k7_ + S(c::b8) * k8_ + S(c::b9) * k9_ + S(c::b10) * k10_ +
+            S(c::b11) * k11_ + S(c::b12) * k12_;
     dx_ = h * bsum_;  // the increment; xnew = x + dx (compensated by the caller)
     if (!dx_.allFinite()) return std::numeric_limits<Scalar>::infinity();
     if (!estimate_error) return S(0);
 
-    // Hairer's combined 5th/3rd-order error estimate.
-    const State xnew = x + dx_;
-    S err = 0, err2 = 0;
-    for (int i = 0; i < N; ++i) {
-      const S sk = S(opt_.tolerances.atol_of(i)) +
-                   S(opt_.tolerances.rtol) * std::max(std::abs(x[i]), std::abs(xnew[i]));
-      const S e5 = S(c::er1) * k1_[i] + S(c::er6) * k6_[i] + S(c::er7) * k7_[i] + S(c::er8) * k8_[i] +
-                   S(c::er9) * k9_[i] + S(c::er10) * k10_[i] + S(c::er11) * k11_[i] + S(c::er12) * k12_[i];
-      const S e3 = bsum_[i] - S(c::bhh1) * k1_[i] - S(c::bhh2) * k9_[i] - S(c::bhh3) * k12_[i];
-      err += (e5 / sk) * (e5 / sk);
-      err2 += (e3 / sk) * (e3 / sk);
-    }
+    // Hairer's combined 5th/3rd-order error estimate, on whole (fixed-size) vectors.
+    const State sk = atol_ + rtol_ * x.cwiseAbs().cwiseMax((x + dx_).cwiseAbs());
+    const State e5 = S(c::er1) * k1_ + S(c::er6) * k6_ + S(c::er7) * k7_ + S(c::er8) * k8_ + S(c::er9) * k9_ +
+                     S(c::er10) * k10_ + S(c::er11) * k11_ + S(c::er12) * k12_;
+    const State e3 = bsum_ - S(c::bhh1) * k1_ - S(c::bhh2) * k9_ - S(c::bhh3) * k12_;
+    const S err = e5.cwiseQuotient(sk).squaredNorm();
+    const S err2 = e3.cwiseQuotient(sk).squaredNorm();
     S deno = err + S(0.01) * err2;
     if (deno <= 0) deno = 1;
     const S e = std::abs(h) * err * std::sqrt(S(1) / (S(N) * deno));
@@ -194,7 +195,15 @@ class Dop853Stepper {
   const M& model_;
   const Dop853Options& opt_;
   SolveStats& stats_;
+  Scalar rtol_;
+  State atol_;
 };
+
+/// err^(1/8) for the step-size controller: three square roots, several times cheaper than std::pow.
+template <class Scalar>
+Scalar eighth_root(Scalar err) {
+  return std::sqrt(std::sqrt(std::sqrt(err)));
+}
 
 }  // namespace detail
 
@@ -265,7 +274,7 @@ SolveResult<typename M::Scalar, M::kStateSize> integrate_dop853(const M& model, 
       throw SolverError("integrate_dop853", "non-finite state", static_cast<double>(t),
                         "the right-hand side returned NaN or Inf with a fixed step");
     if (err > 1) {  // reject
-      const Scalar fac11 = std::isfinite(err) ? std::pow(err, Scalar(0.125)) : Scalar(6);
+      const Scalar fac11 = std::isfinite(err) ? detail::eighth_root(err) : Scalar(6);
       h = h / std::min(Scalar(1) / Scalar(0.333), fac11 / Scalar(0.9));
       rejected = true;
       last = false;
@@ -416,7 +425,7 @@ SolveResult<typename M::Scalar, M::kStateSize> integrate_dop853(const M& model, 
     st.k1_ = st.knew_;
     if (last) break;
     if (adaptive) {
-      const Scalar fac11 = std::pow(err, Scalar(0.125));
+      const Scalar fac11 = detail::eighth_root(err);
       Scalar fac = std::max(Scalar(1) / Scalar(6), std::min(Scalar(1) / Scalar(0.333), fac11 / Scalar(0.9)));
       Scalar hnew = std::min(h / fac, hmax);
       if (rejected) hnew = std::min(hnew, h);
