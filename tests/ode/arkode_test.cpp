@@ -133,7 +133,8 @@ ArkodeOptions defaults(double rtol) {
 }
 }  // namespace
 
-TEST_CASE("ARKODE's default step holding floors the long-run error; long_run() lowers it", "[ode][arkode][long run]") {
+TEST_CASE("ARKODE's default step holding floors the long-run error and long_run() lowers it",
+          "[ode][arkode][long run]") {
   // ERKStep keeps h while h_new/h is in [1, 1.5] and sums t += h: with h held every addition rounds the
   // same way, a phase error of up to N ulp(t)/2 after N steps. Over 2e3 periods (Fehlberg 13(7)8,
   // ~1e5 steps) the default measures 2.4e-8..3.4e-8 for rtol 1e-11..1e-13, long_run at 1e-13 1.6e-10.

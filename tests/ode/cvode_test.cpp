@@ -194,7 +194,7 @@ CvodeOptions defaults(double rtol) {
 }
 }  // namespace
 
-TEST_CASE("CVODE's default step holding floors the long-run error; long_run() lowers it", "[ode][cvode][long run]") {
+TEST_CASE("CVODE's default step holding floors the long-run error and long_run() lowers it", "[ode][cvode][long run]") {
   // CVODE keeps h while h_new/h is in (0, 1.5) and sums t += h: with h held, every addition rounds the
   // same way, and after N steps t is off by up to N ulp(t)/2, a phase error no tolerance removes.
   // 2e3 periods (~2.5e5 steps, ulp(t) = 1.8e-12): the default floors at 2.6e-8..5.6e-8 for
