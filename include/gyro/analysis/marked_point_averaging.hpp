@@ -184,6 +184,7 @@ class MarkedPointFlow {
   static constexpr int kStateSize = 3;
   using State = Eigen::Matrix<double, 3, 1>;
   static constexpr int kEventCount = 2;  // t − t_handover (terminal), α − α_return (complete return)
+  static constexpr bool kExpensiveRhs = true;  // each evaluation is a micro-integration: do not inline it
 
   /// `section`: (α_r, β_r, v_α, v_β): the return is the rising zero of (α − α_r) v_α + (β − β_r) v_β, the
   /// line through the start across the initial drift (α_r = α0 + 2π for an open line).

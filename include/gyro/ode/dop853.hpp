@@ -79,7 +79,19 @@ class Dop853Stepper {
   /// may keep the RHS out of line in a large translation unit (nutation benchmark: 47 ns per RHS, not 29).
   /// Each stage is x + sum (h a_ij) k_j with the newest k last, so a stage waits on the previous RHS for
   /// one multiply-add.
-  [[gnu::flatten]] Scalar attempt(Scalar t, const State& x, Scalar h, bool estimate_error) {
+  /// A model whose right-hand side is itself an integration (the averaging driver's macro flow) sets
+  /// `static constexpr bool kExpensiveRhs = true`: flattening it would inline whole drivers and blow up
+  /// compile time for no gain.
+  Scalar attempt(Scalar t, const State& x, Scalar h, bool estimate_error) {
+    if constexpr (requires { requires M::kExpensiveRhs; })
+      return attempt_stages(t, x, h, estimate_error);
+    else
+      return attempt_flat(t, x, h, estimate_error);
+  }
+  [[gnu::flatten]] Scalar attempt_flat(Scalar t, const State& x, Scalar h, bool estimate_error) {
+    return attempt_stages(t, x, h, estimate_error);
+  }
+  Scalar attempt_stages(Scalar t, const State& x, Scalar h, bool estimate_error) {
     namespace c = dop853;
     using S = Scalar;
     y1_ = x + (h * S(c::a21)) * k1_;
