@@ -57,8 +57,10 @@ TEST_CASE("the adaptive averaged driver ends on the direct run's final first-kin
       INFO("mu " << mu << " a " << a << ": " << avg.macro_steps << " macro steps, " << avg.micro_cycles
                  << " cycles integrated of " << ref.first_kind.size());
       CHECK(avg.fallback.empty());
-      // the same cycle (times agree to far less than a nutation period) and the same place
-      CHECK(std::abs(avg.final_point.t - ref.first_kind.back().t) < 1e-3 * 2 * M_PI / g.nutation_frequency(0.2));
+      // the same cycle (times agree to far less than a nutation period: the macro flow carries t with
+      // tolerance macro_tol per step, over a few tens of steps) and the same place
+      CHECK(std::abs(avg.final_point.t - ref.first_kind.back().t) < 50 * opt.macro_tol * t_end);
+      CHECK(std::abs(avg.final_point.t - ref.first_kind.back().t) < 0.01 * 2 * M_PI / g.nutation_frequency(0.2));
       CHECK(distance(avg.final_point, ref.first_kind.back()) < 1e-4);
       if (mu < 1e-3) CHECK(avg.micro_cycles < static_cast<long>(ref.first_kind.size()) / 3);
     }
@@ -126,20 +128,26 @@ TEST_CASE("the marked trajectory returns at t_N = 2pi/(omega Phi0) within the st
   }
 }
 
-TEST_CASE("after the compensating push the averaged driver falls back to direct integration and says so",
+TEST_CASE("after the compensating push the averaged driver is right, falling back to direct where it must",
           "[analysis][averaging][errors]") {
-  // the nutation is O(μ²): marked points are not once per cycle, the premise of the method fails
+  // Balanced (a = 0): the nutation is O(μ²) and there are no regular marked points: the premise of the
+  // method fails, the driver integrates directly and says so. Unbalanced (a = 0.3): the marked points
+  // do come once per cycle and the averaged answer must be as accurate as for the released gyro.
   for (double a : {0.0, 0.3}) {
     const auto g = gyro_at(1e-3, a);
     const auto ic = CardanInitial::compensating(g, 0.3, 0.2);
     const auto ref = direct_run(g, ic, 2 * M_PI);
     const auto avg = gyro::marked_point_average(g, ic, 2 * M_PI);
-    CHECK_FALSE(avg.fallback.empty());
-    if (!ref.first_kind.empty()) CHECK(distance(avg.final_point, ref.first_kind.back()) < 1e-9);
-    AveragingOptions strict;
-    strict.fallback_to_direct = false;
-    if (a != 0) CHECK_THROWS_AS(gyro::marked_point_average(g, ic, 2 * M_PI, strict), gyro::SolverError);
+    INFO("a " << a << ": fallback '" << avg.fallback << "'");
+    if (a == 0) CHECK_FALSE(avg.fallback.empty());
+    if (ref.first_kind.empty()) continue;
+    CHECK(distance(avg.final_point, ref.first_kind.back()) < (avg.fallback.empty() ? 1e-4 : 1e-9));
   }
+  AveragingOptions strict;
+  strict.fallback_to_direct = false;
+  strict.macro = AveragingOptions::Macro::paper;
+  CHECK_THROWS_AS(gyro::marked_point_average(gyro_at(1e-3, 0.3), CardanInitial::released(0.3, 0.2), 2 * M_PI, strict),
+                  gyro::SolverError);
 }
 
 TEST_CASE("the averaged driver rejects bad options and an end before the first marked point",

@@ -46,6 +46,11 @@ struct AveragingOptions {
   double t1_periods = 150;        ///< paper: extrapolation span t1 in nutation periods [150]
   double macro_tol = 1e-8;        ///< adaptive: tolerance of the macro flow in (α, β) [rad] [1e-8]
   int fit_degree = 3;             ///< adaptive: degree q of the least-squares fit (< M + 1) [3]
+  /// adaptive: coordinates of the macro flow. `kinematic`: (Φ, ψ), Φ's level and the phase ψ along
+  /// the kinematic trajectory (1.9), in which the marked trajectory is nearly a straight line at uniform
+  /// speed, so the stages of a long macro step stay close to it; `angles`: (α, β) [kinematic]
+  enum class Chart { kinematic, angles };
+  Chart chart = Chart::kinematic;
   DriverOptions micro = default_micro();  ///< the micro-integrator [dop853, rtol = atol = 1e-13]
   long max_macro_steps = 1'000'000;       ///< [1e6]
   int max_halvings = 30;                  ///< paper: halvings of t1 before giving up [30]
@@ -177,23 +182,65 @@ inline double fitted_slope_at_zero(const std::vector<double>& y, int q) {
   return c[1];
 }
 
-/// The macro flow in k for DOP853: state (α, β, t), G(α, β) from a micro-integration.
+/// Coordinates of the macro flow. `kinematic`: (Φ, ψ) with
+///   U = (Φ⁰² sin β − κΦ)/(cos φ √(Φ⁰² − Φ²)) = sin ψ,   V = −Φ⁰ sin α cos β/√(Φ⁰² − Φ²) = cos ψ,
+/// the closed form of section 2 (U² + V² = 1): along the kinematic trajectory Φ is constant and ψ turns
+/// uniformly, one turn per return time T. `angles`: (α, β) themselves.
+class MarkedPointChart {
+ public:
+  MarkedPointChart(const CardanGyro<double>& g, AveragingOptions::Chart kind) : g_(g), kind_(kind) {}
+  bool kinematic() const { return kind_ == AveragingOptions::Chart::kinematic; }
+
+  Eigen::Vector2d to_chart(double al, double be) const {
+    if (!kinematic()) return {al, be};
+    const double N = g_.Phi0_norm(), Phi = g_.Phi(al, be), D = std::sqrt(N * N - Phi * Phi);
+    const double U = (N * N * std::sin(be) - g_.kappa() * Phi) / (g_.cos_phi() * D);
+    const double V = -N * std::sin(al) * std::cos(be) / D;
+    return {Phi, std::atan2(U, V)};
+  }
+  /// (α, β) from chart coordinates; α is taken on the branch nearest `alpha_ref`. NaN off the chart.
+  Eigen::Vector2d from_chart(const Eigen::Vector2d& c, double alpha_ref) const {
+    if (!kinematic()) return c;
+    const double N = g_.Phi0_norm(), Phi = c[0], D2 = N * N - Phi * Phi;
+    if (!(D2 > 0)) return {NAN, NAN};
+    const double D = std::sqrt(D2), sb = (g_.kappa() * Phi + g_.cos_phi() * D * std::sin(c[1])) / (N * N);
+    if (!(std::abs(sb) < 1)) return {NAN, NAN};
+    const double be = std::asin(sb), cb = std::cos(be);
+    const double sa = -std::cos(c[1]) * D / (N * cb), ca = (g_.kappa() * sb - Phi) / (g_.cos_phi() * cb);
+    double al = std::atan2(sa, ca);
+    al += 2 * std::numbers::pi * std::round((alpha_ref - al) / (2 * std::numbers::pi));
+    return {al, be};
+  }
+  /// The second chart coordinate of a sequence, unwrapped (ψ is an angle) relative to `reference`.
+  static double unwrap(double value, double reference) {
+    return value + 2 * std::numbers::pi * std::round((reference - value) / (2 * std::numbers::pi));
+  }
+
+ private:
+  const CardanGyro<double>& g_;
+  AveragingOptions::Chart kind_;
+};
+
+/// The macro flow in k for DOP853: state (c1, c2, t) in chart coordinates, G from a micro-integration.
 class MarkedPointFlow {
  public:
   using Scalar = double;
   static constexpr int kStateSize = 3;
   using State = Eigen::Matrix<double, 3, 1>;
-  static constexpr int kEventCount = 2;  // t − t_handover (terminal), α − α_return (complete return)
+  static constexpr int kEventCount = 2;  // t − t_handover (terminal), the return section (complete return)
   static constexpr bool kExpensiveRhs = true;  // each evaluation is a micro-integration: do not inline it
 
-  /// `section`: (α_r, β_r, v_α, v_β): the return is the rising zero of (α − α_r) v_α + (β − β_r) v_β, the
-  /// line through the start across the initial drift (α_r = α0 + 2π for an open line).
-  MarkedPointFlow(MarkedPointStepper& st, const AveragingOptions& opt, double t_handover, Eigen::Vector4d section)
-      : st_(st), opt_(opt), t_handover_(t_handover), section_(section) {}
+  /// `section`: (c_r, v): the return is the rising zero of (c − c_r)·v in chart coordinates.
+  MarkedPointFlow(MarkedPointStepper& st, const MarkedPointChart& chart, const AveragingOptions& opt,
+                  double t_handover, Eigen::Vector4d section, double alpha_ref)
+      : st_(st), chart_(chart), opt_(opt), t_handover_(t_handover), section_(section), alpha_ref_(alpha_ref) {}
+
+  Eigen::Vector2d angles(const State& y) const { return chart_.from_chart(y.head<2>(), alpha_ref_); }
 
   void rhs(double, const State& y, State& dy) const {
-    const auto x = st_.state_at(y[0], y[1]);
-    if (!x.allFinite()) {  // outside G_ω⁺: the driver rejects the step and shrinks it
+    const Eigen::Vector2d p = angles(y);
+    const auto x = p.allFinite() ? st_.state_at(p[0], p[1]) : MarkedPointStepper::State::Constant(NAN);
+    if (!x.allFinite()) {  // off the chart or outside G_ω⁺: the driver rejects the step and shrinks it
       dy.setConstant(std::numeric_limits<double>::quiet_NaN());
       return;
     }
@@ -202,9 +249,14 @@ class MarkedPointFlow {
       dy.setConstant(std::numeric_limits<double>::quiet_NaN());
       return;
     }
-    std::vector<double> a, b, t;
-    for (const auto& p : pts) a.push_back(p.alpha), b.push_back(p.beta), t.push_back(p.t);
-    dy << fitted_slope_at_zero(a, opt_.fit_degree), fitted_slope_at_zero(b, opt_.fit_degree),
+    std::vector<double> c1, c2, t;
+    double previous = y[1];
+    for (const auto& q : pts) {
+      const Eigen::Vector2d c = chart_.to_chart(q.alpha, q.beta);
+      previous = MarkedPointChart::unwrap(c[1], previous);
+      c1.push_back(c[0]), c2.push_back(previous), t.push_back(q.t);
+    }
+    dy << fitted_slope_at_zero(c1, opt_.fit_degree), fitted_slope_at_zero(c2, opt_.fit_degree),
         fitted_slope_at_zero(t, opt_.fit_degree);
   }
   void events(double, const State& y, Eigen::Matrix<double, 2, 1>& g) const {
@@ -212,12 +264,16 @@ class MarkedPointFlow {
   }
   int event_direction(int) const { return +1; }
   void set_section(const Eigen::Vector4d& s) { section_ = s; }
+  /// Keeps α on the branch of the last accepted point (α winds on an open line).
+  void set_alpha_reference(double a) { alpha_ref_ = a; }
 
  private:
   MarkedPointStepper& st_;
+  const MarkedPointChart& chart_;
   const AveragingOptions& opt_;
   double t_handover_;
   Eigen::Vector4d section_;
+  double alpha_ref_;
 };
 
 }  // namespace detail
@@ -359,13 +415,22 @@ inline AveragingResult marked_point_average(const CardanGyro<double>& g, const C
       t1 = std::max(step, opt.t1_periods * st.period_at(be));
     }
   } else {
-    detail::MarkedPointFlow flow(st, opt, t_handover, Eigen::Vector4d(al, be, 0, 0));
-    detail::MarkedPointFlow::State y0(al, be, t);
-    {  // the return section: across the initial drift direction dα/dk, dβ/dk
+    const detail::MarkedPointChart chart(g, opt.chart);
+    const Eigen::Vector2d c0 = chart.to_chart(al, be);
+    detail::MarkedPointFlow flow(st, chart, opt, t_handover, Eigen::Vector4d::Zero(), al);
+    detail::MarkedPointFlow::State y0(c0[0], c0[1], t);
+    {  // the return section, across the initial drift: in (Φ, ψ) one turn of ψ; in (α, β) the line
+       // through the start (shifted by 2π in α on an open line)
       detail::MarkedPointFlow::State dy;
       flow.rhs(0, y0, dy);
-      const double shift = open ? 2 * std::numbers::pi * (dy[0] > 0 ? 1 : -1) : 0.0;
-      flow.set_section(Eigen::Vector4d(al + shift, be, dy[0], dy[1]));
+      if (!dy.allFinite()) throw SolverError("marked_point_average", "no macro derivative at the first marked point", t);
+      if (chart.kinematic()) {
+        const double dir = dy[1] > 0 ? 1 : -1;
+        flow.set_section(Eigen::Vector4d(c0[0], c0[1] + 2 * std::numbers::pi * dir, 0, dir));
+      } else {
+        const double shift = open ? 2 * std::numbers::pi * (dy[0] > 0 ? 1 : -1) : 0.0;
+        flow.set_section(Eigen::Vector4d(al + shift, be, dy[0], dy[1]));
+      }
     }
     if (t < t_handover) {
       Dop853Options mo;
@@ -379,8 +444,10 @@ inline AveragingResult marked_point_average(const CardanGyro<double>& g, const C
       const auto r = integrate_dop853(
           flow, 0.0, y0, k_max,
           observe([&](double, const detail::MarkedPointFlow::State& y) {
-                    const auto x = st.state_at(y[0], y[1]);
-                    res.macro_points.push_back({y[2], y[0], y[1], x[2], x[3]});
+                    const Eigen::Vector2d p = flow.angles(y);
+                    flow.set_alpha_reference(p[0]);
+                    const auto x = st.state_at(p[0], p[1]);
+                    res.macro_points.push_back({y[2], p[0], p[1], x[2], x[3]});
                   },
                   [&](const Event<double, 3>& e) {
                     if (e.index == 1) {
@@ -399,12 +466,14 @@ inline AveragingResult marked_point_average(const CardanGyro<double>& g, const C
       if (k_int > r.t) {
         Dop853Options last = mo;
         last.output = OutputSchedule::end_only();
-        detail::MarkedPointFlow tail(st, opt, std::numeric_limits<double>::infinity(), Eigen::Vector4d::Zero());
+        detail::MarkedPointFlow tail(st, chart, opt, std::numeric_limits<double>::infinity(), Eigen::Vector4d::Zero(),
+                                     flow.angles(y)[0]);
         const auto r2 = integrate_dop853(tail, r.t, y, k_int, NoObserver{}, last);
         y = r2.x;
         res.macro_steps += r2.stats.steps;
       }
-      al = y[0], be = y[1], t = y[2];
+      const Eigen::Vector2d p = flow.angles(y);
+      al = p[0], be = p[1], t = y[2];
       res.macro_points.push_back({t, al, be, st.state_at(al, be)[2], st.state_at(al, be)[3]});
     }
   }
