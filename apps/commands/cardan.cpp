@@ -54,7 +54,7 @@ struct Options {
   // --driver averaged
   std::string macro = "adaptive";
   double t1_periods = 150, macro_tol = 1e-8;
-  int micro_cycles = 4;
+  int micro_cycles = 3;
 };
 
 /// `--driver averaged`: the marked-point averaging driver (include/gyro/analysis/marked_point_averaging.hpp).

@@ -42,7 +42,7 @@ namespace gyro {
 struct AveragingOptions {
   enum class Macro { paper, adaptive };
   Macro macro = Macro::adaptive;  ///< [adaptive]
-  int micro_cycles = 4;           ///< M: first-kind points after the start in each micro-integration [4]
+  int micro_cycles = 3;           ///< M: first-kind points after the start in each micro-integration [3]
   double t1_periods = 150;        ///< paper: extrapolation span t1 in nutation periods [150]
   double macro_tol = 1e-8;        ///< adaptive: tolerance of the macro flow in (α, β) [rad] [1e-8]
   int fit_degree = 3;             ///< adaptive: degree q of the least-squares fit (< M + 1) [3]
