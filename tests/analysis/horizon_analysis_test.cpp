@@ -251,7 +251,7 @@ struct Printed65 {
 
 }  // namespace
 
-TEST_CASE("the corrected (6.5) is (6.4) eliminated; the printed (6.5) is not", "[analysis][horizon][slip]") {
+TEST_CASE("the corrected (6.5) is (6.4) eliminated, and the printed (6.5) is not", "[analysis][horizon][slip]") {
   // (6.5) follows from (6.4) exactly (d/dt of r1 × x is r1 × dx/dt in the frame not rotating about r1), so
   // both integrated at rtol 1e-12 agree to ~1e-10 of |w|. The printed form rotates the ellipse at δ/(2u)
   // instead of δ g/(2uR): wrong by a factor R/g ~ 6.5e5.
@@ -289,7 +289,7 @@ TEST_CASE("the corrected (6.5) is (6.4) eliminated; the printed (6.5) is not", "
   CHECK(d_pr > 0.5 * scale);
 }
 
-TEST_CASE("the linearised models follow the nonlinear compass; the θv1 term makes them closer",
+TEST_CASE("the linearised models follow the nonlinear compass, and the θv1 term makes them closer",
           "[analysis][horizon][linear]") {
   // One day at 60° (fixed base and a 15 m/s rhumb line), azimuth records of the nonlinear and the linear
   // models from the same start, relative to the largest |azimuth|:
