@@ -1,0 +1,5 @@
+# issue 4: one sidereal day of the Earth scenario, direct against averaged (minutes; ctest -L bench -R earth)
+add_executable(earth_day earth_day.cpp)
+target_link_libraries(earth_day PRIVATE gyro::gyro gyro_warnings)
+add_test(NAME "bench: earth day, direct vs averaged" COMMAND earth_day)
+set_tests_properties("bench: earth day, direct vs averaged" PROPERTIES LABELS bench TIMEOUT 7200)
