@@ -20,8 +20,9 @@ int main(int argc, char** argv) {
     CLI::App* sub = app.add_subcommand(c.name, c.description);
     // a repeated option takes its last value, so the command line overrides --config
     sub->option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
-    sub->add_option("--config", "read options from a TOML file: `option = value` lines, keys without --; "
-                                "the command line wins");
+    sub->add_option("--config",
+                    "read options from a TOML file: `option = value` lines, keys without --; "
+                    "the command line wins");
     runs.emplace_back(sub, c.setup(*sub));
   }
   try {

@@ -19,8 +19,10 @@ int main(int argc, char** argv) {
   double mu_min = 1e-6;
   std::string csv;
   for (int i = 1; i < argc; ++i) {
-    if (!std::strcmp(argv[i], "--mu-min") && i + 1 < argc) mu_min = std::atof(argv[++i]);
-    else if (!std::strcmp(argv[i], "--csv") && i + 1 < argc) csv = argv[++i];
+    if (!std::strcmp(argv[i], "--mu-min") && i + 1 < argc)
+      mu_min = std::atof(argv[++i]);
+    else if (!std::strcmp(argv[i], "--csv") && i + 1 < argc)
+      csv = argv[++i];
   }
   std::ofstream out;
   if (!csv.empty()) {
@@ -28,8 +30,8 @@ int main(int argc, char** argv) {
     out << "mu,a,direct_cycles,direct_wall_s,averaged_cycles,averaged_wall_s,ratio,final_point_distance_rad,"
            "macro_steps\n";
   }
-  std::printf("%-8s %-4s %12s %10s %10s %10s %8s %12s %6s\n", "mu", "a", "direct cyc", "direct s", "avg cyc",
-              "avg s", "ratio", "|dx| rad", "macro");
+  std::printf("%-8s %-4s %12s %10s %10s %10s %8s %12s %6s\n", "mu", "a", "direct cyc", "direct s", "avg cyc", "avg s",
+              "ratio", "|dx| rad", "macro");
   for (double mu = 1e-3; mu >= mu_min * 0.999; mu /= 10) {
     for (double a : {0.0, 0.3}) {
       gyro::CardanParameters p;

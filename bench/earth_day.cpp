@@ -35,8 +35,9 @@ int main(int argc, char** argv) {
   std::printf("direct:   %ld first-kind points, last t = %.6f s, alpha = %.12f, beta = %.12f; %ld steps, %.1f s\n", n,
               last.t, last.alpha, last.beta, r.stats.steps, r.stats.wall_seconds);
   const auto a = gyro::marked_point_average(g, ic, t_end);
-  std::printf("averaged: last t = %.6f s, alpha = %.12f, beta = %.12f; %ld macro steps, %ld cycles integrated, %.3f s\n",
-              a.final_point.t, a.final_point.alpha, a.final_point.beta, a.macro_steps, a.micro_cycles, a.wall_seconds);
+  std::printf(
+      "averaged: last t = %.6f s, alpha = %.12f, beta = %.12f; %ld macro steps, %ld cycles integrated, %.3f s\n",
+      a.final_point.t, a.final_point.alpha, a.final_point.beta, a.macro_steps, a.micro_cycles, a.wall_seconds);
   const double d = std::hypot(a.final_point.alpha - last.alpha, a.final_point.beta - last.beta);
   std::printf("distance %.3g rad, time difference %.3g s, speed-up %.0f\n", d, a.final_point.t - last.t,
               r.stats.wall_seconds / a.wall_seconds);

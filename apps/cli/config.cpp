@@ -63,8 +63,10 @@ std::vector<std::string> config_arguments(const std::string& path, const CLI::Ap
     const CLI::Option* opt = sub.get_option_no_throw(name);
     if (opt == nullptr || name == "--config") fail(path, line, "unknown option '" + key + "'");
     if (opt->get_type_size() == 0) {  // a flag
-      if (value == "true") args.push_back(name);
-      else if (value != "false") fail(path, line, "expected true or false for '" + key + "', got '" + value + "'");
+      if (value == "true")
+        args.push_back(name);
+      else if (value != "false")
+        fail(path, line, "expected true or false for '" + key + "', got '" + value + "'");
       continue;
     }
     args.push_back(name);

@@ -5,10 +5,9 @@
 // that names the file and the line. Values from the file come before the command line, so the
 // command line wins.
 
+#include <CLI/CLI.hpp>
 #include <string>
 #include <vector>
-
-#include <CLI/CLI.hpp>
 
 namespace gyro::cli {
 

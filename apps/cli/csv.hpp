@@ -28,7 +28,8 @@ class CsvWriter {
       fd_ = STDOUT_FILENO;
     } else {
       fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-      if (fd_ < 0) throw InvalidParameter(option_name, "a writable file", "'" + path + "' (" + std::strerror(errno) + ")");
+      if (fd_ < 0)
+        throw InvalidParameter(option_name, "a writable file", "'" + path + "' (" + std::strerror(errno) + ")");
       owned_ = true;
     }
     for (std::size_t i = 0; i < columns_.size(); ++i) buffer_ += (i ? "," : "") + columns_[i];

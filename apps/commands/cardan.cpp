@@ -1,10 +1,10 @@
 // `gyro cardan`: a direct run of the Cardan gyro (seed 000), streaming CSV.
 
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 #include <memory>
 #include <numbers>
-#include <algorithm>
 #include <optional>
 #include <string>
 
@@ -29,11 +29,11 @@ constexpr double kEarthRate = 7.2921150e-5;
 /// The documented instrument of `--scenario earth`: a 1000 rev/s rotor in a vertical-outer-axis gimbal.
 gyro::CardanInertias earth_instrument() {
   gyro::CardanInertias in;
-  in.I = 2.0e-4, in.I0 = 1.2e-4;                   // rotor [kg m^2]
+  in.I = 2.0e-4, in.I0 = 1.2e-4;                      // rotor [kg m^2]
   in.I1x = 0.3e-4, in.I1y = 0.5e-4, in.I1z = 0.6e-4;  // inner frame
   in.I2x = 0.8e-4, in.I2y = 0.5e-4, in.I2z = 1.0e-4;  // outer frame
-  in.m = 0, in.lambda = 0;                          // balanced
-  in.phi = std::numbers::pi / 3;                    // latitude 60 deg
+  in.m = 0, in.lambda = 0;                            // balanced
+  in.phi = std::numbers::pi / 3;                      // latitude 60 deg
   in.omega = kEarthRate;
   in.Omega = 2 * std::numbers::pi * 1000;
   return in;
@@ -61,8 +61,10 @@ struct Options {
 int run_averaged(const Options& o, const CardanGyro<double>& gyro, const CardanInitial& ic, double t_end,
                  const gyro::Tolerances& tol) {
   gyro::AveragingOptions ao;
-  if (o.macro == "paper") ao.macro = gyro::AveragingOptions::Macro::paper;
-  else if (o.macro != "adaptive") throw gyro::InvalidParameter("macro", "paper or adaptive", "'" + o.macro + "'");
+  if (o.macro == "paper")
+    ao.macro = gyro::AveragingOptions::Macro::paper;
+  else if (o.macro != "adaptive")
+    throw gyro::InvalidParameter("macro", "paper or adaptive", "'" + o.macro + "'");
   ao.t1_periods = o.t1_periods;
   ao.micro_cycles = o.micro_cycles;
   ao.macro_tol = o.macro_tol;
@@ -75,7 +77,8 @@ int run_averaged(const Options& o, const CardanGyro<double>& gyro, const CardanI
   gyro::cli::CsvWriter csv(o.out, {"t", "alpha", "beta", "alpha_dot", "beta_dot", "first_integral_residual"});
   std::unique_ptr<gyro::cli::CsvWriter> marks;
   if (!o.marks.empty())
-    marks = std::make_unique<gyro::cli::CsvWriter>(o.marks, std::vector<std::string>{"t", "alpha", "beta", "kind", "F"}, "marks");
+    marks = std::make_unique<gyro::cli::CsvWriter>(o.marks, std::vector<std::string>{"t", "alpha", "beta", "kind", "F"},
+                                                   "marks");
   const auto res = gyro::marked_point_average(gyro, ic, t_end, ao);
   const double E0 = gyro.first_integral(0, ic.state(gyro));
   const auto row = [&](double t, double a, double b, double ad, double bd) {
@@ -159,7 +162,9 @@ int run(const Options& o) {
   const double E0 = gyro.first_integral(0, x0);
   gyro::cli::CsvWriter csv(o.out, {"t", "alpha", "beta", "alpha_dot", "beta_dot", "first_integral_residual"});
   std::unique_ptr<gyro::cli::CsvWriter> marks;
-  if (!o.marks.empty()) marks = std::make_unique<gyro::cli::CsvWriter>(o.marks, std::vector<std::string>{"t", "alpha", "beta", "kind", "F"}, "marks");
+  if (!o.marks.empty())
+    marks = std::make_unique<gyro::cli::CsvWriter>(o.marks, std::vector<std::string>{"t", "alpha", "beta", "kind", "F"},
+                                                   "marks");
   gyro::cli::Progress progress(0, t_end);
   long n_first = 0, n_second = 0;
   double t_last = 0;
@@ -185,8 +190,7 @@ int run(const Options& o) {
       res = gyro::integrate(gyro, 0.0, x0, t_end, observer, dopt);
   } catch (const gyro::SolverError&) {
     progress.finish();
-    std::cerr << "gyro cardan: run stopped at t = " << t_last << " s; " << csv.rows()
-              << " complete rows written\n";
+    std::cerr << "gyro cardan: run stopped at t = " << t_last << " s; " << csv.rows() << " complete rows written\n";
     throw;
   }
   progress.finish();
@@ -249,9 +253,10 @@ const bool registered = gyro::cli::register_command(
        sub.add_option("--dt-out", o->dt_out, "output interval [s] (default: span/1000)");
        sub.add_option("--rtol", o->rtol, "relative tolerance")->capture_default_str();
        sub.add_option("--atol", o->atol, "absolute tolerance")->capture_default_str();
-       sub.add_option("--driver", o->driver, "auto, dop853, cvode-adams, cvode-adams-fixed-point, cvode-bdf, "
-                                             "arkode-fehlberg78, arkode-verner65, arkode-dp745, or averaged "
-                                             "(marked-point averaging, section 5)")
+       sub.add_option("--driver", o->driver,
+                      "auto, dop853, cvode-adams, cvode-adams-fixed-point, cvode-bdf, "
+                      "arkode-fehlberg78, arkode-verner65, arkode-dp745, or averaged "
+                      "(marked-point averaging, section 5)")
            ->capture_default_str();
        sub.add_option("--max-steps", o->max_steps, "step limit")->capture_default_str();
        sub.add_option("--macro", o->macro, "averaged: paper (Euler step over t1) or adaptive (error-controlled)")

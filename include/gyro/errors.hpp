@@ -15,8 +15,7 @@ namespace gyro {
 class InvalidParameter : public std::invalid_argument {
  public:
   InvalidParameter(std::string_view field, std::string_view expected, std::string_view got)
-      : std::invalid_argument(std::string(field) + ": expected " + std::string(expected) + ", got " +
-                              std::string(got)),
+      : std::invalid_argument(std::string(field) + ": expected " + std::string(expected) + ", got " + std::string(got)),
         field_(field) {}
   /// The name of the offending field (e.g. "beta0", "rtol").
   const std::string& field() const noexcept { return field_; }
@@ -29,18 +28,14 @@ class InvalidParameter : public std::invalid_argument {
 class SolverError : public std::runtime_error {
  public:
   SolverError(std::string call, std::string flag, double t, std::string detail = {})
-      : std::runtime_error(compose(call, flag, t, detail)),
-        call_(std::move(call)),
-        flag_(std::move(flag)),
-        t_(t) {}
+      : std::runtime_error(compose(call, flag, t, detail)), call_(std::move(call)), flag_(std::move(flag)), t_(t) {}
   const std::string& call() const noexcept { return call_; }
   const std::string& flag() const noexcept { return flag_; }
   /// The independent variable reached when the failure happened.
   double time() const noexcept { return t_; }
 
  private:
-  static std::string compose(const std::string& call, const std::string& flag, double t,
-                             const std::string& detail) {
+  static std::string compose(const std::string& call, const std::string& flag, double t, const std::string& detail) {
     std::ostringstream os;
     os.precision(17);
     os << call << " failed with " << flag << " at t = " << t;
@@ -64,8 +59,7 @@ std::string format_value(const T& v) {
 /// Throws InvalidParameter unless v is finite.
 template <class T>
 void require_finite(std::string_view field, const T& v) {
-  if (!std::isfinite(static_cast<long double>(v)))
-    throw InvalidParameter(field, "a finite value", format_value(v));
+  if (!std::isfinite(static_cast<long double>(v))) throw InvalidParameter(field, "a finite value", format_value(v));
 }
 
 /// Throws InvalidParameter unless v is finite and > 0.

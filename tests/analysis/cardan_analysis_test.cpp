@@ -43,7 +43,10 @@ struct Reversed {
 TEST_CASE("the kinematic trajectory returns after T = 2pi/(omega Phi0), open and closed, a = 0 and a != 0",
           "[analysis][cardan][kinematic]") {
   // (α0, β0, a): closed a = 0; closed a = 0.3; open a = 0.3 (|Φ0| < |κ|)
-  struct Case { double alpha0, beta0, a; bool open; };
+  struct Case {
+    double alpha0, beta0, a;
+    bool open;
+  };
   for (const Case c : {Case{0.3, 0.2, 0.0, false}, Case{0.3, 0.2, 0.3, false}, Case{1.4, 1.2, 1.4, true}}) {
     const auto p = params(c.a, 1e-3);
     const gyro::KinematicTrajectory<double> kin(p);
@@ -78,8 +81,8 @@ TEST_CASE("the segment time of section 2 holds with the corrected numerator Phi0
   CHECK(std::abs(t_formula - t1) < 1e-10 * t1);
   // the printed numerator Φ⁰ sin β − κΦ0 is off when a != 0 (documented in docs/cardan.md)
   const double den = g.cos_phi() * std::sqrt(N * N - Phi0 * Phi0);
-  const double printed = -sgn / N * (std::asin((N * std::sin(r.x[1]) - k * Phi0) / den) -
-                                     std::asin((N * std::sin(b0) - k * Phi0) / den));
+  const double printed =
+      -sgn / N * (std::asin((N * std::sin(r.x[1]) - k * Phi0) / den) - std::asin((N * std::sin(b0) - k * Phi0) / den));
   CHECK(std::abs(printed - t1) > 1e-3);
 }
 
@@ -107,9 +110,12 @@ TEST_CASE("the first-order solution (3.1) has an error that falls like omega^2",
     auto o = tight(1e-13);
     o.output = gyro::OutputSchedule::uniform(0.01);
     double worst = 0;
-    gyro::integrate_dop853(g, 0.0, ic.state(g), 1.0, [&](double t, const State& x) {
-      worst = std::max({worst, std::abs(x[0] - fo.alpha(t)), std::abs(x[1] - fo.beta(t))});
-    }, o);
+    gyro::integrate_dop853(
+        g, 0.0, ic.state(g), 1.0,
+        [&](double t, const State& x) {
+          worst = std::max({worst, std::abs(x[0] - fo.alpha(t)), std::abs(x[1] - fo.beta(t))});
+        },
+        o);
     return worst;
   };
   const double ratio = max_error(0.02) / max_error(0.01);
@@ -147,11 +153,15 @@ TEST_CASE("the compensating push leaves O(mu^2) nutation, the released gyro O(mu
     const double A = g.nutation_frequency(0.2);
     o.output = gyro::OutputSchedule::uniform(0.05 / A);
     double worst = 0;
-    gyro::integrate_dop853(g, 0.0, ic.state(g), 50 * 2 * M_PI / A, [&](double, const State& x) {
-      const double cb = std::cos(x[1]);
-      const double da = x[2] - g.omega() * g.Phi_beta(x[0], x[1]) / cb, db = x[3] + g.omega() * g.Phi_alpha(x[0], x[1]) / cb;
-      worst = std::max(worst, std::hypot(da, db) / g.omega());
-    }, o);
+    gyro::integrate_dop853(
+        g, 0.0, ic.state(g), 50 * 2 * M_PI / A,
+        [&](double, const State& x) {
+          const double cb = std::cos(x[1]);
+          const double da = x[2] - g.omega() * g.Phi_beta(x[0], x[1]) / cb,
+                       db = x[3] + g.omega() * g.Phi_alpha(x[0], x[1]) / cb;
+          worst = std::max(worst, std::hypot(da, db) / g.omega());
+        },
+        o);
     return worst;
   };
   const double c3 = nutation(1e-3, true), c4 = nutation(1e-4, true);
@@ -171,8 +181,9 @@ std::vector<gyro::KinematicTrajectory<double>::State> kinematic_samples(double m
   auto o = tight(1e-14);
   o.output = gyro::OutputSchedule::uniform(0.1);
   std::vector<gyro::KinematicTrajectory<double>::State> out;
-  gyro::integrate_dop853(kin, 0.0, gyro::KinematicTrajectory<double>::State(0.3, 0.2), t_end,
-                         [&](double, const auto& x) { out.push_back(x); }, o);
+  gyro::integrate_dop853(
+      kin, 0.0, gyro::KinematicTrajectory<double>::State(0.3, 0.2), t_end,
+      [&](double, const auto& x) { out.push_back(x); }, o);
   return out;
 }
 }  // namespace
@@ -199,13 +210,16 @@ TEST_CASE("(1.10) matches the computed cos(gamma0) - cos(gamma) up to O(mu^2)", 
     o.output = gyro::OutputSchedule::uniform(0.1);
     double worst = 0, largest = 0;
     std::size_t i = 0;
-    gyro::integrate_dop853(g, 0.0, ic.state(g), t_end, [&](double, const State& x) {
-      const double actual = g.cos_gamma(0.3, 0.2) - g.cos_gamma(x[0], x[1]);
-      const double estimate = gyro::cos_gamma_error_1_10(g, 0.3, 0.2, kin[i][0], kin[i][1]);
-      ++i;
-      worst = std::max(worst, std::abs(actual - estimate));
-      largest = std::max(largest, std::abs(estimate));
-    }, o);
+    gyro::integrate_dop853(
+        g, 0.0, ic.state(g), t_end,
+        [&](double, const State& x) {
+          const double actual = g.cos_gamma(0.3, 0.2) - g.cos_gamma(x[0], x[1]);
+          const double estimate = gyro::cos_gamma_error_1_10(g, 0.3, 0.2, kin[i][0], kin[i][1]);
+          ++i;
+          worst = std::max(worst, std::abs(actual - estimate));
+          largest = std::max(largest, std::abs(estimate));
+        },
+        o);
     REQUIRE(largest > 0.02 * mu);  // the estimate itself is O(μ) and ≫ the O(μ²) discrepancy
     return worst;
   };
@@ -222,13 +236,16 @@ TEST_CASE("the released balanced gyro obeys the lower bound of section 1, case (
   o.output = gyro::OutputSchedule::uniform(1e-3);
   const double c0 = g.cos_gamma(0.0, 0.3);
   long violations = 0, samples = 0;
-  gyro::integrate_dop853(g, 0.0, ic.state(g), 2.0, [&](double, const State& x) {
-    const double c = g.cos_gamma(x[0], x[1]);
-    // the bound neglects ½μR(cos²γ − cos²γ0) (second order); allow exactly that term
-    const double neglected = 0.5 * std::abs(g.mu()) * g.R() * std::abs(c * c - c0 * c0);
-    ++samples;
-    if ((c - c0) < gyro::released_error_lower_bound(g, x[0], false) - neglected - 1e-12) ++violations;
-  }, o);
+  gyro::integrate_dop853(
+      g, 0.0, ic.state(g), 2.0,
+      [&](double, const State& x) {
+        const double c = g.cos_gamma(x[0], x[1]);
+        // the bound neglects ½μR(cos²γ − cos²γ0) (second order); allow exactly that term
+        const double neglected = 0.5 * std::abs(g.mu()) * g.R() * std::abs(c * c - c0 * c0);
+        ++samples;
+        if ((c - c0) < gyro::released_error_lower_bound(g, x[0], false) - neglected - 1e-12) ++violations;
+      },
+      o);
   CHECK(samples > 1000);
   CHECK(violations == 0);
 }
@@ -245,25 +262,26 @@ TEST_CASE("marked points alternate, are minima and maxima of F, and follow the n
   auto o = tight(1e-12);
   o.output = gyro::OutputSchedule::uniform(0.1 / A);
   gyro::integrate_dop853(model, 0.0, ic.state(g), t_end,
-                         gyro::observe([&](double, const State& x) {
-                           if (gyro::potential_well_margin(g, ic, x[0], x[1]) < -1e-9) ++outside_well;
-                         },
-                                       [&](const gyro::Event<double, 4>& e) {
-                                         marks.push_back(gyro::to_marked_point(g, e));
-                                         const double d2 = gyro::d2F_dt2(g, e.x);
-                                         CHECK((marks.back().kind == gyro::MarkKind::first ? d2 > 0 : d2 < 0));
-                                         if (marks.back().kind == gyro::MarkKind::first) {
-                                           // K = 2Pf d²F/dt² at a first-kind point (corrected bracket)
-                                           const double K = gyro::energy_function_K(g, ic, e.x[0], e.x[1]);
-                                           CHECK(std::abs(K - 2 * g.P() * g.f(e.x[1]) * d2) <
-                                                 1e-6 * std::abs(K) + 1e-9);
-                                         }
-                                       }),
+                         gyro::observe(
+                             [&](double, const State& x) {
+                               if (gyro::potential_well_margin(g, ic, x[0], x[1]) < -1e-9) ++outside_well;
+                             },
+                             [&](const gyro::Event<double, 4>& e) {
+                               marks.push_back(gyro::to_marked_point(g, e));
+                               const double d2 = gyro::d2F_dt2(g, e.x);
+                               CHECK((marks.back().kind == gyro::MarkKind::first ? d2 > 0 : d2 < 0));
+                               if (marks.back().kind == gyro::MarkKind::first) {
+                                 // K = 2Pf d²F/dt² at a first-kind point (corrected bracket)
+                                 const double K = gyro::energy_function_K(g, ic, e.x[0], e.x[1]);
+                                 CHECK(std::abs(K - 2 * g.P() * g.f(e.x[1]) * d2) < 1e-6 * std::abs(K) + 1e-9);
+                               }
+                             }),
                          o);
   CHECK(outside_well == 0);
   REQUIRE(marks.size() > 900);
   for (std::size_t i = 1; i < marks.size(); ++i) CHECK(marks[i].kind != marks[i - 1].kind);
-  const long first = std::count_if(marks.begin(), marks.end(), [](const auto& m) { return m.kind == gyro::MarkKind::first; });
+  const long first =
+      std::count_if(marks.begin(), marks.end(), [](const auto& m) { return m.kind == gyro::MarkKind::first; });
   // one first-kind point per nutation cycle; the local frequency differs from A by O(ω) = O(μ A)
   const double measured = 2 * M_PI * static_cast<double>(first - 1) / (marks.back().t - marks.front().t);
   INFO("measured nutation frequency " << measured << " vs A = " << A);
@@ -299,14 +317,17 @@ TEST_CASE("the released balanced gyro obeys the lower bound of section 1, case (
   const double c0 = g.cos_gamma(M_PI / 2, 0.3);
   long violations = 0, samples = 0;
   double largest_bound = 0;
-  gyro::integrate_dop853(g, 0.0, ic.state(g), 2.0, [&](double, const State& x) {
-    const double c = g.cos_gamma(x[0], x[1]);
-    const double neglected = 0.5 * std::abs(g.mu()) * g.R() * std::abs(c * c - c0 * c0);  // as in case (a)
-    const double bound = gyro::released_error_lower_bound(g, x[0], true);
-    largest_bound = std::max(largest_bound, bound);
-    ++samples;
-    if ((c - c0) < bound - neglected - 1e-12) ++violations;
-  }, o);
+  gyro::integrate_dop853(
+      g, 0.0, ic.state(g), 2.0,
+      [&](double, const State& x) {
+        const double c = g.cos_gamma(x[0], x[1]);
+        const double neglected = 0.5 * std::abs(g.mu()) * g.R() * std::abs(c * c - c0 * c0);  // as in case (a)
+        const double bound = gyro::released_error_lower_bound(g, x[0], true);
+        largest_bound = std::max(largest_bound, bound);
+        ++samples;
+        if ((c - c0) < bound - neglected - 1e-12) ++violations;
+      },
+      o);
   CHECK(samples > 1000);
   CHECK(largest_bound > 1e-5);  // the bound is not vacuous along this trajectory
   CHECK(violations == 0);

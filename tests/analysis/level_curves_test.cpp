@@ -35,7 +35,8 @@ TEST_CASE("a traced level curve of Phi is the kinematic trajectory, closed, with
   CHECK(std::abs(T / g.return_time() - 1) < 1e-3);
 }
 
-TEST_CASE("the potential trajectory F = F0 passes through the start and stays in the well", "[analysis][cardan][level]") {
+TEST_CASE("the potential trajectory F = F0 passes through the start and stays in the well",
+          "[analysis][cardan][level]") {
   CardanParameters p;
   p.omega = 1, p.Omega = 1e3;
   const CardanGyro<double> g(p);

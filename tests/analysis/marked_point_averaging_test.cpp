@@ -117,9 +117,9 @@ TEST_CASE("the marked trajectory returns at t_N = 2pi/(omega Phi0) within the st
     REQUIRE(avg.return_time);
     REQUIRE(tN_direct);
     // resolution: the strip between the marked trajectories, crossed at the drift speed ~ ω|χ*|
-    const double speed = std::hypot(ref.first_kind[1].alpha - ref.first_kind[0].alpha,
-                                    ref.first_kind[1].beta - ref.first_kind[0].beta) /
-                         (ref.first_kind[1].t - ref.first_kind[0].t);
+    const double speed =
+        std::hypot(ref.first_kind[1].alpha - ref.first_kind[0].alpha, ref.first_kind[1].beta - ref.first_kind[0].beta) /
+        (ref.first_kind[1].t - ref.first_kind[0].t);
     const double resolution = avg.strip_width / speed;
     INFO("a " << a << ": t_N averaged " << *avg.return_time << ", direct " << *tN_direct << ", T " << T
               << ", resolution " << resolution);
@@ -160,5 +160,6 @@ TEST_CASE("the averaged driver rejects bad options and an end before the first m
   opt = {};
   opt.macro_tol = -1;
   CHECK_THROWS_WITH(gyro::marked_point_average(g, ic, 1.0, opt), "macro-tol: expected a finite value > 0, got -1");
-  CHECK_THROWS_WITH(gyro::marked_point_average(g, ic, 1e-4), Catch::Matchers::StartsWith("t-end: expected an end time after the first marked point"));
+  CHECK_THROWS_WITH(gyro::marked_point_average(g, ic, 1e-4),
+                    Catch::Matchers::StartsWith("t-end: expected an end time after the first marked point"));
 }

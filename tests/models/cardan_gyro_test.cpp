@@ -29,8 +29,8 @@ struct Routhian {
     const auto sq = [](long double v) { return v * v; };
     const long double T2 = 0.5L * (in.I2x * sq(w2.dot(x2)) + in.I2y * sq(w2.dot(y2)) + in.I2z * sq(w2.dot(Z)));
     const long double T1 = 0.5L * (in.I1x * sq(w1.dot(x1)) + in.I1y * sq(w1.dot(y1)) + in.I1z * sq(w1.dot(z1)));
-    const long double Tr = 0.5L * in.I0 * (sq(w1.dot(y1)) + sq(w1.dot(z1)));  // rotor, equatorial part
-    const long double gyroscopic = in.I * in.Omega * w1.dot(x1);              // Routhian term of the free spin
+    const long double Tr = 0.5L * in.I0 * (sq(w1.dot(y1)) + sq(w1.dot(z1)));    // rotor, equatorial part
+    const long double gyroscopic = in.I * in.Omega * w1.dot(x1);                // Routhian term of the free spin
     const long double V = in.m * in.g * (in.omega * in.lambda) * std::sin(be);  // l = ωλ along x1, gravity −Z
     (void)X;
     return T2 + T1 + Tr + gyroscopic - V;
@@ -142,7 +142,8 @@ TEST_CASE("the first integral (1.4) holds over 1e4 nutation cycles and the end s
   const CardanGyro<long double> gl(p);
   gyro::Dop853Options ref_opt;
   ref_opt.tolerances.rtol = 1e-17, ref_opt.tolerances.atol = 1e-19;
-  const auto ref = gyro::integrate_dop853(gl, 0.0L, x0.cast<long double>(), (long double)t_end, gyro::NoObserver{}, ref_opt);
+  const auto ref =
+      gyro::integrate_dop853(gl, 0.0L, x0.cast<long double>(), (long double)t_end, gyro::NoObserver{}, ref_opt);
   const double E0 = g.first_integral(0, x0);
   double previous = 1;
   for (double tol : {1e-8, 1e-10, 1e-12}) {
@@ -173,10 +174,12 @@ TEST_CASE("bad Cardan parameters are rejected by name", "[models][cardan][errors
   p = {};
   p.P = std::nan("");
   CHECK_THROWS_WITH(CardanGyro<double>(p), "P: expected a finite value, got nan");
-  CHECK_THROWS_WITH(CardanInitial::released(0.1, 1.6).validate(), "beta0: expected |beta0| < pi/2, got 1.6000000000000001");
+  CHECK_THROWS_WITH(CardanInitial::released(0.1, 1.6).validate(),
+                    "beta0: expected |beta0| < pi/2, got 1.6000000000000001");
   CardanInertias in;
   in.I = 3;  // rotor axial 3 > 2 × equatorial 0.6
-  CHECK_THROWS_WITH(in.parameters(), Catch::Matchers::StartsWith("rotor inertias (I, I0, I0): expected principal moments"));
+  CHECK_THROWS_WITH(in.parameters(),
+                    Catch::Matchers::StartsWith("rotor inertias (I, I0, I0): expected principal moments"));
   in = {};
   in.I1x = 2;
   CHECK_THROWS_WITH(in.parameters(), Catch::Matchers::StartsWith("inner frame inertias"));

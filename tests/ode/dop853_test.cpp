@@ -45,11 +45,12 @@ TEST_CASE("DOP853's dense output is accurate between steps to the method's order
     opt.fixed_step = h;
     opt.output = gyro::OutputSchedule::uniform(0.05);
     double worst = 0;
-    integrate_dop853(osc, 0.0, x0, 10.0,
-                     [&](double t, const auto& x) {
-                       worst = std::max(worst, (x - osc.exact(t, x0)).template lpNorm<Eigen::Infinity>());
-                     },
-                     opt);
+    integrate_dop853(
+        osc, 0.0, x0, 10.0,
+        [&](double t, const auto& x) {
+          worst = std::max(worst, (x - osc.exact(t, x0)).template lpNorm<Eigen::Infinity>());
+        },
+        opt);
     return worst;
   };
   const double order = std::log2(max_dense_error(0.4) / max_dense_error(0.2));
@@ -92,8 +93,8 @@ TEST_CASE("DOP853 reports uniform output times as exact multiples t0 + k dt", "[
   Dop853Options opt;
   opt.output = gyro::OutputSchedule::uniform(0.1);
   std::vector<double> times;
-  integrate_dop853(osc, 0.3, HarmonicOscillator<double>::State(1, 0), 10.3,
-                   [&](double t, const auto&) { times.push_back(t); }, opt);
+  integrate_dop853(
+      osc, 0.3, HarmonicOscillator<double>::State(1, 0), 10.3, [&](double t, const auto&) { times.push_back(t); }, opt);
   REQUIRE(times.size() == 101);
   for (std::size_t k = 0; k < times.size(); ++k) CHECK(times[k] == 0.3 + static_cast<double>(k) * 0.1);
 }
@@ -101,8 +102,7 @@ TEST_CASE("DOP853 reports uniform output times as exact multiples t0 + k dt", "[
 TEST_CASE("DOP853 locates events on the dense output to the requested tolerance", "[ode][dop853][events]") {
   HarmonicOscillator<double> osc;
   // zeros of x = cos t at pi/2 + k pi; falling ones at pi/2 + 2k pi
-  auto model = gyro::with_events<2>(
-      osc, [](double, const auto& x, auto& g) { g << x[0], x[1]; }, {-1, 0});
+  auto model = gyro::with_events<2>(osc, [](double, const auto& x, auto& g) { g << x[0], x[1]; }, {-1, 0});
   Dop853Options opt;
   opt.tolerances.rtol = 1e-12;
   opt.tolerances.atol = 1e-12;
@@ -125,9 +125,9 @@ TEST_CASE("DOP853 locates events on the dense output to the requested tolerance"
 TEST_CASE("DOP853 stops at an event when the observer says so", "[ode][dop853][events]") {
   HarmonicOscillator<double> osc;
   auto model = gyro::with_events<1>(osc, [](double, const auto& x, auto& g) { g[0] = x[0]; }, {0});
-  auto r = integrate_dop853(model, 0.0, HarmonicOscillator<double>::State(1, 0), 20.0,
-                            gyro::observe([](double, const auto&) {}, [](const auto&) { return false; }),
-                            Dop853Options{});
+  auto r =
+      integrate_dop853(model, 0.0, HarmonicOscillator<double>::State(1, 0), 20.0,
+                       gyro::observe([](double, const auto&) {}, [](const auto&) { return false; }), Dop853Options{});
   CHECK(r.termination == gyro::Termination::event_stop);
   CHECK(std::abs(r.t - M_PI / 2) < 1e-9);
   CHECK(std::abs(r.x[0]) < 1e-9);

@@ -56,7 +56,8 @@ struct StationaryPoint {
 template <class S>
 std::vector<StationaryPoint<S>> stationary_points(const CardanGyro<S>& g) {
   const S k = g.kappa(), c = g.cos_phi(), h = std::numbers::pi_v<S> / 2;
-  if (!(c > 0)) throw InvalidParameter("phi", "cos(phi) > 0 for the stationary points of section 2", detail::format_value(c));
+  if (!(c > 0))
+    throw InvalidParameter("phi", "cos(phi) > 0 for the stationary points of section 2", detail::format_value(c));
   const S b = std::atan(k / c);
   return {{S(0), -b, -g.Phi0_norm(), StationaryType::minimum},
           {std::numbers::pi_v<S>, b, g.Phi0_norm(), StationaryType::maximum},
@@ -140,7 +141,8 @@ S cos_gamma_error_1_10(const CardanGyro<S>& g, S a0, S b0, S al, S be) {
   const auto sq = [](S v) { return v * v; };
   return g.mu() / 2 *
          (g.S_coef() * cp * cp * (sq(std::sin(a0)) - sq(std::sin(al))) +
-          ((Q - R) / sq(std::cos(b0)) - (P - R)) * sq(W(a0, b0)) - ((Q - R) / sq(std::cos(be)) - (P - R)) * sq(W(al, be)));
+          ((Q - R) / sq(std::cos(b0)) - (P - R)) * sq(W(a0, b0)) -
+          ((Q - R) / sq(std::cos(be)) - (P - R)) * sq(W(al, be)));
 }
 
 /// The lower bounds of section 1 for the released, balanced gyro (a = 0, χ = 0):
@@ -181,8 +183,9 @@ S energy_function_K(const CardanGyro<S>& g, const CardanInitial& ic, S al, S be)
   const auto h = F_hessian(g, al, be);
   const S G = g.Omega() * std::cos(be) + g.omega() * g.p(al, be);
   return -2 * g.omega() * H + 2 * eta * G * H * B +
-         B * B * (2 * P * f * (h.aa * Fb * Fb - 2 * h.ab * Fa * Fb + h.bb * Fa * Fa) +
-                  g.df(be) * Fb * (2 * P * Fa * Fa + f * Fb * Fb));
+         B * B *
+             (2 * P * f * (h.aa * Fb * Fb - 2 * h.ab * Fa * Fb + h.bb * Fa * Fa) +
+              g.df(be) * Fb * (2 * P * Fa * Fa + f * Fb * Fb));
 }
 
 }  // namespace gyro

@@ -100,7 +100,8 @@ inline std::vector<Point2> energy_trajectory(const CardanGyro<double>& g, const 
       }
     }
   }
-  throw InvalidParameter("near", "a point with a zero of K within " + detail::format_value(search) + " rad along grad F",
+  throw InvalidParameter("near",
+                         "a point with a zero of K within " + detail::format_value(search) + " rad along grad F",
                          "(" + detail::format_value(near[0]) + ", " + detail::format_value(near[1]) + ")");
 }
 

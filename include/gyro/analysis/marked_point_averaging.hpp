@@ -54,7 +54,7 @@ struct AveragingOptions {
   DriverOptions micro = default_micro();  ///< the micro-integrator [dop853, rtol = atol = 1e-13]
   long max_macro_steps = 1'000'000;       ///< [1e6]
   int max_halvings = 30;                  ///< paper: halvings of t1 before giving up [30]
-  double handover_periods = 3;  ///< direct integration over the last this-many nutation periods [3]
+  double handover_periods = 3;            ///< direct integration over the last this-many nutation periods [3]
   /// When the method's premise fails (no marked points because the nutation is below resolution, or a
   /// macro step that keeps failing), integrate directly and say so in AveragingResult::fallback [true]
   bool fallback_to_direct = true;
@@ -82,17 +82,17 @@ struct MacroPoint {
 };
 
 struct AveragingResult {
-  std::vector<MacroPoint> macro_points;              ///< the marked trajectory of the first kind (macro steps)
-  std::vector<MarkedPoint<double>> first_kind;        ///< first-kind points met in direct/micro integrations
-  std::vector<MarkedPoint<double>> second_kind;       ///< second-kind points met in direct/micro integrations
-  MarkedPoint<double> final_point{};                  ///< the last first-kind point at or before t_end
-  double strip_width = 0;        ///< largest distance from a first-kind point to the next second-kind one [rad]
+  std::vector<MacroPoint> macro_points;          ///< the marked trajectory of the first kind (macro steps)
+  std::vector<MarkedPoint<double>> first_kind;   ///< first-kind points met in direct/micro integrations
+  std::vector<MarkedPoint<double>> second_kind;  ///< second-kind points met in direct/micro integrations
+  MarkedPoint<double> final_point{};             ///< the last first-kind point at or before t_end
+  double strip_width = 0;             ///< largest distance from a first-kind point to the next second-kind one [rad]
   std::optional<double> return_time;  ///< t_N: the marked trajectory's first complete return [s]
   long macro_steps = 0, rejected_macro_steps = 0;
-  long micro_cycles = 0;         ///< nutation cycles integrated (micro + direct parts)
-  double skipped_cycles = 0;     ///< nutation cycles stepped over
+  long micro_cycles = 0;      ///< nutation cycles integrated (micro + direct parts)
+  double skipped_cycles = 0;  ///< nutation cycles stepped over
   double wall_seconds = 0;
-  std::string fallback;          ///< empty, or why (part of) the run was integrated directly
+  std::string fallback;  ///< empty, or why (part of) the run was integrated directly
 };
 
 namespace detail {
@@ -120,27 +120,27 @@ class MarkedPointStepper {
 
   /// Integrates from a first-kind point (t0, x0) until `count` further first-kind points (or t_stop),
   /// recording every marked point; returns the first-kind points including the start.
-  std::vector<MarkedPoint<double>> micro(double t0, const State& x0, int count, double t_stop,
-                                         bool record = true) {
+  std::vector<MarkedPoint<double>> micro(double t0, const State& x0, int count, double t_stop, bool record = true) {
     std::vector<MarkedPoint<double>> pts{{t0, x0[0], x0[1], x0[2], x0[3], MarkKind::first, g_.F(x0[0], x0[1])}};
     const double T = period_at(x0[1]);
     const double t_end = std::min(t_stop, t0 + (count + 2) * 1.5 * T);
     std::size_t last_first = 0;  // index: pts may reallocate
     double width = 0;
-    auto obs = observe([](double, const State&) {},
-                       [&](const Event<double, 4>& e) {
-                         const auto m = to_marked_point(g_, e);
-                         if (m.t - t0 < 0.25 * T) return true;  // the start itself, seen again by round-off
-                         if (m.kind == MarkKind::first) {
-                           pts.push_back(m);
-                           last_first = pts.size() - 1;
-                           if (record) res_.first_kind.push_back(m);
-                           return static_cast<int>(pts.size()) <= count;
-                         }
-                         width = std::max(width, std::hypot(m.alpha - pts[last_first].alpha, m.beta - pts[last_first].beta));
-                         if (record) res_.second_kind.push_back(m);
-                         return true;
-                       });
+    auto obs =
+        observe([](double, const State&) {},
+                [&](const Event<double, 4>& e) {
+                  const auto m = to_marked_point(g_, e);
+                  if (m.t - t0 < 0.25 * T) return true;  // the start itself, seen again by round-off
+                  if (m.kind == MarkKind::first) {
+                    pts.push_back(m);
+                    last_first = pts.size() - 1;
+                    if (record) res_.first_kind.push_back(m);
+                    return static_cast<int>(pts.size()) <= count;
+                  }
+                  width = std::max(width, std::hypot(m.alpha - pts[last_first].alpha, m.beta - pts[last_first].beta));
+                  if (record) res_.second_kind.push_back(m);
+                  return true;
+                });
     const auto r = integrate(events_, t0, x0, t_end, obs, opt_.micro);
     res_.micro_cycles += static_cast<long>(pts.size()) - 1;
     res_.strip_width = std::max(res_.strip_width, width);
@@ -227,12 +227,12 @@ class MarkedPointFlow {
   using Scalar = double;
   static constexpr int kStateSize = 3;
   using State = Eigen::Matrix<double, 3, 1>;
-  static constexpr int kEventCount = 2;  // t − t_handover (terminal), the return section (complete return)
+  static constexpr int kEventCount = 2;        // t − t_handover (terminal), the return section (complete return)
   static constexpr bool kExpensiveRhs = true;  // each evaluation is a micro-integration: do not inline it
 
   /// `section`: (c_r, v): the return is the rising zero of (c − c_r)·v in chart coordinates.
-  MarkedPointFlow(MarkedPointStepper& st, const MarkedPointChart& chart, const AveragingOptions& opt,
-                  double t_handover, Eigen::Vector4d section, double alpha_ref)
+  MarkedPointFlow(MarkedPointStepper& st, const MarkedPointChart& chart, const AveragingOptions& opt, double t_handover,
+                  Eigen::Vector4d section, double alpha_ref)
       : st_(st), chart_(chart), opt_(opt), t_handover_(t_handover), section_(section), alpha_ref_(alpha_ref) {}
 
   Eigen::Vector2d angles(const State& y) const { return chart_.from_chart(y.head<2>(), alpha_ref_); }
@@ -331,23 +331,24 @@ inline AveragingResult marked_point_average(const CardanGyro<double>& g, const C
       throw InvalidParameter("t-end", "an end time after the first marked point of the first kind",
                              detail::format_value(t_end) + " s (no first-kind point found before it)");
     res.first_kind.clear(), res.second_kind.clear();
-    return direct(0.0, x0, "no first-kind marked point within 3 nutation periods (the nutation is below "
-                           "resolution, e.g. after the compensating push): integrated directly");
+    return direct(0.0, x0,
+                  "no first-kind marked point within 3 nutation periods (the nutation is below "
+                  "resolution, e.g. after the compensating push): integrated directly");
   }
   res.micro_cycles = 1;
   // at a marked point the exact state and the reconstruction (4.1) agree: the start of the macro flow
   const auto x_first = st.state_at(first->alpha, first->beta);
   if (!x_first.allFinite())
-    throw InvalidParameter("alpha0/beta0", "a start whose first marked point lies in G_omega+ (K > 0)",
-                           "K <= 0 there");
+    throw InvalidParameter("alpha0/beta0", "a start whose first marked point lies in G_omega+ (K > 0)", "K <= 0 there");
   res.macro_points.push_back({first->t, first->alpha, first->beta, x_first[2], x_first[3]});
   // the premise: one first-kind point per nutation cycle. It fails when the nutation is O(μ²) (e.g. after
   // the compensating push), where the slow modulation of F competes with the nutation.
   if (!st.regular(st.micro(first->t, x_first, opt.micro_cycles, t_end, false))) {
     res.first_kind.clear(), res.second_kind.clear(), res.macro_points.clear();
     res.micro_cycles = 0;
-    return direct(0.0, x0, "the first-kind marked points do not come once per nutation cycle (the nutation "
-                           "is too small to step over, e.g. after the compensating push): integrated directly");
+    return direct(0.0, x0,
+                  "the first-kind marked points do not come once per nutation cycle (the nutation "
+                  "is too small to step over, e.g. after the compensating push): integrated directly");
   }
 
   const bool open = level_line_is_open(g, g.Phi(ic.alpha0, ic.beta0));
@@ -355,128 +356,132 @@ inline AveragingResult marked_point_average(const CardanGyro<double>& g, const C
   const double t_handover = t_end - opt.handover_periods * st.period_at(be);
 
   try {
-  if (opt.macro == AveragingOptions::Macro::paper) {
-    double t1 = opt.t1_periods * st.period_at(be);
-    const double alpha_start = al, beta_start = be;
-    Eigen::Vector4d section = Eigen::Vector4d::Zero();
-    bool have_section = false;
-    while (t < t_handover) {
-      if (res.macro_steps + res.rejected_macro_steps >= opt.max_macro_steps)
-        throw SolverError("marked_point_average", "too many macro steps", t);
-      const auto pts = st.micro(t, st.state_at(al, be), opt.micro_cycles, t_end);
-      if (static_cast<int>(pts.size()) < opt.micro_cycles + 1) break;  // near the end: hand over
-      if (!st.regular(pts))
-        throw SolverError("marked_point_average", "irregular marked points (nutation below resolution)", t);
-      // least-squares lines through the first-kind points against their index k: α = α̂ + r_k (k − k̄),
-      // β = β̂ + s_k (k − k̄), t = t̂ + τ̄ (k − k̄); (r, s) = (r_k, s_k)/τ̄ is the paper's mean drift velocity.
-      // Extrapolating over a whole number n of mean periods keeps the new point a first-kind point of the
-      // same trajectory (t1 = n τ̄), so the final point can be compared with a direct run's.
-      const double n = static_cast<double>(pts.size()), kbar = (n - 1) / 2;
-      double am = 0, bm = 0, tm = 0;
-      for (const auto& p : pts) am += p.alpha, bm += p.beta, tm += p.t;
-      am /= n, bm /= n, tm /= n;
-      double skk = 0, ska = 0, skb = 0, skt = 0;
-      for (std::size_t k = 0; k < pts.size(); ++k) {
-        const double dk = static_cast<double>(k) - kbar;
-        skk += dk * dk, ska += dk * (pts[k].alpha - am), skb += dk * (pts[k].beta - bm), skt += dk * (pts[k].t - tm);
-      }
-      const double rk = ska / skk, sk = skb / skk, tau = skt / skk;
-      const double t_last = pts.back().t, k_last = n - 1;
-      double cycles = std::floor(std::min(t1, t_handover - t_last) / tau);
-      if (cycles < 1) break;  // near the end: hand over
-      int halvings = 0;
-      double a_new = 0, b_new = 0, step = 0;
-      while (true) {
-        a_new = am + rk * (k_last + cycles - kbar);
-        b_new = bm + sk * (k_last + cycles - kbar);
-        step = tm + tau * (k_last + cycles - kbar) - t_last;
+    if (opt.macro == AveragingOptions::Macro::paper) {
+      double t1 = opt.t1_periods * st.period_at(be);
+      const double alpha_start = al, beta_start = be;
+      Eigen::Vector4d section = Eigen::Vector4d::Zero();
+      bool have_section = false;
+      while (t < t_handover) {
+        if (res.macro_steps + res.rejected_macro_steps >= opt.max_macro_steps)
+          throw SolverError("marked_point_average", "too many macro steps", t);
+        const auto pts = st.micro(t, st.state_at(al, be), opt.micro_cycles, t_end);
+        if (static_cast<int>(pts.size()) < opt.micro_cycles + 1) break;  // near the end: hand over
+        if (!st.regular(pts))
+          throw SolverError("marked_point_average", "irregular marked points (nutation below resolution)", t);
+        // least-squares lines through the first-kind points against their index k: α = α̂ + r_k (k − k̄),
+        // β = β̂ + s_k (k − k̄), t = t̂ + τ̄ (k − k̄); (r, s) = (r_k, s_k)/τ̄ is the paper's mean drift velocity.
+        // Extrapolating over a whole number n of mean periods keeps the new point a first-kind point of the
+        // same trajectory (t1 = n τ̄), so the final point can be compared with a direct run's.
+        const double n = static_cast<double>(pts.size()), kbar = (n - 1) / 2;
+        double am = 0, bm = 0, tm = 0;
+        for (const auto& p : pts) am += p.alpha, bm += p.beta, tm += p.t;
+        am /= n, bm /= n, tm /= n;
+        double skk = 0, ska = 0, skb = 0, skt = 0;
+        for (std::size_t k = 0; k < pts.size(); ++k) {
+          const double dk = static_cast<double>(k) - kbar;
+          skk += dk * dk, ska += dk * (pts[k].alpha - am), skb += dk * (pts[k].beta - bm), skt += dk * (pts[k].t - tm);
+        }
+        const double rk = ska / skk, sk = skb / skk, tau = skt / skk;
+        const double t_last = pts.back().t, k_last = n - 1;
+        double cycles = std::floor(std::min(t1, t_handover - t_last) / tau);
+        if (cycles < 1) break;  // near the end: hand over
+        int halvings = 0;
+        double a_new = 0, b_new = 0, step = 0;
+        while (true) {
+          a_new = am + rk * (k_last + cycles - kbar);
+          b_new = bm + sk * (k_last + cycles - kbar);
+          step = tm + tau * (k_last + cycles - kbar) - t_last;
 
-        if (st.state_at(a_new, b_new).allFinite()) break;  // in G_ω⁺
-        if (++halvings > opt.max_halvings || cycles < 2)
-          throw SolverError("marked_point_average", "the extrapolated point stays outside G_omega+ (K <= 0)", t_last,
-                            "t1 halved " + std::to_string(halvings) + " times");
-        cycles = std::floor(cycles / 2);
-        ++res.rejected_macro_steps;
+          if (st.state_at(a_new, b_new).allFinite()) break;  // in G_ω⁺
+          if (++halvings > opt.max_halvings || cycles < 2)
+            throw SolverError("marked_point_average", "the extrapolated point stays outside G_omega+ (K <= 0)", t_last,
+                              "t1 halved " + std::to_string(halvings) + " times");
+          cycles = std::floor(cycles / 2);
+          ++res.rejected_macro_steps;
+        }
+        // complete return: the rising crossing of the line through the start across the initial drift
+        if (!have_section) {
+          const double shift = open ? 2 * std::numbers::pi * (rk > 0 ? 1 : -1) : 0.0;
+          section = Eigen::Vector4d(alpha_start + shift, beta_start, rk, sk);
+          have_section = true;
+        }
+        const auto side = [&](double a, double b) {
+          return (a - section[0]) * section[2] + (b - section[1]) * section[3];
+        };
+        if (!res.return_time && t - res.macro_points.front().t > 0.25 * g.return_time() && side(al, be) < 0 &&
+            side(a_new, b_new) >= 0)
+          res.return_time = t + (t_last + step - t) * (-side(al, be)) / (side(a_new, b_new) - side(al, be));
+        t = t_last + step, al = a_new, be = b_new;
+        const auto x = st.state_at(al, be);
+        res.macro_points.push_back({t, al, be, x[2], x[3]});
+        ++res.macro_steps;
+        t1 = std::max(step, opt.t1_periods * st.period_at(be));
       }
-      // complete return: the rising crossing of the line through the start across the initial drift
-      if (!have_section) {
-        const double shift = open ? 2 * std::numbers::pi * (rk > 0 ? 1 : -1) : 0.0;
-        section = Eigen::Vector4d(alpha_start + shift, beta_start, rk, sk);
-        have_section = true;
+    } else {
+      const detail::MarkedPointChart chart(g, opt.chart);
+      const Eigen::Vector2d c0 = chart.to_chart(al, be);
+      detail::MarkedPointFlow flow(st, chart, opt, t_handover, Eigen::Vector4d::Zero(), al);
+      detail::MarkedPointFlow::State y0(c0[0], c0[1], t);
+      {  // the return section, across the initial drift: in (Φ, ψ) one turn of ψ; in (α, β) the line
+         // through the start (shifted by 2π in α on an open line)
+        detail::MarkedPointFlow::State dy;
+        flow.rhs(0, y0, dy);
+        if (!dy.allFinite())
+          throw SolverError("marked_point_average", "no macro derivative at the first marked point", t);
+        if (chart.kinematic()) {
+          const double dir = dy[1] > 0 ? 1 : -1;
+          flow.set_section(Eigen::Vector4d(c0[0], c0[1] + 2 * std::numbers::pi * dir, 0, dir));
+        } else {
+          const double shift = open ? 2 * std::numbers::pi * (dy[0] > 0 ? 1 : -1) : 0.0;
+          flow.set_section(Eigen::Vector4d(al + shift, be, dy[0], dy[1]));
+        }
       }
-      const auto side = [&](double a, double b) { return (a - section[0]) * section[2] + (b - section[1]) * section[3]; };
-      if (!res.return_time && t - res.macro_points.front().t > 0.25 * g.return_time() && side(al, be) < 0 &&
-          side(a_new, b_new) >= 0)
-        res.return_time = t + (t_last + step - t) * (-side(al, be)) / (side(a_new, b_new) - side(al, be));
-      t = t_last + step, al = a_new, be = b_new;
-      const auto x = st.state_at(al, be);
-      res.macro_points.push_back({t, al, be, x[2], x[3]});
-      ++res.macro_steps;
-      t1 = std::max(step, opt.t1_periods * st.period_at(be));
+      if (t < t_handover) {
+        Dop853Options mo;
+        mo.tolerances.rtol = opt.macro_tol;
+        mo.tolerances.atol = opt.macro_tol;
+        mo.max_steps = opt.max_macro_steps;
+        mo.output = OutputSchedule::every_step();
+        mo.event_subdivisions = 1;  // the macro flow is slow: one sign check per step suffices
+        // k is bounded by the number of cycles left; the handover event stops it first
+        const double k_max = 2 * (t_end - t) / st.period_at(be) + 10;
+        const auto r = integrate_dop853(flow, 0.0, y0, k_max,
+                                        observe(
+                                            [&](double, const detail::MarkedPointFlow::State& y) {
+                                              const Eigen::Vector2d p = flow.angles(y);
+                                              flow.set_alpha_reference(p[0]);
+                                              const auto x = st.state_at(p[0], p[1]);
+                                              res.macro_points.push_back({y[2], p[0], p[1], x[2], x[3]});
+                                            },
+                                            [&](const Event<double, 3>& e) {
+                                              if (e.index == 1) {
+                                                if (!res.return_time && e.x[2] - first->t > 0.25 * g.return_time())
+                                                  res.return_time = e.x[2];
+                                                return true;
+                                              }
+                                              return false;  // handover
+                                            }),
+                                        mo);
+        res.macro_steps = r.stats.steps;
+        res.rejected_macro_steps = r.stats.error_test_failures;
+        // the handover time falls between two first-kind points: finish the flow at the next whole k, so
+        // the direct part continues from a marked point of the same trajectory
+        detail::MarkedPointFlow::State y = r.x;
+        const double k_int = std::ceil(r.t);
+        if (k_int > r.t) {
+          Dop853Options last = mo;
+          last.output = OutputSchedule::end_only();
+          detail::MarkedPointFlow tail(st, chart, opt, std::numeric_limits<double>::infinity(), Eigen::Vector4d::Zero(),
+                                       flow.angles(y)[0]);
+          const auto r2 = integrate_dop853(tail, r.t, y, k_int, NoObserver{}, last);
+          y = r2.x;
+          res.macro_steps += r2.stats.steps;
+        }
+        const Eigen::Vector2d p = flow.angles(y);
+        al = p[0], be = p[1], t = y[2];
+        res.macro_points.push_back({t, al, be, st.state_at(al, be)[2], st.state_at(al, be)[3]});
+      }
     }
-  } else {
-    const detail::MarkedPointChart chart(g, opt.chart);
-    const Eigen::Vector2d c0 = chart.to_chart(al, be);
-    detail::MarkedPointFlow flow(st, chart, opt, t_handover, Eigen::Vector4d::Zero(), al);
-    detail::MarkedPointFlow::State y0(c0[0], c0[1], t);
-    {  // the return section, across the initial drift: in (Φ, ψ) one turn of ψ; in (α, β) the line
-       // through the start (shifted by 2π in α on an open line)
-      detail::MarkedPointFlow::State dy;
-      flow.rhs(0, y0, dy);
-      if (!dy.allFinite()) throw SolverError("marked_point_average", "no macro derivative at the first marked point", t);
-      if (chart.kinematic()) {
-        const double dir = dy[1] > 0 ? 1 : -1;
-        flow.set_section(Eigen::Vector4d(c0[0], c0[1] + 2 * std::numbers::pi * dir, 0, dir));
-      } else {
-        const double shift = open ? 2 * std::numbers::pi * (dy[0] > 0 ? 1 : -1) : 0.0;
-        flow.set_section(Eigen::Vector4d(al + shift, be, dy[0], dy[1]));
-      }
-    }
-    if (t < t_handover) {
-      Dop853Options mo;
-      mo.tolerances.rtol = opt.macro_tol;
-      mo.tolerances.atol = opt.macro_tol;
-      mo.max_steps = opt.max_macro_steps;
-      mo.output = OutputSchedule::every_step();
-      mo.event_subdivisions = 1;  // the macro flow is slow: one sign check per step suffices
-      // k is bounded by the number of cycles left; the handover event stops it first
-      const double k_max = 2 * (t_end - t) / st.period_at(be) + 10;
-      const auto r = integrate_dop853(
-          flow, 0.0, y0, k_max,
-          observe([&](double, const detail::MarkedPointFlow::State& y) {
-                    const Eigen::Vector2d p = flow.angles(y);
-                    flow.set_alpha_reference(p[0]);
-                    const auto x = st.state_at(p[0], p[1]);
-                    res.macro_points.push_back({y[2], p[0], p[1], x[2], x[3]});
-                  },
-                  [&](const Event<double, 3>& e) {
-                    if (e.index == 1) {
-                      if (!res.return_time && e.x[2] - first->t > 0.25 * g.return_time()) res.return_time = e.x[2];
-                      return true;
-                    }
-                    return false;  // handover
-                  }),
-          mo);
-      res.macro_steps = r.stats.steps;
-      res.rejected_macro_steps = r.stats.error_test_failures;
-      // the handover time falls between two first-kind points: finish the flow at the next whole k, so
-      // the direct part continues from a marked point of the same trajectory
-      detail::MarkedPointFlow::State y = r.x;
-      const double k_int = std::ceil(r.t);
-      if (k_int > r.t) {
-        Dop853Options last = mo;
-        last.output = OutputSchedule::end_only();
-        detail::MarkedPointFlow tail(st, chart, opt, std::numeric_limits<double>::infinity(), Eigen::Vector4d::Zero(),
-                                     flow.angles(y)[0]);
-        const auto r2 = integrate_dop853(tail, r.t, y, k_int, NoObserver{}, last);
-        y = r2.x;
-        res.macro_steps += r2.stats.steps;
-      }
-      const Eigen::Vector2d p = flow.angles(y);
-      al = p[0], be = p[1], t = y[2];
-      res.macro_points.push_back({t, al, be, st.state_at(al, be)[2], st.state_at(al, be)[3]});
-    }
-  }
 
   } catch (const SolverError& e) {
     if (!opt.fallback_to_direct) throw;
@@ -493,8 +498,8 @@ inline AveragingResult marked_point_average(const CardanGyro<double>& g, const C
 /// The time t_N of the first complete return of a direct run's first-kind marked points: the rising
 /// crossing of the line through the first point across the initial drift (after a quarter of T, by
 /// linear interpolation).
-inline std::optional<double> marked_return_time(const CardanGyro<double>& g, const std::vector<MarkedPoint<double>>& first_kind,
-                                                bool open) {
+inline std::optional<double> marked_return_time(const CardanGyro<double>& g,
+                                                const std::vector<MarkedPoint<double>>& first_kind, bool open) {
   if (first_kind.size() < 3) return std::nullopt;
   const auto& p0 = first_kind.front();
   const double va = first_kind[1].alpha - p0.alpha, vb = first_kind[1].beta - p0.beta;

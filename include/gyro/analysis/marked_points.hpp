@@ -36,7 +36,12 @@ auto marked_point_events(const CardanGyro<S>& gyro) {
 /// Converts a located event of marked_point_events into a MarkedPoint.
 template <class S, int N>
 MarkedPoint<S> to_marked_point(const CardanGyro<S>& gyro, const Event<S, N>& e) {
-  return {e.t, e.x[0], e.x[1], e.x[2], e.x[3], e.direction > 0 ? MarkKind::first : MarkKind::second,
+  return {e.t,
+          e.x[0],
+          e.x[1],
+          e.x[2],
+          e.x[3],
+          e.direction > 0 ? MarkKind::first : MarkKind::second,
           gyro.F(e.x[0], e.x[1])};
 }
 

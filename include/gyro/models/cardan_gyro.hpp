@@ -17,6 +17,7 @@
 /// State: (α [rad], β [rad], α̇ [rad/s], β̇ [rad/s]); time t in seconds.
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <string>
@@ -53,10 +54,8 @@ struct CardanParameters {
     if (!(fmin > 0))
       throw InvalidParameter("Q", "f(beta) = Q - R sin^2(beta) > 0 for all beta (Q > max(R, 0))",
                              "Q = " + detail::format_value(Q) + ", R = " + detail::format_value(R) +
-                                 " (f = " + detail::format_value(fmin) + " at beta = " +
-                                 (R > 0 ? "pi/2)" : "0)"));
-    if (std::abs(phi) > std::numbers::pi / 2)
-      throw InvalidParameter("phi", "|phi| <= pi/2", detail::format_value(phi));
+                                 " (f = " + detail::format_value(fmin) + " at beta = " + (R > 0 ? "pi/2)" : "0)"));
+    if (std::abs(phi) > std::numbers::pi / 2) throw InvalidParameter("phi", "|phi| <= pi/2", detail::format_value(phi));
   }
   /// μ = ω/Ω, the small parameter of the fast-time form (1.5)–(1.6).
   double mu() const { return omega / Omega; }
@@ -65,7 +64,7 @@ struct CardanParameters {
 /// Physical description: principal moments of inertia about the gimbal centre [kg·m²], the rotor
 /// block's mass m [kg], g [m/s²] and λ [m·s] (the centre of mass sits l = ωλ along the rotor axis).
 struct CardanInertias {
-  double I = 1, I0 = 0.6;                 ///< rotor: axial, equatorial
+  double I = 1, I0 = 0.6;                  ///< rotor: axial, equatorial
   double I1x = 0.1, I1y = 0.6, I1z = 0.6;  ///< inner frame (x1 along the rotor axis, y1 the β axis)
   double I2x = 0.3, I2y = 0.1, I2z = 0.3;  ///< outer frame (z2 = Z)
   double m = 0, g = 9.80665, lambda = 0;
@@ -77,9 +76,9 @@ struct CardanInertias {
     const auto tri = [](const char* body, double x, double y, double z) {
       for (double v : {x, y, z}) detail::require_positive(body, v);
       if (x > y + z || y > x + z || z > x + y)
-        throw InvalidParameter(body, "principal moments satisfying the triangle inequality",
-                               detail::format_value(x) + ", " + detail::format_value(y) + ", " +
-                                   detail::format_value(z));
+        throw InvalidParameter(
+            body, "principal moments satisfying the triangle inequality",
+            detail::format_value(x) + ", " + detail::format_value(y) + ", " + detail::format_value(z));
     };
     tri("rotor inertias (I, I0, I0)", I, I0, I0);
     tri("inner frame inertias (I1x, I1y, I1z)", I1x, I1y, I1z);
@@ -130,9 +129,9 @@ class CardanGyro {
   S Omega() const { return Omega_; }
   S mu() const { return omega_ / Omega_; }
 
-  S f(S beta) const { return Q_ - R_ * std::sin(beta) * std::sin(beta); }         ///< f(β) = Q − R sin²β
-  S df(S beta) const { return -R_ * std::sin(2 * beta); }                          ///< f′(β)
-  S cos_gamma(S al, S be) const {                                                  ///< cos γ = e·x1
+  S f(S beta) const { return Q_ - R_ * std::sin(beta) * std::sin(beta); }  ///< f(β) = Q − R sin²β
+  S df(S beta) const { return -R_ * std::sin(2 * beta); }                  ///< f′(β)
+  S cos_gamma(S al, S be) const {                                          ///< cos γ = e·x1
     return sphi_ * std::sin(be) + cphi_ * std::cos(al) * std::cos(be);
   }
   S Phi(S al, S be) const { return kappa_ * std::sin(be) - cphi_ * std::cos(al) * std::cos(be); }
@@ -163,10 +162,10 @@ class CardanGyro {
   void rhs(S /*t*/, const State& x, State& dx) const {
     const S sa = std::sin(x[0]), ca = std::cos(x[0]), sb = std::sin(x[1]), cb = std::cos(x[1]);
     const S ad = x[2], bd = x[3];
-    const S c = sphi_ * sb + cphi_ * ca * cb;        // cos γ
+    const S c = sphi_ * sb + cphi_ * ca * cb;  // cos γ
     const S fb = Q_ - R_ * sb * sb, dfb = -2 * R_ * sb * cb;
     const S pp = (R_ - P_) * cphi_ * ca - 2 * R_ * cb * c;
-    const S G = Omega_ * cb + omega_ * pp;           // Ω cos β + ω p
+    const S G = Omega_ * cb + omega_ * pp;  // Ω cos β + ω p
     const S Fa = Omega_ * cphi_ * sa * cb + omega_ * (-R_ * c * cphi_ * sa * cb + S_ * cphi_ * cphi_ * sa * ca);
     const S Fb = Omega_ * (kappa_ * cb + cphi_ * ca * sb) + omega_ * R_ * c * (sphi_ * cb - cphi_ * ca * sb);
     dx[0] = ad;
@@ -250,12 +249,12 @@ class CardanGyroFastTime {
     dx[0] = ap;
     dx[1] = bp;
     dx[2] = -(mu_ * dfb * ap * bp + G * bp + g_.Phi_alpha(al, be) + mu_ * g_.Psi_alpha(al, be)) / (mu_ * fb);
-    dx[3] = (S(0.5) * mu_ * dfb * ap * ap + G * ap - g_.Phi_beta(al, be) - mu_ * g_.Psi_beta(al, be)) /
-            (mu_ * g_.P());
+    dx[3] = (S(0.5) * mu_ * dfb * ap * ap + G * ap - g_.Phi_beta(al, be) - mu_ * g_.Psi_beta(al, be)) / (mu_ * g_.P());
   }
   /// (1.4) divided by ωΩ: μ(f α′² + P β′²) + 2(Φ + μΨ).
   S first_integral(S, const State& x) const {
-    return mu_ * (g_.f(x[1]) * x[2] * x[2] + g_.P() * x[3] * x[3]) + 2 * (g_.Phi(x[0], x[1]) + mu_ * g_.Psi(x[0], x[1]));
+    return mu_ * (g_.f(x[1]) * x[2] * x[2] + g_.P() * x[3] * x[3]) +
+           2 * (g_.Phi(x[0], x[1]) + mu_ * g_.Psi(x[0], x[1]));
   }
   S mu() const { return mu_; }
 

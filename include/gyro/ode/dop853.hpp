@@ -27,14 +27,14 @@ namespace gyro {
 
 /// Options of integrate_dop853. Defaults in brackets.
 struct Dop853Options {
-  Tolerances tolerances;            ///< [rtol 1e-8, atol 1e-10]
-  OutputSchedule output;            ///< [end_only]
-  long max_steps = 1'000'000'000;   ///< accepted + rejected steps before SolverError [1e9]
-  double initial_step = 0;          ///< first step; 0 = Hairer's automatic estimate [0]
-  double max_step = 0;              ///< largest step; 0 = unbounded [0]
-  double fixed_step = 0;            ///< > 0: constant steps, no error control (order studies) [0]
-  double event_tolerance = 0;       ///< absolute time tolerance of event location; 0 = 64 ulp of t [0]
-  bool compensated = true;          ///< Kahan summation of t and x [true]
+  Tolerances tolerances;           ///< [rtol 1e-8, atol 1e-10]
+  OutputSchedule output;           ///< [end_only]
+  long max_steps = 1'000'000'000;  ///< accepted + rejected steps before SolverError [1e9]
+  double initial_step = 0;         ///< first step; 0 = Hairer's automatic estimate [0]
+  double max_step = 0;             ///< largest step; 0 = unbounded [0]
+  double fixed_step = 0;           ///< > 0: constant steps, no error control (order studies) [0]
+  double event_tolerance = 0;      ///< absolute time tolerance of event location; 0 = 64 ulp of t [0]
+  bool compensated = true;         ///< Kahan summation of t and x [true]
   /// Events: g is checked for sign changes on this many equal parts of each step (1..16), so that
   /// crossings closer together than a step are found [4]
   int event_subdivisions = 4;
@@ -152,23 +152,23 @@ class Dop853Stepper {
     r2_ = ydiff;
     r3_ = bspl;
     r4_ = ydiff - h * knew_ - bspl;
-    r5_ = S(c::d41) * k1_ + S(c::d46) * k6_ + S(c::d47) * k7_ + S(c::d48) * k8_ + S(c::d49) * k9_ +
-          S(c::d410) * k10_ + S(c::d411) * k11_ + S(c::d412) * k12_;
-    r6_ = S(c::d51) * k1_ + S(c::d56) * k6_ + S(c::d57) * k7_ + S(c::d58) * k8_ + S(c::d59) * k9_ +
-          S(c::d510) * k10_ + S(c::d511) * k11_ + S(c::d512) * k12_;
-    r7_ = S(c::d61) * k1_ + S(c::d66) * k6_ + S(c::d67) * k7_ + S(c::d68) * k8_ + S(c::d69) * k9_ +
-          S(c::d610) * k10_ + S(c::d611) * k11_ + S(c::d612) * k12_;
-    r8_ = S(c::d71) * k1_ + S(c::d76) * k6_ + S(c::d77) * k7_ + S(c::d78) * k8_ + S(c::d79) * k9_ +
-          S(c::d710) * k10_ + S(c::d711) * k11_ + S(c::d712) * k12_;
+    r5_ = S(c::d41) * k1_ + S(c::d46) * k6_ + S(c::d47) * k7_ + S(c::d48) * k8_ + S(c::d49) * k9_ + S(c::d410) * k10_ +
+          S(c::d411) * k11_ + S(c::d412) * k12_;
+    r6_ = S(c::d51) * k1_ + S(c::d56) * k6_ + S(c::d57) * k7_ + S(c::d58) * k8_ + S(c::d59) * k9_ + S(c::d510) * k10_ +
+          S(c::d511) * k11_ + S(c::d512) * k12_;
+    r7_ = S(c::d61) * k1_ + S(c::d66) * k6_ + S(c::d67) * k7_ + S(c::d68) * k8_ + S(c::d69) * k9_ + S(c::d610) * k10_ +
+          S(c::d611) * k11_ + S(c::d612) * k12_;
+    r8_ = S(c::d71) * k1_ + S(c::d76) * k6_ + S(c::d77) * k7_ + S(c::d78) * k8_ + S(c::d79) * k9_ + S(c::d710) * k10_ +
+          S(c::d711) * k11_ + S(c::d712) * k12_;
     State k14, k15, k16;
-    y1_ = x + h * (S(c::a141) * k1_ + S(c::a147) * k7_ + S(c::a148) * k8_ + S(c::a149) * k9_ +
-                   S(c::a1410) * k10_ + S(c::a1411) * k11_ + S(c::a1412) * k12_ + S(c::a1413) * knew_);
+    y1_ = x + h * (S(c::a141) * k1_ + S(c::a147) * k7_ + S(c::a148) * k8_ + S(c::a149) * k9_ + S(c::a1410) * k10_ +
+                   S(c::a1411) * k11_ + S(c::a1412) * k12_ + S(c::a1413) * knew_);
     rhs(t + S(c::c14) * h, y1_, k14);
-    y1_ = x + h * (S(c::a151) * k1_ + S(c::a156) * k6_ + S(c::a157) * k7_ + S(c::a158) * k8_ +
-                   S(c::a1511) * k11_ + S(c::a1512) * k12_ + S(c::a1513) * knew_ + S(c::a1514) * k14);
+    y1_ = x + h * (S(c::a151) * k1_ + S(c::a156) * k6_ + S(c::a157) * k7_ + S(c::a158) * k8_ + S(c::a1511) * k11_ +
+                   S(c::a1512) * k12_ + S(c::a1513) * knew_ + S(c::a1514) * k14);
     rhs(t + S(c::c15) * h, y1_, k15);
-    y1_ = x + h * (S(c::a161) * k1_ + S(c::a166) * k6_ + S(c::a167) * k7_ + S(c::a168) * k8_ +
-                   S(c::a169) * k9_ + S(c::a1613) * knew_ + S(c::a1614) * k14 + S(c::a1615) * k15);
+    y1_ = x + h * (S(c::a161) * k1_ + S(c::a166) * k6_ + S(c::a167) * k7_ + S(c::a168) * k8_ + S(c::a169) * k9_ +
+                   S(c::a1613) * knew_ + S(c::a1614) * k14 + S(c::a1615) * k15);
     rhs(t + S(c::c16) * h, y1_, k16);
     r5_ = h * (r5_ + S(c::d413) * knew_ + S(c::d414) * k14 + S(c::d415) * k15 + S(c::d416) * k16);
     r6_ = h * (r6_ + S(c::d513) * knew_ + S(c::d514) * k14 + S(c::d515) * k15 + S(c::d516) * k16);
@@ -187,8 +187,7 @@ class Dop853Stepper {
   Scalar initial_step(Scalar t, const State& x, Scalar hmax, Scalar span) {
     using S = Scalar;
     State sk;
-    for (int i = 0; i < N; ++i)
-      sk[i] = S(opt_.tolerances.atol_of(i)) + S(opt_.tolerances.rtol) * std::abs(x[i]);
+    for (int i = 0; i < N; ++i) sk[i] = S(opt_.tolerances.atol_of(i)) + S(opt_.tolerances.rtol) * std::abs(x[i]);
     const S dnf = (k1_.array() / sk.array()).square().sum();
     const S dny = (x.array() / sk.array()).square().sum();
     S h = (dnf <= S(1e-10) || dny <= S(1e-10)) ? S(1e-6) : std::sqrt(dny / dnf) * S(0.01);
@@ -225,10 +224,9 @@ Scalar eighth_root(Scalar err) {
 /// @throws SolverError when the step size underflows or max_steps is exceeded.
 template <OdeModel M, class Observer = NoObserver>
 SolveResult<typename M::Scalar, M::kStateSize> integrate_dop853(const M& model, typename M::Scalar t0,
-                                                                  const typename M::State& x0,
-                                                                  typename M::Scalar t_end,
-                                                                  Observer&& observer = {},
-                                                                  const Dop853Options& opt = {}) {
+                                                                const typename M::State& x0, typename M::Scalar t_end,
+                                                                Observer&& observer = {},
+                                                                const Dop853Options& opt = {}) {
   using Scalar = typename M::Scalar;
   using State = typename M::State;
   constexpr int N = M::kStateSize;
@@ -262,9 +260,9 @@ SolveResult<typename M::Scalar, M::kStateSize> integrate_dop853(const M& model, 
 
   const Scalar span = t_end - t0;
   const Scalar hmax = opt.max_step > 0 ? Scalar(opt.max_step) : span;
-  Scalar h = adaptive ? (opt.initial_step > 0 ? std::min(Scalar(opt.initial_step), hmax)
-                                              : st.initial_step(t, x, hmax, span))
-                      : Scalar(opt.fixed_step);
+  Scalar h = adaptive
+                 ? (opt.initial_step > 0 ? std::min(Scalar(opt.initial_step), hmax) : st.initial_step(t, x, hmax, span))
+                 : Scalar(opt.fixed_step);
   long fixed_index = 0;  // fixed-step mode: t = t0 + n h, exactly
   long uniform_k = 1;    // next uniform output index
   bool rejected = false, last = false;

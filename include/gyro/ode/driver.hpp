@@ -18,8 +18,8 @@ using DriverOptions = std::variant<Dop853Options, CvodeOptions, ArkodeOptions>;
 
 /// The driver names the CLI accepts, fastest non-stiff first.
 inline constexpr std::array<std::string_view, 7> kDriverNames = {
-    "dop853", "cvode-adams", "cvode-adams-fixed-point", "cvode-bdf",
-    "arkode-fehlberg78", "arkode-verner65", "arkode-dp745"};
+    "dop853",          "cvode-adams", "cvode-adams-fixed-point", "cvode-bdf", "arkode-fehlberg78",
+    "arkode-verner65", "arkode-dp745"};
 
 /// Default options of the driver called `name`, with the given tolerances.
 /// @throws InvalidParameter naming `driver` and the accepted names when `name` is unknown.
@@ -77,8 +77,7 @@ SolveResult<typename M::Scalar, M::kStateSize> integrate(const M& model, typenam
         if constexpr (std::is_same_v<O, Dop853Options>) {
           return integrate_dop853(model, t0, x0, t_end, observer, o);
         } else if constexpr (!std::is_same_v<typename M::Scalar, double>) {
-          throw InvalidParameter("driver", "dop853 for a model whose Scalar is not double",
-                                 "a SUNDIALS driver");
+          throw InvalidParameter("driver", "dop853 for a model whose Scalar is not double", "a SUNDIALS driver");
         } else if constexpr (std::is_same_v<O, CvodeOptions>) {
           return integrate_cvode(model, t0, x0, t_end, observer, o);
         } else {

@@ -26,30 +26,28 @@ template <class M>
 using MatrixOf = Eigen::Matrix<typename M::Scalar, M::kStateSize, M::kStateSize>;
 
 template <class M>
-concept OdeModel = requires(const M& m, typename M::Scalar t, const typename M::State& x,
-                            typename M::State& dxdt) {
+concept OdeModel = requires(const M& m, typename M::Scalar t, const typename M::State& x, typename M::State& dxdt) {
   requires std::floating_point<typename M::Scalar>;
   { M::kStateSize } -> std::convertible_to<int>;
-  requires M::kStateSize > 0;
+  requires M::kStateSize >
+  0;
   requires std::same_as<typename M::State, Eigen::Matrix<typename M::Scalar, M::kStateSize, 1>>;
   m.rhs(t, x, dxdt);
 };
 
 template <class M>
-concept HasJacobian = OdeModel<M> && requires(const M& m, typename M::Scalar t,
-                                              const typename M::State& x, MatrixOf<M>& J) {
+concept HasJacobian = OdeModel<M> &&
+    requires(const M& m, typename M::Scalar t, const typename M::State& x, MatrixOf<M>& J) {
   m.jacobian(t, x, J);
 };
 
 template <class M>
-concept HasFirstIntegral = OdeModel<M> && requires(const M& m, typename M::Scalar t,
-                                                   const typename M::State& x) {
+concept HasFirstIntegral = OdeModel<M> && requires(const M& m, typename M::Scalar t, const typename M::State& x) {
   { m.first_integral(t, x) } -> std::convertible_to<typename M::Scalar>;
 };
 
 template <class M>
-concept HasProjection = HasFirstIntegral<M> && requires(const M& m, typename M::Scalar t,
-                                                        typename M::State& x) {
+concept HasProjection = HasFirstIntegral<M> && requires(const M& m, typename M::Scalar t, typename M::State& x) {
   m.project(t, x);
 };
 
@@ -58,10 +56,11 @@ template <class M>
 using EventVectorOf = Eigen::Matrix<typename M::Scalar, M::kEventCount, 1>;
 
 template <class M>
-concept HasEvents = OdeModel<M> && requires(const M& m, typename M::Scalar t,
-                                            const typename M::State& x, EventVectorOf<M>& g, int i) {
+concept HasEvents = OdeModel<M> &&
+    requires(const M& m, typename M::Scalar t, const typename M::State& x, EventVectorOf<M>& g, int i) {
   { M::kEventCount } -> std::convertible_to<int>;
-  requires M::kEventCount > 0;
+  requires M::kEventCount >
+  0;
   m.events(t, x, g);
   /// +1: only rising zero crossings (g goes from - to +), -1: only falling, 0: both.
   { m.event_direction(i) } -> std::convertible_to<int>;

@@ -26,8 +26,8 @@ namespace gyro {
 struct OutputSchedule {
   enum class Kind { end_only, uniform, every_step };
   Kind kind = Kind::end_only;
-  double dt = 0;    ///< uniform: spacing of output times [model time unit]
-  long every = 1;   ///< every_step: call the observer on every `every`-th accepted step
+  double dt = 0;   ///< uniform: spacing of output times [model time unit]
+  long every = 1;  ///< every_step: call the observer on every `every`-th accepted step
 
   /// Only t0 and the final time.
   static OutputSchedule end_only() { return {}; }
@@ -45,15 +45,14 @@ struct OutputSchedule {
 
 /// Relative and absolute tolerances: scalar, or per component when `atol_vector` is not empty.
 struct Tolerances {
-  double rtol = 1e-8;                ///< relative tolerance (> 0)
-  double atol = 1e-10;               ///< absolute tolerance (>= 0), used when atol_vector is empty
-  std::vector<double> atol_vector;   ///< per-component absolute tolerances (size N), optional
+  double rtol = 1e-8;               ///< relative tolerance (> 0)
+  double atol = 1e-10;              ///< absolute tolerance (>= 0), used when atol_vector is empty
+  std::vector<double> atol_vector;  ///< per-component absolute tolerances (size N), optional
 
   void validate(int n) const {
     detail::require_positive("rtol", rtol);
     if (rtol < 10 * std::numeric_limits<long double>::epsilon())
-      throw InvalidParameter("rtol", "a value >= 1e-18 (below long double round-off)",
-                             detail::format_value(rtol));
+      throw InvalidParameter("rtol", "a value >= 1e-18 (below long double round-off)", detail::format_value(rtol));
     detail::require_non_negative("atol", atol);
     if (!atol_vector.empty()) {
       if (static_cast<int>(atol_vector.size()) != n)
@@ -94,8 +93,8 @@ enum class Termination {
 
 template <class Scalar, int N>
 struct SolveResult {
-  Scalar t;                        ///< time reached
-  Eigen::Matrix<Scalar, N, 1> x;   ///< state at t
+  Scalar t;                       ///< time reached
+  Eigen::Matrix<Scalar, N, 1> x;  ///< state at t
   SolveStats stats;
   Termination termination = Termination::reached_end;
 };
@@ -112,9 +111,13 @@ struct CombinedObserver {
   Sample sample;
   OnEvent event;
   template <class Scalar, class State>
-  auto operator()(Scalar t, const State& x) { return sample(t, x); }
+  auto operator()(Scalar t, const State& x) {
+    return sample(t, x);
+  }
   template <class E>
-  auto on_event(const E& e) { return event(e); }
+  auto on_event(const E& e) {
+    return event(e);
+  }
 };
 template <class Sample, class OnEvent>
 CombinedObserver<std::decay_t<Sample>, std::decay_t<OnEvent>> observe(Sample&& s, OnEvent&& e) {
@@ -180,8 +183,7 @@ template <class Scalar, class State>
 void validate_span(Scalar t0, const State& x0, Scalar t_end) {
   require_finite("t0", t0);
   require_finite("t_end", t_end);
-  if (!(t_end >= t0))
-    throw InvalidParameter("t_end", "t_end >= t0 = " + format_value(t0), format_value(t_end));
+  if (!(t_end >= t0)) throw InvalidParameter("t_end", "t_end >= t0 = " + format_value(t0), format_value(t_end));
   for (int i = 0; i < x0.size(); ++i)
     if (!std::isfinite(static_cast<long double>(x0[i])))
       throw InvalidParameter("x0[" + std::to_string(i) + "]", "a finite value", format_value(x0[i]));
@@ -190,9 +192,7 @@ void validate_span(Scalar t0, const State& x0, Scalar t_end) {
 /// Wall-clock timer for SolveStats::wall_seconds.
 class Stopwatch {
  public:
-  double seconds() const {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-  }
+  double seconds() const { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count(); }
 
  private:
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();

@@ -18,8 +18,8 @@ struct SundialsFlags {
 template <OdeModel M, class Observer, class Evolve, class RootInfo>
 Termination sundials_loop(const M& model, const OutputSchedule& output, double t0, double t_end, N_Vector y,
                           Observer& observer, Evolve&& evolve, RootInfo&& root_info, SundialsFlags flags,
-                          Callbacks<M>& cb, const std::string& call, std::string (*flag_name)(int),
-                          SolveStats& stats, double& t) {
+                          Callbacks<M>& cb, const std::string& call, std::string (*flag_name)(int), SolveStats& stats,
+                          double& t) {
   constexpr int N = M::kStateSize;
   using State = typename M::State;
   (void)model;
@@ -39,7 +39,8 @@ Termination sundials_loop(const M& model, const OutputSchedule& output, double t
     if (flag == flags.root_return) {
       if constexpr (HasEvents<M>) {
         std::array<int, M::kEventCount> found{};
-        if (int f = root_info(found.data()); f < 0) throw sundials_error(call + " (root info)", f, flag_name, t, cb.capture);
+        if (int f = root_info(found.data()); f < 0)
+          throw sundials_error(call + " (root info)", f, flag_name, t, cb.capture);
         for (int i = 0; i < M::kEventCount; ++i) {
           if (found[static_cast<std::size_t>(i)] == 0) continue;
           ++stats.events;
