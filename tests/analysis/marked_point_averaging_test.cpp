@@ -81,17 +81,43 @@ TEST_CASE("the adaptive driver's error falls with its tolerance", "[analysis][av
   CHECK(err[2] < err[0]);
 }
 
-TEST_CASE("the paper's method halves t1 until its Euler step stays in G_omega+, else falls back to direct",
+TEST_CASE("the paper's method ends within 1e-3 rad of the direct run, its error growing with t1",
           "[analysis][averaging][paper]") {
-  // Measured: the region K > 0 around the first-kind marked trajectory is ~1e-5 rad wide at μ = 1e-4,
-  // and the least-squares line through M + 1 points already misses it by ~c M² (c: the curvature term),
-  // so the literal method cannot take a step here; it must say so and give the direct answer.
+  // In the kinematic coordinates (Φ, ψ) the marked trajectory is nearly straight, so the paper's
+  // least-squares drift and Euler extrapolation stay in G_ω⁺; their error is first order in t1.
+  for (double a : {0.0, 0.3}) {
+    const auto g = gyro_at(1e-4, a);
+    const auto ic = CardanInitial::released(0.3, 0.2);
+    const auto ref = direct_run(g, ic, 2 * M_PI);
+    std::vector<double> err;
+    for (double t1 : {20.0, 150.0, 600.0}) {
+      AveragingOptions opt;
+      opt.macro = AveragingOptions::Macro::paper;
+      opt.t1_periods = t1;
+      opt.micro_cycles = 8;
+      const auto avg = gyro::marked_point_average(g, ic, 2 * M_PI, opt);
+      INFO("a " << a << " t1 " << t1 << ": " << avg.macro_steps << " macro steps, fallback '" << avg.fallback << "'");
+      CHECK(avg.fallback.empty());
+      err.push_back(distance(avg.final_point, ref.first_kind.back()));
+      CHECK(err.back() < 1e-3);
+    }
+    INFO("errors " << err[0] << " " << err[1] << " " << err[2]);
+    CHECK(err[2] > err[0]);
+  }
+}
+
+TEST_CASE("the paper's method in (alpha, beta) halves t1 until its step stays in G_omega+, else falls back",
+          "[analysis][averaging][paper]") {
+  // Measured: in (α, β) the region K > 0 around the first-kind marked trajectory is ~1e-5 rad wide at
+  // μ = 1e-4, and the least-squares line through M + 1 points already misses it by ~c M² (c: the
+  // curvature term), so the literal method cannot take a step here; it must say so and give the direct answer.
   for (double a : {0.0, 0.3}) {
     const auto g = gyro_at(1e-4, a);
     const auto ic = CardanInitial::released(0.3, 0.2);
     const auto ref = direct_run(g, ic, 2 * M_PI);
     AveragingOptions opt;
     opt.macro = AveragingOptions::Macro::paper;
+    opt.chart = AveragingOptions::Chart::angles;
     const auto avg = gyro::marked_point_average(g, ic, 2 * M_PI, opt);
     INFO("a " << a << ": " << avg.macro_steps << " macro steps, " << avg.rejected_macro_steps << " halvings, fallback '"
               << avg.fallback << "'");
@@ -146,6 +172,7 @@ TEST_CASE("after the compensating push the averaged driver is right, falling bac
   AveragingOptions strict;
   strict.fallback_to_direct = false;
   strict.macro = AveragingOptions::Macro::paper;
+  strict.chart = AveragingOptions::Chart::angles;
   CHECK_THROWS_AS(gyro::marked_point_average(gyro_at(1e-3, 0.3), CardanInitial::released(0.3, 0.2), 2 * M_PI, strict),
                   gyro::SolverError);
 }

@@ -46,7 +46,7 @@ struct AveragingOptions {
   double t1_periods = 150;        ///< paper: extrapolation span t1 in nutation periods [150]
   double macro_tol = 1e-8;        ///< adaptive: tolerance of the macro flow in (α, β) [rad] [1e-8]
   int fit_degree = 3;             ///< adaptive: degree q of the least-squares fit (< M + 1) [3]
-  /// adaptive: coordinates of the macro flow. `kinematic`: (Φ, ψ), Φ's level and the phase ψ along
+  /// coordinates of the macro step (both methods). `kinematic`: (Φ, ψ), Φ's level and the phase ψ along
   /// the kinematic trajectory (1.9), in which the marked trajectory is nearly a straight line at uniform
   /// speed, so the stages of a long macro step stay close to it; `angles`: (α, β) [kinematic]
   enum class Chart { kinematic, angles };
@@ -357,10 +357,14 @@ inline AveragingResult marked_point_average(const CardanGyro<double>& g, const C
 
   try {
     if (opt.macro == AveragingOptions::Macro::paper) {
+      // In (α, β) (Chart::angles) this is the paper's method to the letter; in the kinematic coordinates
+      // (Φ, ψ) of section 2 the marked trajectory is nearly straight, so the same Euler step stays in G_ω⁺.
+      const detail::MarkedPointChart chart(g, opt.chart);
       double t1 = opt.t1_periods * st.period_at(be);
-      const double alpha_start = al, beta_start = be;
+      const Eigen::Vector2d c_start = chart.to_chart(al, be);
       Eigen::Vector4d section = Eigen::Vector4d::Zero();
       bool have_section = false;
+      Eigen::Vector2d c_now = c_start;
       while (t < t_handover) {
         if (res.macro_steps + res.rejected_macro_steps >= opt.max_macro_steps)
           throw SolverError("marked_point_average", "too many macro steps", t);
@@ -368,50 +372,63 @@ inline AveragingResult marked_point_average(const CardanGyro<double>& g, const C
         if (static_cast<int>(pts.size()) < opt.micro_cycles + 1) break;  // near the end: hand over
         if (!st.regular(pts))
           throw SolverError("marked_point_average", "irregular marked points (nutation below resolution)", t);
-        // least-squares lines through the first-kind points against their index k: α = α̂ + r_k (k − k̄),
-        // β = β̂ + s_k (k − k̄), t = t̂ + τ̄ (k − k̄); (r, s) = (r_k, s_k)/τ̄ is the paper's mean drift velocity.
+        // least-squares lines through the first-kind points against their index k: c = ĉ + r_k (k − k̄),
+        // t = t̂ + τ̄ (k − k̄); r_k/τ̄ is the paper's mean drift velocity (r, s) when c = (α, β).
         // Extrapolating over a whole number n of mean periods keeps the new point a first-kind point of the
         // same trajectory (t1 = n τ̄), so the final point can be compared with a direct run's.
         const double n = static_cast<double>(pts.size()), kbar = (n - 1) / 2;
-        double am = 0, bm = 0, tm = 0;
-        for (const auto& p : pts) am += p.alpha, bm += p.beta, tm += p.t;
-        am /= n, bm /= n, tm /= n;
-        double skk = 0, ska = 0, skb = 0, skt = 0;
+        std::vector<Eigen::Vector2d> cs;
+        double previous = c_now[1];
+        for (const auto& q : pts) {
+          Eigen::Vector2d c = chart.to_chart(q.alpha, q.beta);
+          if (chart.kinematic()) c[1] = previous = detail::MarkedPointChart::unwrap(c[1], previous);
+          cs.push_back(c);
+        }
+        Eigen::Vector2d cm = Eigen::Vector2d::Zero();
+        double tm = 0;
+        for (std::size_t k = 0; k < pts.size(); ++k) cm += cs[k], tm += pts[k].t;
+        cm /= n, tm /= n;
+        double skk = 0, skt = 0;
+        Eigen::Vector2d skc = Eigen::Vector2d::Zero();
         for (std::size_t k = 0; k < pts.size(); ++k) {
           const double dk = static_cast<double>(k) - kbar;
-          skk += dk * dk, ska += dk * (pts[k].alpha - am), skb += dk * (pts[k].beta - bm), skt += dk * (pts[k].t - tm);
+          skk += dk * dk, skc += dk * (cs[k] - cm), skt += dk * (pts[k].t - tm);
         }
-        const double rk = ska / skk, sk = skb / skk, tau = skt / skk;
+        const Eigen::Vector2d rk = skc / skk;
+        const double tau = skt / skk;
         const double t_last = pts.back().t, k_last = n - 1;
         double cycles = std::floor(std::min(t1, t_handover - t_last) / tau);
         if (cycles < 1) break;  // near the end: hand over
         int halvings = 0;
-        double a_new = 0, b_new = 0, step = 0;
+        Eigen::Vector2d c_new, p_new;
+        double step = 0;
         while (true) {
-          a_new = am + rk * (k_last + cycles - kbar);
-          b_new = bm + sk * (k_last + cycles - kbar);
+          c_new = cm + rk * (k_last + cycles - kbar);
+          p_new = chart.from_chart(c_new, al);
           step = tm + tau * (k_last + cycles - kbar) - t_last;
-
-          if (st.state_at(a_new, b_new).allFinite()) break;  // in G_ω⁺
+          if (p_new.allFinite() && st.state_at(p_new[0], p_new[1]).allFinite()) break;  // in G_ω⁺
           if (++halvings > opt.max_halvings || cycles < 2)
             throw SolverError("marked_point_average", "the extrapolated point stays outside G_omega+ (K <= 0)", t_last,
                               "t1 halved " + std::to_string(halvings) + " times");
           cycles = std::floor(cycles / 2);
           ++res.rejected_macro_steps;
         }
-        // complete return: the rising crossing of the line through the start across the initial drift
+        // complete return: one turn of ψ in (Φ, ψ); in (α, β) the rising crossing of the line through the
+        // start across the initial drift (shifted by 2π in α on an open line)
         if (!have_section) {
-          const double shift = open ? 2 * std::numbers::pi * (rk > 0 ? 1 : -1) : 0.0;
-          section = Eigen::Vector4d(alpha_start + shift, beta_start, rk, sk);
+          const double dir = (chart.kinematic() ? rk[1] : rk[0]) > 0 ? 1 : -1;
+          section = chart.kinematic() ? Eigen::Vector4d(c_start[0], c_start[1] + 2 * std::numbers::pi * dir, 0, dir)
+                                      : Eigen::Vector4d(c_start[0] + (open ? 2 * std::numbers::pi * dir : 0.0),
+                                                        c_start[1], rk[0], rk[1]);
           have_section = true;
         }
-        const auto side = [&](double a, double b) {
-          return (a - section[0]) * section[2] + (b - section[1]) * section[3];
+        const auto side = [&](const Eigen::Vector2d& c) {
+          return (c[0] - section[0]) * section[2] + (c[1] - section[1]) * section[3];
         };
-        if (!res.return_time && t - res.macro_points.front().t > 0.25 * g.return_time() && side(al, be) < 0 &&
-            side(a_new, b_new) >= 0)
-          res.return_time = t + (t_last + step - t) * (-side(al, be)) / (side(a_new, b_new) - side(al, be));
-        t = t_last + step, al = a_new, be = b_new;
+        if (!res.return_time && t - res.macro_points.front().t > 0.25 * g.return_time() && side(c_now) < 0 &&
+            side(c_new) >= 0)
+          res.return_time = t + (t_last + step - t) * (-side(c_now)) / (side(c_new) - side(c_now));
+        t = t_last + step, al = p_new[0], be = p_new[1], c_now = c_new;
         const auto x = st.state_at(al, be);
         res.macro_points.push_back({t, al, be, x[2], x[3]});
         ++res.macro_steps;

@@ -23,6 +23,15 @@
 #include "gyro/ode/model.hpp"
 #include "gyro/ode/solve.hpp"
 
+// Inlining the model's right-hand side into the stages is a throughput optimisation; under the
+// sanitizers it only multiplies compile time (an ASan build of the flattened stages takes minutes per
+// translation unit), so it is left out there.
+#if defined(__SANITIZE_ADDRESS__)
+#define GYRO_DOP853_FLATTEN
+#else
+#define GYRO_DOP853_FLATTEN [[gnu::flatten]]
+#endif
+
 namespace gyro {
 
 /// Options of integrate_dop853. Defaults in brackets.
@@ -88,7 +97,7 @@ class Dop853Stepper {
     else
       return attempt_flat(t, x, h, estimate_error);
   }
-  [[gnu::flatten]] Scalar attempt_flat(Scalar t, const State& x, Scalar h, bool estimate_error) {
+  GYRO_DOP853_FLATTEN Scalar attempt_flat(Scalar t, const State& x, Scalar h, bool estimate_error) {
     return attempt_stages(t, x, h, estimate_error);
   }
   Scalar attempt_stages(Scalar t, const State& x, Scalar h, bool estimate_error) {
