@@ -54,12 +54,14 @@ struct Options {
   // --driver averaged
   std::string macro = "adaptive";
   double t1_periods = 150, macro_tol = 1e-8;
+  // rtol = atol of the micro-integrations: the marked points' drift per cycle is ~μ times the nutation
+  // amplitude, so the library's tight default (AveragingOptions::default_micro), not --rtol, is the default
+  double micro_tol = 1e-13;
   int micro_cycles = 3;
 };
 
 /// `--driver averaged`: the marked-point averaging driver (include/gyro/analysis/marked_point_averaging.hpp).
-int run_averaged(const Options& o, const CardanGyro<double>& gyro, const CardanInitial& ic, double t_end,
-                 const gyro::Tolerances& tol) {
+int run_averaged(const Options& o, const CardanGyro<double>& gyro, const CardanInitial& ic, double t_end) {
   gyro::AveragingOptions ao;
   if (o.macro == "paper")
     ao.macro = gyro::AveragingOptions::Macro::paper;
@@ -70,7 +72,8 @@ int run_averaged(const Options& o, const CardanGyro<double>& gyro, const CardanI
   ao.macro_tol = o.macro_tol;
   ao.fit_degree = std::min(3, o.micro_cycles);
   gyro::Dop853Options micro;
-  micro.tolerances = tol;
+  gyro::detail::require_positive("micro-tol", o.micro_tol);
+  micro.tolerances.rtol = micro.tolerances.atol = o.micro_tol;
   micro.max_steps = o.max_steps;
   ao.micro = micro;
   // open the outputs before the run, so a bad path fails first
@@ -97,6 +100,7 @@ int run_averaged(const Options& o, const CardanGyro<double>& gyro, const CardanI
   s.add("model", "cardan gyro (seed 000), marked-point averaging (section 5)");
   s.add("scenario", o.scenario);
   s.add("driver", "averaged (" + o.macro + " macro step; micro: dop853)");
+  s.add("micro tolerance", o.micro_tol);
   s.add("mu = omega/Omega", gyro.parameters().mu());
   s.add("t_end [s]", t_end);
   s.add("final first-kind point t [s]", f.t);
@@ -152,7 +156,7 @@ int run(const Options& o) {
   tol.rtol = o.rtol;
   tol.atol = o.atol;
   tol.validate(4);
-  if (o.driver == "averaged") return run_averaged(o, gyro, ic, t_end, tol);
+  if (o.driver == "averaged") return run_averaged(o, gyro, ic, t_end);
   // dop853 is the fastest driver for this non-stiff model at every tolerance (bench/nutation_throughput)
   const std::string driver = o.driver == "auto" ? "dop853" : o.driver;
   gyro::DriverOptions dopt = gyro::driver_options(driver, tol);
@@ -266,6 +270,9 @@ const bool registered = gyro::cli::register_command(
        sub.add_option("--micro-cycles", o->micro_cycles, "averaged: nutation cycles per micro-integration")
            ->capture_default_str();
        sub.add_option("--macro-tol", o->macro_tol, "averaged, adaptive: macro tolerance [rad]")->capture_default_str();
+       sub.add_option("--micro-tol", o->micro_tol,
+                      "averaged: rtol = atol of the micro-integrations (--rtol/--atol are the direct drivers')")
+           ->capture_default_str();
        sub.add_option("--out", o->out, "trajectory CSV (- = stdout)")->capture_default_str();
        sub.add_option("--marks", o->marks, "marked points CSV: t,alpha,beta,kind,F (kind 1: min of F, 2: max)");
        sub.add_option("--summary", o->summary, "write the summary as JSON");

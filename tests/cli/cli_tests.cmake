@@ -60,6 +60,12 @@ gyro_cli_test("too few micro cycles are rejected by name" 2 "micro-cycles: expec
               -- ${GYRO} cardan --driver averaged --micro-cycles 1 --out ${OUT}/x.csv)
 gyro_cli_test("the averaged driver says when it falls back to direct integration" 0 "fallback +(no first-kind marked point|the first-kind marked points do not come once)"
               -- ${GYRO} cardan --driver averaged --push compensating --Omega 1e3 --out ${OUT}/avg3.csv)
+# the README's Earth day: averaged over the whole day, no fallback (a fallback would integrate 9.3e7 cycles
+# directly and hit --max-steps, so a regression fails in seconds, not minutes)
+gyro_cli_test("the averaged Earth day needs no fallback" 0 "fallback +none"
+              --csv ${OUT}/earth-avg.csv 6 -- ${GYRO} cardan --scenario earth --driver averaged --t-end 86164 --max-steps 2000000 --out ${OUT}/earth-avg.csv)
+gyro_cli_test("a non-positive micro tolerance is rejected by name" 2 "micro-tol: expected a finite value > 0, got 0"
+              -- ${GYRO} cardan --driver averaged --micro-tol 0 --out ${OUT}/x.csv)
 
 # the other subcommands' CLI tests live beside this file as tests/cli/<name>_cli.cmake
 file(GLOB GYRO_CLI_SNIPPETS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*_cli.cmake)
