@@ -117,6 +117,7 @@ class CardanGyro {
     cphi_ = std::cos(S(p.phi)), sphi_ = std::sin(S(p.phi));
     omega_ = S(p.omega), Omega_ = S(p.Omega);
     kappa_ = a_ - sphi_;
+    inv_P_ = S(1) / P_;
   }
   template <class NewScalar>
   CardanGyro<NewScalar> cast() const {
@@ -158,20 +159,22 @@ class CardanGyro {
   /// dF/dt = F_α α̇ + F_β β̇ along a trajectory: its zeros are the marked points (section 4).
   S dF_dt(const State& x) const { return F_alpha(x[0], x[1]) * x[2] + F_beta(x[0], x[1]) * x[3]; }
 
-  /// Equations (1.1)–(1.2). One sincos pair per angle; the rest is arithmetic.
+  /// Equations (1.1)–(1.2). One sincos pair per angle; the rest is arithmetic. 1/f(β) is formed as soon
+  /// as sin β is known, so the division runs beside the rest of the arithmetic instead of ending the chain
+  /// that the next Runge–Kutta stage waits on.
   void rhs(S /*t*/, const State& x, State& dx) const {
     const S sa = std::sin(x[0]), ca = std::cos(x[0]), sb = std::sin(x[1]), cb = std::cos(x[1]);
     const S ad = x[2], bd = x[3];
     const S c = sphi_ * sb + cphi_ * ca * cb;  // cos γ
-    const S fb = Q_ - R_ * sb * sb, dfb = -2 * R_ * sb * cb;
+    const S inv_fb = S(1) / (Q_ - R_ * sb * sb), dfb = -2 * R_ * sb * cb;
     const S pp = (R_ - P_) * cphi_ * ca - 2 * R_ * cb * c;
     const S G = Omega_ * cb + omega_ * pp;  // Ω cos β + ω p
     const S Fa = Omega_ * cphi_ * sa * cb + omega_ * (-R_ * c * cphi_ * sa * cb + S_ * cphi_ * cphi_ * sa * ca);
     const S Fb = Omega_ * (kappa_ * cb + cphi_ * ca * sb) + omega_ * R_ * c * (sphi_ * cb - cphi_ * ca * sb);
     dx[0] = ad;
     dx[1] = bd;
-    dx[2] = -(dfb * ad * bd + G * bd + omega_ * Fa) / fb;
-    dx[3] = (S(0.5) * dfb * ad * ad + G * ad - omega_ * Fb) / P_;
+    dx[2] = -(dfb * ad * bd + G * bd + omega_ * Fa) * inv_fb;
+    dx[3] = (S(0.5) * dfb * ad * ad + G * ad - omega_ * Fb) * inv_P_;
   }
 
   /// The first integral (1.4): f α̇² + P β̇² + 2ωF [rad²/s²]; constant along exact solutions.
@@ -194,7 +197,7 @@ class CardanGyro {
 
  private:
   CardanParameters par_;
-  S P_, Q_, R_, S_, a_, cphi_, sphi_, omega_, Omega_, kappa_;
+  S P_, Q_, R_, S_, a_, cphi_, sphi_, omega_, Omega_, kappa_, inv_P_;
 };
 
 /// Initial conditions (1.3) in the paper's terms: α(0) = α0, β(0) = β0, α̇(0) = ωχ1, β̇(0) = ωχ2.

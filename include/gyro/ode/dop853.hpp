@@ -77,13 +77,19 @@ class Dop853Stepper {
     for (int i = 0; i < N; ++i) atol_[i] = Scalar(opt.tolerances.atol_of(i));
   }
 
+  /// The model writes its derivative component by component; through a local, which the compiler keeps
+  /// in registers, the stage vector is stored whole, so the next stage's packed loads of it are forwarded
+  /// from the store instead of stalling on it (Cardan gyro: up to 6 ns of a 30 ns RHS).
   void rhs(Scalar t, const State& x, State& dx) {
-    model_.rhs(t, x, dx);
+    State local;
+    model_.rhs(t, x, local);
+    dx = local;
     ++stats_.rhs_evals;
   }
 
   /// The 12 stages of one step from (t, x) with f(t, x) = k1; fills xnew_ and the error norm.
-  /// Returns the scaled error (<= 1: accept); a non-finite stage gives +inf (reject and shrink).
+  /// Returns q = 1/e², e being Hairer's scaled error (q >= 1: accept); a non-finite stage gives 0 (reject
+  /// and shrink); without an error estimate, +inf.
   /// `flatten` inlines the model's RHS into the 12 stages whatever the caller's size: without it GCC 12
   /// may keep the RHS out of line in a large translation unit (nutation benchmark: 47 ns per RHS, not 29).
   /// Each stage is x + sum (h a_ij) k_j with the newest k last, so a stage waits on the previous RHS for
@@ -134,20 +140,22 @@ class Dop853Stepper {
     bsum_ = S(c::b1) * k1_ + S(c::b6) * k6_ + S(c::b7) * k7_ + S(c::b8) * k8_ + S(c::b9) * k9_ + S(c::b10) * k10_ +
             S(c::b11) * k11_ + S(c::b12) * k12_;
     dx_ = h * bsum_;  // the increment; xnew = x + dx (compensated by the caller)
-    if (!dx_.allFinite()) return std::numeric_limits<Scalar>::infinity();
-    if (!estimate_error) return S(0);
+    if (!dx_.allFinite()) return S(0);
+    if (!estimate_error) return std::numeric_limits<Scalar>::infinity();
 
     // Hairer's combined 5th/3rd-order error estimate, on whole (fixed-size) vectors.
-    const State sk = atol_ + rtol_ * x.cwiseAbs().cwiseMax((x + dx_).cwiseAbs());
+    const State inv_sk = (atol_ + rtol_ * x.cwiseAbs().cwiseMax((x + dx_).cwiseAbs())).cwiseInverse();
     const State e5 = S(c::er1) * k1_ + S(c::er6) * k6_ + S(c::er7) * k7_ + S(c::er8) * k8_ + S(c::er9) * k9_ +
                      S(c::er10) * k10_ + S(c::er11) * k11_ + S(c::er12) * k12_;
     const State e3 = bsum_ - S(c::bhh1) * k1_ - S(c::bhh2) * k9_ - S(c::bhh3) * k12_;
-    const S err = e5.cwiseQuotient(sk).squaredNorm();
-    const S err2 = e3.cwiseQuotient(sk).squaredNorm();
+    const S err = e5.cwiseProduct(inv_sk).squaredNorm();
+    const S err2 = e3.cwiseProduct(inv_sk).squaredNorm();
     S deno = err + S(0.01) * err2;
     if (deno <= 0) deno = 1;
-    const S e = std::abs(h) * err * std::sqrt(S(1) / (S(N) * deno));
-    return std::isfinite(e) ? e : std::numeric_limits<Scalar>::infinity();
+    // Hairer's error is e = |h| err / sqrt(N deno); q = 1 / e^2 costs one division instead of three
+    // divisions and a square root on the path from the last stage to the next step size.
+    const S q = (S(N) * deno) / ((h * h) * (err * err));
+    return std::isnan(q) ? S(0) : q;
   }
 
   /// Builds the 7th-order dense output of the accepted step (x_old -> x_new over [t, t + h]);
@@ -220,10 +228,10 @@ class Dop853Stepper {
   State atol_;
 };
 
-/// err^(1/8) for the step-size controller: three square roots, several times cheaper than std::pow.
+/// Hairer's step-size factor 0.9 e^(-1/8) from q = 1/e^2: four square roots, several times cheaper than std::pow.
 template <class Scalar>
-Scalar eighth_root(Scalar err) {
-  return std::sqrt(std::sqrt(std::sqrt(err)));
+Scalar step_factor(Scalar q) {
+  return Scalar(0.9) * std::sqrt(std::sqrt(std::sqrt(std::sqrt(q))));
 }
 
 }  // namespace detail
@@ -289,13 +297,12 @@ SolveResult<typename M::Scalar, M::kStateSize> integrate_dop853(const M& model, 
       h = t_end - t;
       last = true;
     }
-    const Scalar err = st.attempt(t, x, h, adaptive);
-    if (!adaptive && !std::isfinite(err))
+    const Scalar q = st.attempt(t, x, h, adaptive);  // 1 / error^2
+    if (!adaptive && !(q > 0))
       throw SolverError("integrate_dop853", "non-finite state", static_cast<double>(t),
                         "the right-hand side returned NaN or Inf with a fixed step");
-    if (err > 1) {  // reject
-      const Scalar fac11 = std::isfinite(err) ? detail::eighth_root(err) : Scalar(6);
-      h = h / std::min(Scalar(1) / Scalar(0.333), fac11 / Scalar(0.9));
+    if (!(q >= 1)) {  // reject
+      h *= std::max(Scalar(0.333), detail::step_factor(q));
       rejected = true;
       last = false;
       ++stats.error_test_failures;
@@ -445,9 +452,7 @@ SolveResult<typename M::Scalar, M::kStateSize> integrate_dop853(const M& model, 
     st.k1_ = st.knew_;
     if (last) break;
     if (adaptive) {
-      const Scalar fac11 = detail::eighth_root(err);
-      Scalar fac = std::max(Scalar(1) / Scalar(6), std::min(Scalar(1) / Scalar(0.333), fac11 / Scalar(0.9)));
-      Scalar hnew = std::min(h / fac, hmax);
+      Scalar hnew = std::min(h * std::clamp(detail::step_factor(q), Scalar(0.333), Scalar(6)), hmax);
       if (rejected) hnew = std::min(hnew, h);
       rejected = false;
       h = hnew;
