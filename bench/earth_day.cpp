@@ -6,18 +6,12 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <numbers>
 
 #include "gyro/analysis/marked_point_averaging.hpp"
 
 int main(int argc, char** argv) {
   const double t_end = argc > 1 ? std::atof(argv[1]) : 86164.0905;
-  gyro::CardanInertias in;  // the instrument of apps/commands/cardan.cpp's earth scenario
-  in.I = 2.0e-4, in.I0 = 1.2e-4;
-  in.I1x = 0.3e-4, in.I1y = 0.5e-4, in.I1z = 0.6e-4;
-  in.I2x = 0.8e-4, in.I2y = 0.5e-4, in.I2z = 1.0e-4;
-  in.phi = std::numbers::pi / 3, in.omega = 7.2921150e-5, in.Omega = 2 * std::numbers::pi * 1000;
-  const gyro::CardanGyro<double> g(in.parameters());
+  const gyro::CardanGyro<double> g(gyro::CardanInertias::earth_instrument().parameters());
   const auto ic = gyro::CardanInitial::released(0.3, 0.2);
 
   gyro::Dop853Options o;

@@ -23,22 +23,6 @@ using gyro::CardanGyro;
 using gyro::CardanInitial;
 using gyro::CardanParameters;
 
-/// ω of the Earth's sidereal rotation [rad/s].
-constexpr double kEarthRate = 7.2921150e-5;
-
-/// The documented instrument of `--scenario earth`: a 1000 rev/s rotor in a vertical-outer-axis gimbal.
-gyro::CardanInertias earth_instrument() {
-  gyro::CardanInertias in;
-  in.I = 2.0e-4, in.I0 = 1.2e-4;                      // rotor [kg m^2]
-  in.I1x = 0.3e-4, in.I1y = 0.5e-4, in.I1z = 0.6e-4;  // inner frame
-  in.I2x = 0.8e-4, in.I2y = 0.5e-4, in.I2z = 1.0e-4;  // outer frame
-  in.m = 0, in.lambda = 0;                            // balanced
-  in.phi = std::numbers::pi / 3;                      // latitude 60 deg
-  in.omega = kEarthRate;
-  in.Omega = 2 * std::numbers::pi * 1000;
-  return in;
-}
-
 struct Options {
   std::string scenario = "none";
   CardanParameters par;
@@ -54,9 +38,7 @@ struct Options {
   // --driver averaged
   std::string macro = "adaptive";
   double t1_periods = 150, macro_tol = 1e-8;
-  // rtol = atol of the micro-integrations: the marked points' drift per cycle is ~μ times the nutation
-  // amplitude, so the library's tight default (AveragingOptions::default_micro), not --rtol, is the default
-  double micro_tol = 1e-13;
+  double micro_tol = gyro::AveragingOptions::kMicroTolerance;  // the micro-integrations' rtol = atol, not --rtol
   int micro_cycles = 3;
 };
 
@@ -125,7 +107,7 @@ int run_averaged(const Options& o, const CardanGyro<double>& gyro, const CardanI
 
 int run(const Options& o) {
   CardanParameters par = o.par;
-  if (o.scenario == "earth") par = earth_instrument().parameters();
+  if (o.scenario == "earth") par = gyro::CardanInertias::earth_instrument().parameters();
   const CardanGyro<double> gyro(par);
 
   CardanInitial ic;

@@ -59,10 +59,14 @@ struct AveragingOptions {
   /// macro step that keeps failing), integrate directly and say so in AveragingResult::fallback [true]
   bool fallback_to_direct = true;
 
+  /// rtol = atol of the default micro-integrator: the marked points drift by ~μ × the nutation amplitude
+  /// per cycle, and the drift is fitted from a few cycles, so the micro-integrations must be much tighter
+  /// than a direct run's usual tolerance (at rtol 1e-10 the Earth day's macro steps fail on the noise).
+  static constexpr double kMicroTolerance = 1e-13;
   static DriverOptions default_micro() {
     Dop853Options o;
-    o.tolerances.rtol = 1e-13;
-    o.tolerances.atol = 1e-13;
+    o.tolerances.rtol = kMicroTolerance;
+    o.tolerances.atol = kMicroTolerance;
     return o;
   }
   void validate() const {

@@ -70,6 +70,22 @@ struct CardanInertias {
   double m = 0, g = 9.80665, lambda = 0;
   double phi = 0.5, omega = 1, Omega = 1e4;
 
+  /// ω of the Earth's sidereal rotation [rad/s].
+  static constexpr double kEarthRate = 7.2921150e-5;
+  /// The instrument of `gyro cardan --scenario earth`: a balanced 1000 rev/s rotor in a gimbal whose outer
+  /// axis is vertical, at latitude 60°, on the rotating Earth (μ = 1.16e-8).
+  static CardanInertias earth_instrument() {
+    CardanInertias in;
+    in.I = 2.0e-4, in.I0 = 1.2e-4;                      // rotor [kg m²]
+    in.I1x = 0.3e-4, in.I1y = 0.5e-4, in.I1z = 0.6e-4;  // inner frame
+    in.I2x = 0.8e-4, in.I2y = 0.5e-4, in.I2z = 1.0e-4;  // outer frame
+    in.m = 0, in.lambda = 0;                            // balanced
+    in.phi = std::numbers::pi / 3;
+    in.omega = kEarthRate;
+    in.Omega = 2 * std::numbers::pi * 1000;
+    return in;
+  }
+
   /// The dimensionless parameters; checks positivity and each body's triangle inequalities.
   /// @throws InvalidParameter naming the inertia that violates them.
   CardanParameters parameters() const {

@@ -87,7 +87,7 @@ class Dop853Stepper {
     ++stats_.rhs_evals;
   }
 
-  /// The 12 stages of one step from (t, x) with f(t, x) = k1; fills xnew_ and the error norm.
+  /// The 12 stages of one step from (t, x) with f(t, x) = k1; fills the increment dx_.
   /// Returns q = 1/e², e being Hairer's scaled error (q >= 1: accept); a non-finite stage gives 0 (reject
   /// and shrink); without an error estimate, +inf.
   /// `flatten` inlines the model's RHS into the 12 stages whatever the caller's size: without it GCC 12

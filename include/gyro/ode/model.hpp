@@ -29,8 +29,7 @@ template <class M>
 concept OdeModel = requires(const M& m, typename M::Scalar t, const typename M::State& x, typename M::State& dxdt) {
   requires std::floating_point<typename M::Scalar>;
   { M::kStateSize } -> std::convertible_to<int>;
-  requires M::kStateSize >
-  0;
+  requires(M::kStateSize > 0);
   requires std::same_as<typename M::State, Eigen::Matrix<typename M::Scalar, M::kStateSize, 1>>;
   m.rhs(t, x, dxdt);
 };
@@ -59,8 +58,7 @@ template <class M>
 concept HasEvents = OdeModel<M> &&
     requires(const M& m, typename M::Scalar t, const typename M::State& x, EventVectorOf<M>& g, int i) {
   { M::kEventCount } -> std::convertible_to<int>;
-  requires M::kEventCount >
-  0;
+  requires(M::kEventCount > 0);
   m.events(t, x, g);
   /// +1: only rising zero crossings (g goes from - to +), -1: only falling, 0: both.
   { m.event_direction(i) } -> std::convertible_to<int>;
