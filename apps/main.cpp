@@ -21,12 +21,12 @@ int main(int argc, char** argv) {
     // a repeated option takes its last value, so the command line overrides --config
     sub->option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
     sub->add_option("--config",
-                    "read options from a TOML file: `option = value` lines, keys without --; "
-                    "the command line wins");
+                    "read options from a TOML file whose keys are the option names without -- "
+                    "(flags: true/false); the command line wins");
     runs.emplace_back(sub, c.setup(*sub));
   }
   try {
-    // CLI11 parses a reversed argument vector; --config is expanded first, strictly (cli/config.cpp)
+    // CLI11 parses a reversed argument vector; --config is expanded first, by toml++, strictly (cli/config.cpp)
     std::vector<std::string> args(argv + 1, argv + argc);
     if (!args.empty()) {
       for (auto& [sub, run] : runs) {

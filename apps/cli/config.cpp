@@ -1,7 +1,17 @@
 #include "cli/config.hpp"
 
-#include <cctype>
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <cstdint>
+#include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <sstream>
+#include <string_view>
+#include <system_error>
+#include <toml++/toml.h>
+#include <utility>
 
 #include "gyro/errors.hpp"
 
@@ -9,87 +19,159 @@ namespace gyro::cli {
 
 namespace {
 
-std::string trim(const std::string& s) {
-  const auto b = s.find_first_not_of(" \t\r");
-  if (b == std::string::npos) return {};
-  const auto e = s.find_last_not_of(" \t\r");
-  return s.substr(b, e - b + 1);
+[[noreturn]] void fail(const std::string& where, const std::string& what) {
+  throw InvalidParameter("config", "a TOML file of `option = value` pairs", where + ": " + what);
 }
 
-[[noreturn]] void fail(const std::string& path, int line, const std::string& what) {
-  throw InvalidParameter("config", "a TOML file of `option = value` lines",
-                         path + (line > 0 ? ":" + std::to_string(line) : "") + ": " + what);
+[[noreturn]] void fail(const std::string& path, const toml::source_position& at, const std::string& what) {
+  fail(path + ":" + std::to_string(at.line), what);
 }
 
-/// Strips a trailing comment outside a string.
-std::string strip_comment(const std::string& s) {
-  bool in_string = false;
-  for (std::size_t i = 0; i < s.size(); ++i) {
-    if (s[i] == '"' && (i == 0 || s[i - 1] != '\\')) in_string = !in_string;
-    if (s[i] == '#' && !in_string) return s.substr(0, i);
+std::string read_file(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) fail(path, "cannot be read (a directory)");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) fail(path, "cannot be read");
+  std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  if (in.bad()) fail(path, "cannot be read");
+  return text;
+}
+
+/// The document split at '\n' (a CRLF line keeps its '\r', which no single-line value spans).
+std::vector<std::string_view> split_lines(std::string_view doc) {
+  std::vector<std::string_view> lines;
+  for (std::size_t b = 0;;) {
+    const std::size_t e = doc.find('\n', b);
+    lines.push_back(doc.substr(b, e == std::string_view::npos ? std::string_view::npos : e - b));
+    if (e == std::string_view::npos) return lines;
+    b = e + 1;
   }
+}
+
+/// The source text of a one-line value; toml++ counts columns (1-based, end exclusive) in code points.
+std::string_view source_text(const std::vector<std::string_view>& lines, const toml::source_region& r) {
+  if (r.begin.line == 0 || r.begin.line != r.end.line || r.begin.line > lines.size()) return {};
+  const std::string_view line = lines[r.begin.line - 1];
+  auto byte_of = [&](std::size_t column) {  // byte offset of the code point at `column`
+    std::size_t i = 0;
+    for (std::size_t c = 1; c < column && i < line.size(); ++c)
+      do ++i;
+      while (i < line.size() && (static_cast<unsigned char>(line[i]) & 0xC0) == 0x80);
+    return i;
+  };
+  const std::size_t b = byte_of(r.begin.column), e = byte_of(r.end.column);
+  return e > b ? line.substr(b, e - b) : std::string_view{};
+}
+
+/// The integer as typed when CLI11 reads that text as the same value (no `_`, `+`, 0x/0o/0b), else in decimal.
+std::string integer_text(std::string_view typed, std::int64_t v) {
+  std::int64_t p = 0;
+  const auto [end, ec] = std::from_chars(typed.data(), typed.data() + typed.size(), p);
+  if (ec == std::errc{} && end == typed.data() + typed.size() && p == v) return std::string(typed);
+  return std::to_string(v);
+}
+
+/// The float as typed when that text reads back as the same double (`2e6`, `1.30`, `nan`), else the
+/// shortest text that round-trips (`1_000.5` -> 1000.5), kept a float (`2_000.0` -> 2000.0).
+std::string float_text(std::string_view typed, double v) {
+  double p = 0;
+  const auto [end, ec] = std::from_chars(typed.data(), typed.data() + typed.size(), p);
+  if (ec == std::errc{} && end == typed.data() + typed.size() &&
+      ((p == v && std::signbit(p) == std::signbit(v)) || (std::isnan(p) && std::isnan(v))))
+    return std::string(typed);
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  std::string s(buf, r.ptr);
+  if (s.find_first_not_of("-0123456789") == std::string::npos) s += ".0";
   return s;
 }
 
 }  // namespace
 
 std::vector<std::string> config_arguments(const std::string& path, const CLI::App& sub) {
-  std::ifstream in(path);
-  if (!in) fail(path, 0, "cannot be read");
+  std::string text = read_file(path);
+  if (text.rfind("\xEF\xBB\xBF", 0) == 0) text.erase(0, 3);  // toml++ skips it too; columns stay in step
+  toml::table table;
+  try {
+    table = toml::parse(text, std::string(path));
+  } catch (const toml::parse_error& e) {
+    const auto& at = e.source().begin;
+    fail(path + ":" + std::to_string(at.line) + ":" + std::to_string(at.column), std::string(e.description()));
+  }
+  const std::vector<std::string_view> lines = split_lines(text);
+
+  // in the order of the file (a toml::table iterates in key order)
+  std::vector<std::pair<const toml::key*, const toml::node*>> entries;
+  for (const auto& [key, node] : table) entries.emplace_back(&key, &node);
+  std::sort(entries.begin(), entries.end(), [](const auto& a, const auto& b) {
+    const auto &pa = a.first->source().begin, &pb = b.first->source().begin;
+    return std::pair(pa.line, pa.column) < std::pair(pb.line, pb.column);
+  });
+
   std::vector<std::string> args;
-  std::string raw;
-  int line = 0;
-  while (std::getline(in, raw)) {
-    ++line;
-    const std::string s = trim(strip_comment(raw));
-    if (s.empty()) continue;
-    if (s.front() == '[') fail(path, line, "tables are not supported (keys are the option names)");
-    const auto eq = s.find('=');
-    if (eq == std::string::npos) fail(path, line, "expected `key = value`, got '" + s + "'");
-    const std::string key = trim(s.substr(0, eq));
-    std::string value = trim(s.substr(eq + 1));
-    if (key.empty()) fail(path, line, "missing key");
-    for (char c : key)
-      if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_'))
-        fail(path, line, "malformed key '" + key + "'");
-    if (value.empty()) fail(path, line, "missing value for '" + key + "'");
-    if (value.front() == '"') {
-      if (value.size() < 2 || value.back() != '"') fail(path, line, "unterminated string for '" + key + "'");
-      value = value.substr(1, value.size() - 2);
-    } else if (value.front() == '[' || value.front() == '{' || value.find('=') != std::string::npos) {
-      fail(path, line, "unsupported value '" + value + "' for '" + key + "'");
-    }
+  for (const auto& [key_ptr, node_ptr] : entries) {
+    const std::string key(key_ptr->str());
+    const toml::node& node = *node_ptr;
+    const toml::source_position& at = key_ptr->source().begin;
+    if (node.is_table())
+      fail(path, at, "table '" + key + "' does not map to an option (the keys are the option names, no tables)");
     const std::string name = "--" + key;
     const CLI::Option* opt = sub.get_option_no_throw(name);
-    if (opt == nullptr || name == "--config") fail(path, line, "unknown option '" + key + "'");
-    if (opt->get_type_size() == 0) {  // a flag
-      if (value == "true")
-        args.push_back(name);
-      else if (value != "false")
-        fail(path, line, "expected true or false for '" + key + "', got '" + value + "'");
+    if (opt == nullptr) fail(path, at, "unknown option '" + key + "'");
+    if (name == "--config" || opt == sub.get_help_ptr())
+      fail(path, at, "option '" + key + "' cannot be set from a config file");
+    if (node.is_array()) fail(path, at, "array for '" + key + "' does not map to an option (it takes one value)");
+    if (node.is_date() || node.is_time() || node.is_date_time())
+      fail(path, at, "date/time for '" + key + "' does not map to an option");
+
+    if (opt->get_expected_max() == 0) {  // a flag (add_flag: no value): true -> --key, false -> --key=false
+      const auto b = node.value_exact<bool>();
+      if (!b) {
+        const std::string_view typed = source_text(lines, node.source());
+        std::ostringstream got;
+        if (typed.empty())
+          got << "a " << node.type();  // e.g. a multi-line string
+        else
+          got << typed;
+        fail(path, at, "expected true or false for '" + key + "', got " + got.str());
+      }
+      args.push_back(*b ? name : name + "=false");
       continue;
     }
-    args.push_back(name);
-    args.push_back(value);
+    std::string value;
+    if (const auto* s = node.as_string())
+      value = s->get();
+    else if (const auto* i = node.as_integer())
+      value = integer_text(source_text(lines, node.source()), i->get());
+    else if (const auto* d = node.as_floating_point())
+      value = float_text(source_text(lines, node.source()), d->get());
+    else if (const auto* bo = node.as_boolean())
+      value = bo->get() ? "true" : "false";  // CLI11 decides whether the option takes it
+    // --key=value: a value that starts with '-' stays a value
+    args.push_back(name + "=" + value);
   }
   return args;
 }
 
 std::vector<std::string> expand_config(std::vector<std::string> args, const CLI::App& sub) {
-  std::vector<std::string> rest, from_file;
+  std::vector<std::string> rest, from_files;
+  auto add_file = [&](const std::string& file) {
+    std::vector<std::string> a = config_arguments(file, sub);
+    from_files.insert(from_files.end(), a.begin(), a.end());
+  };
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
     if (a == "--config") {
       if (i + 1 >= args.size()) throw InvalidParameter("config", "a file name after --config", "nothing");
-      from_file = config_arguments(args[++i], sub);
+      add_file(args[++i]);
     } else if (a.rfind("--config=", 0) == 0) {
-      from_file = config_arguments(a.substr(9), sub);
+      add_file(a.substr(9));
     } else {
       rest.push_back(a);
     }
   }
-  from_file.insert(from_file.end(), rest.begin(), rest.end());
-  return from_file;
+  from_files.insert(from_files.end(), rest.begin(), rest.end());
+  return from_files;
 }
 
 }  // namespace gyro::cli

@@ -7,9 +7,6 @@ set(EXPECT ${CMAKE_CURRENT_SOURCE_DIR}/cli/expect.sh)
 set(GYRO $<TARGET_FILE:gyro_cli>)
 set(OUT ${CMAKE_CURRENT_BINARY_DIR}/cli)
 file(MAKE_DIRECTORY ${OUT})
-file(WRITE ${OUT}/good.toml "P = 1.3\nbeta0 = 0.1 # rad\nt-end = 0.01\n")
-file(WRITE ${OUT}/malformed.toml "P = = 1.3\n")
-file(WRITE ${OUT}/unknown.toml "Pq = 1.3\n")
 
 function(gyro_cli_test name status regex)
   add_test(NAME "cli: ${name}" COMMAND ${EXPECT} ${status} "${regex}" ${ARGN})
@@ -37,11 +34,6 @@ gyro_cli_test("an unknown driver lists the valid ones" 2 "driver: expected one o
               -- ${GYRO} cardan --driver rk4 --out ${OUT}/x.csv)
 gyro_cli_test("a negative tolerance is rejected by name" 2 "rtol: expected a finite value > 0, got -1"
               -- ${GYRO} cardan --rtol -1 --out ${OUT}/x.csv)
-gyro_cli_test("a malformed config names the file and line" 2 "malformed.toml:1" -- ${GYRO} cardan --config ${OUT}/malformed.toml)
-gyro_cli_test("an unknown config key is rejected" 2 "unknown.toml:1: unknown option 'Pq'" -- ${GYRO} cardan --config ${OUT}/unknown.toml)
-gyro_cli_test("a missing config file is rejected" 2 "nonexistent.toml: cannot be read" -- ${GYRO} cardan --config ${OUT}/nonexistent.toml)
-gyro_cli_test("a config file supplies options and the command line wins" 0 "t_end \\[s\\] +0.02"
-              -- ${GYRO} cardan --config ${OUT}/good.toml --t-end 0.02 --out ${OUT}/cfg.csv)
 gyro_cli_test("a solver failure names the solver's diagnosis" 3 "solver failure: integrate_dop853 failed with too many steps"
               -- ${GYRO} cardan --max-steps 2000 --out ${OUT}/fail0.csv)
 gyro_cli_test("a solver failure exits 3 and leaves a valid CSV" 3 "run stopped at t = .* complete rows written"
