@@ -24,43 +24,51 @@ find_package(SUNDIALS 6.4 REQUIRED COMPONENTS cvode arkode nvecserial sunmatrixd
 add_library(gyro_warnings INTERFACE)
 target_compile_options(gyro_warnings INTERFACE -Wall -Wextra -Wpedantic $<$<BOOL:${GYRO_WERROR}>:-Werror>)
 if(GYRO_SANITIZE)
-  target_compile_options(gyro_warnings INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
+  # -O1 with line tables only: the sanitizers' checks and stack traces at a fifth of -O2 -g's compile time
+  # (the flattened DOP853 stages and Eigen's expression templates dominate it). Eigen's assertions stay on.
+  target_compile_options(gyro_warnings INTERFACE -O1 -g1 -fsanitize=address,undefined -fno-omit-frame-pointer
                                                  -fno-sanitize-recover=undefined)
   target_link_options(gyro_warnings INTERFACE -fsanitize=address,undefined)
 endif()
 
-# --- the compiled part: SUNDIALS error reporting ---
-add_library(gyro_sundials STATIC src/sundials_support.cpp)
+# --- gyro::core: the header library on Eigen alone (models, DOP853, analyses) ---
+add_library(gyro_core INTERFACE)
+add_library(gyro::core ALIAS gyro_core)
+set_target_properties(gyro_core PROPERTIES EXPORT_NAME core)
+target_compile_features(gyro_core INTERFACE cxx_std_20)
+target_include_directories(gyro_core INTERFACE $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+                                               $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
+                                               $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(gyro_core INTERFACE Eigen3::Eigen)
+
+# --- the compiled part: the CVODE and ARKODE drivers' bodies, once for every model ---
+# SUNDIALS is private: gyro's headers do not include it, so a consumer needs its libraries, not its headers.
+add_library(gyro_sundials STATIC src/sundials_support.cpp src/cvode.cpp src/arkode.cpp)
 add_library(gyro::sundials ALIAS gyro_sundials)
 set_target_properties(gyro_sundials PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME sundials)
-target_compile_features(gyro_sundials PUBLIC cxx_std_20)
-target_include_directories(gyro_sundials PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
-                                                $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
-                                                $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(gyro_sundials PUBLIC Eigen3::Eigen SUNDIALS::cvode_shared SUNDIALS::arkode_shared
-                                           SUNDIALS::nvecserial_shared SUNDIALS::sunmatrixdense_shared
-                                           SUNDIALS::sunlinsoldense_shared
-                                           SUNDIALS::sunnonlinsolfixedpoint_shared
-                                    PRIVATE $<BUILD_INTERFACE:gyro_warnings>)
+target_link_libraries(gyro_sundials PUBLIC gyro_core
+                                    PRIVATE SUNDIALS::cvode_shared SUNDIALS::arkode_shared SUNDIALS::nvecserial_shared
+                                            SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared
+                                            SUNDIALS::sunnonlinsolfixedpoint_shared $<BUILD_INTERFACE:gyro_warnings>)
 
-# --- gyro::gyro: the header library; linking it brings everything ---
+# --- gyro::gyro: core + the SUNDIALS drivers + threads (the CLI's parallel grids) ---
+find_package(Threads REQUIRED)
 add_library(gyro INTERFACE)
 add_library(gyro::gyro ALIAS gyro)
-target_compile_features(gyro INTERFACE cxx_std_20)
-target_include_directories(gyro INTERFACE $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
-                                          $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
-                                          $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(gyro INTERFACE gyro_sundials Eigen3::Eigen)
+target_link_libraries(gyro INTERFACE gyro_core gyro_sundials Threads::Threads)
 
 configure_file(cmake/version.hpp.in ${PROJECT_BINARY_DIR}/include/gyro/version.hpp @ONLY)
 
 # --- install and export ---
 install(DIRECTORY include/gyro DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(FILES ${PROJECT_BINARY_DIR}/include/gyro/version.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/gyro)
+# two export sets, so a consumer of gyro::core alone never loads the SUNDIALS-dependent targets
+install(TARGETS gyro_core EXPORT gyroCoreTargets INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(TARGETS gyro gyro_sundials EXPORT gyroTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 set(GYRO_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/gyro)
+install(EXPORT gyroCoreTargets NAMESPACE gyro:: DESTINATION ${GYRO_CMAKE_DIR})
 install(EXPORT gyroTargets NAMESPACE gyro:: DESTINATION ${GYRO_CMAKE_DIR})
 configure_package_config_file(cmake/gyroConfig.cmake.in ${PROJECT_BINARY_DIR}/gyroConfig.cmake
                               INSTALL_DESTINATION ${GYRO_CMAKE_DIR})

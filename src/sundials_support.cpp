@@ -1,12 +1,15 @@
-// The compiled part of gyro's SUNDIALS drivers: context ownership and error reporting.
+// The compiled part of gyro's SUNDIALS drivers that CVODE and ARKODE share: context ownership, error
+// reporting, the C callbacks and the output / event loop.
 
 #include <arkode/arkode_erkstep.h>
 #include <cvode/cvode.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <string_view>
+#include <vector>
 
-#include "gyro/ode/detail/sundials.hpp"
+#include "sundials_internal.hpp"
 
 namespace gyro::detail {
 
@@ -41,6 +44,14 @@ SunContext::SunContext() {
 }
 SunContext::~SunContext() { SUNContext_Free(&ctx_); }
 
+NVectorPtr make_vector(int n, const double* x, SUNContext ctx) {
+  NVectorPtr v(N_VNew_Serial(n, ctx));
+  if (!v) throw SolverError("N_VNew_Serial", "NULL", 0.0);
+  double* d = N_VGetArrayPointer(v.get());
+  for (int i = 0; i < n; ++i) d[i] = x[i];
+  return v;
+}
+
 SolverError stalled_error(const std::string& call, const std::string& prefix, double t, long recoverable_failures,
                           const ErrorCapture& capture) {
   const bool rhs = recoverable_failures > 0;
@@ -52,6 +63,82 @@ SolverError stalled_error(const std::string& call, const std::string& prefix, do
 SolverError sundials_error(const std::string& call, int flag, std::string (*name_of)(int), double t,
                            const ErrorCapture& capture) {
   return SolverError(call, name_of(flag), t, capture.message);
+}
+
+int rhs_callback(double t, N_Vector y, N_Vector ydot, void* user_data) noexcept {
+  auto* cb = static_cast<Callbacks*>(user_data);
+  if (cb->error) return -1;  // an exception is parked: stay failed until the solver returns
+  try {
+    const SundialsModel& m = *cb->model;
+    double* dx = N_VGetArrayPointer(ydot);
+    m.rhs(m.model, t, N_VGetArrayPointer(y), dx);
+    for (int i = 0; i < m.n; ++i)
+      if (!std::isfinite(dx[i])) {
+        ++cb->recoverable_failures;
+        return 1;
+      }
+    return 0;
+  } catch (...) {
+    cb->error = std::current_exception();
+    return -1;
+  }
+}
+
+int events_callback(double t, N_Vector y, double* gout, void* user_data) noexcept {
+  auto* cb = static_cast<Callbacks*>(user_data);
+  try {
+    const SundialsModel& m = *cb->model;
+    m.events(m.model, t, N_VGetArrayPointer(y), gout);
+    return 0;
+  } catch (...) {
+    cb->error = std::current_exception();
+    return -1;
+  }
+}
+
+Termination sundials_loop(SundialsBackend& backend, const OutputSchedule& output, double t0, double t_end,
+                          N_Vector y, const SundialsObserver& observer, Callbacks& cb, SolveStats& stats, double& t) {
+  const double* x = N_VGetArrayPointer(y);
+  const auto sample = [&](double ts) { return observer.sample(observer.observer, ts, x); };
+  t = t0;
+  if (!sample(t0)) return Termination::observer_stop;
+  long k = 1, steps_taken = 0;
+  std::vector<int> found(static_cast<std::size_t>(cb.model->n_events));
+  while (t < t_end) {
+    const bool one_step = output.kind == OutputSchedule::Kind::every_step;
+    double tout = t_end;
+    if (output.kind == OutputSchedule::Kind::uniform) {
+      tout = t0 + static_cast<double>(k) * output.dt;
+      if (tout > t_end) tout = t_end;
+    }
+    const int flag = backend.evolve(tout, one_step, &t);
+    if (cb.error) std::rethrow_exception(cb.error);
+    if (flag < 0) throw sundials_error(backend.call, flag, backend.flag_name, t, cb.capture);
+    if (flag == backend.root_return) {
+      if (int f = backend.root_info(found.data()); f < 0)
+        throw sundials_error(backend.call + " (root info)", f, backend.flag_name, t, cb.capture);
+      for (int i = 0; i < cb.model->n_events; ++i) {
+        const int dir = found[static_cast<std::size_t>(i)];
+        if (dir == 0) continue;
+        ++stats.events;
+        if (!observer.event(observer.observer, t, x, i, dir)) return Termination::event_stop;
+      }
+      continue;
+    }
+    const bool at_end = t >= t_end;
+    if (output.kind == OutputSchedule::Kind::uniform) {
+      // report the exact grid time t0 + k dt, not an accumulated one
+      if (!sample(at_end ? t_end : tout)) return Termination::observer_stop;
+      ++k;
+    } else if (one_step) {
+      ++steps_taken;
+      if (at_end || steps_taken % output.every == 0)
+        if (!sample(t)) return Termination::observer_stop;
+    } else if (at_end) {
+      if (!sample(t)) return Termination::observer_stop;
+    }
+  }
+  return Termination::reached_end;
 }
 
 }  // namespace gyro::detail

@@ -4,23 +4,49 @@ include(Catch)
 # One Catch2 main compiled once. Every tests/<area>/<name>_test.cpp is its own executable
 # test_<name> (so one area builds and runs without the others), registered with ctest case by case.
 # [.slow] cases are hidden from the default run; `ctest -L slow` runs them.
+#
+# The sanitizer build (GYRO_SANITIZE) builds only what exercises memory and the C boundary: the ODE drivers
+# (tests/ode: DOP853's buffers, SUNDIALS' vectors, matrices and callbacks), the CLI with its readers and
+# writers (tests/cli), and the canaries that show the sanitizers are live (tests/sanitizer). The numerical
+# analyses run in the Release pass only: under ASan they cost minutes of compile time each and exercise no
+# memory the drivers' tests do not.
 add_library(gyro_catch_main OBJECT catch_main.cpp)
 target_link_libraries(gyro_catch_main PUBLIC Catch2::Catch2)
 add_custom_target(gyro_tests)
 
-file(GLOB_RECURSE GYRO_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+if(GYRO_SANITIZE)
+  set(GYRO_TEST_LABELS unit sanitize)
+  file(GLOB GYRO_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/ode/*_test.cpp)
+else()
+  set(GYRO_TEST_LABELS unit)
+  file(GLOB_RECURSE GYRO_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+endif()
 foreach(src IN LISTS GYRO_TEST_SOURCES)
   get_filename_component(name ${src} NAME_WE)
   string(REGEX REPLACE "_test$" "" name ${name})
   set(exe test_${name})
   add_executable(${exe} ${src} $<TARGET_OBJECTS:gyro_catch_main>)
   target_link_libraries(${exe} PRIVATE gyro::gyro Catch2::Catch2 gyro_warnings)
-  target_include_directories(${exe} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  # tests/ for the shared test support; apps/ for the CLI's run-time driver choice (tests/ode/driver_test.cpp)
+  target_include_directories(${exe} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/apps)
   add_dependencies(gyro_tests ${exe})
-  catch_discover_tests(${exe} TEST_SPEC "~[.]" TEST_PREFIX "${name}: " PROPERTIES LABELS unit)
+  catch_discover_tests(${exe} TEST_SPEC "~[.]" TEST_PREFIX "${name}: " PROPERTIES LABELS "${GYRO_TEST_LABELS}")
   add_test(NAME "${name}: slow cases" COMMAND ${exe} "[.slow]")
   set_tests_properties("${name}: slow cases" PROPERTIES LABELS slow SKIP_RETURN_CODE 4)
 endforeach()
 
 include(${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_tests.cmake OPTIONAL)
-include(${CMAKE_CURRENT_SOURCE_DIR}/consumer/consumer_test.cmake OPTIONAL)
+if(GYRO_SANITIZE)
+  include(${CMAKE_CURRENT_SOURCE_DIR}/sanitizer/canary_tests.cmake)
+else()
+  include(${CMAKE_CURRENT_SOURCE_DIR}/consumer/consumer_test.cmake)
+endif()
+if(GYRO_SANITIZE)
+  # the CLI tests (tests/cli) belong to the sanitizer subset too
+  get_property(GYRO_DIR_TESTS DIRECTORY PROPERTY TESTS)
+  foreach(t IN LISTS GYRO_DIR_TESTS)
+    if(t MATCHES "^cli: ")
+      set_property(TEST "${t}" APPEND PROPERTY LABELS sanitize)
+    endif()
+  endforeach()
+endif()

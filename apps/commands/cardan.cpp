@@ -15,7 +15,7 @@
 #include "gyro/analysis/marked_point_averaging.hpp"
 #include "gyro/analysis/marked_points.hpp"
 #include "gyro/models/cardan_gyro.hpp"
-#include "gyro/ode/driver.hpp"
+#include "cli/driver.hpp"
 
 namespace {
 
@@ -141,8 +141,8 @@ int run(const Options& o) {
   if (o.driver == "averaged") return run_averaged(o, gyro, ic, t_end);
   // dop853 is the fastest driver for this non-stiff model at every tolerance (bench/nutation_throughput)
   const std::string driver = o.driver == "auto" ? "dop853" : o.driver;
-  gyro::DriverOptions dopt = gyro::driver_options(driver, tol);
-  gyro::set_output(dopt, gyro::OutputSchedule::uniform(dt_out));
+  gyro::cli::DriverOptions dopt = gyro::cli::driver_options(driver, tol);
+  gyro::cli::set_output(dopt, gyro::OutputSchedule::uniform(dt_out));
   std::visit([&](auto& d) { d.max_steps = o.max_steps; }, dopt);
 
   const double E0 = gyro.first_integral(0, x0);
@@ -171,9 +171,9 @@ int run(const Options& o) {
   gyro::SolveResult<double, 4> res{};
   try {
     if (marks)
-      res = gyro::integrate(gyro::marked_point_events(gyro), 0.0, x0, t_end, observer, dopt);
+      res = gyro::cli::integrate(gyro::marked_point_events(gyro), 0.0, x0, t_end, observer, dopt);
     else
-      res = gyro::integrate(gyro, 0.0, x0, t_end, observer, dopt);
+      res = gyro::cli::integrate(gyro, 0.0, x0, t_end, observer, dopt);
   } catch (const gyro::SolverError&) {
     progress.finish();
     std::cerr << "gyro cardan: run stopped at t = " << t_last << " s; " << csv.rows() << " complete rows written\n";

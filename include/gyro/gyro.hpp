@@ -9,7 +9,6 @@
 #include "gyro/ode/arkode.hpp"
 #include "gyro/ode/cvode.hpp"
 #include "gyro/ode/dop853.hpp"
-#include "gyro/ode/driver.hpp"
 #include "gyro/ode/model.hpp"
 #include "gyro/ode/solve.hpp"
 

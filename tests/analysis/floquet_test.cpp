@@ -1,6 +1,9 @@
 #include "gyro/analysis/floquet.hpp"
 
 #include <catch2/catch.hpp>
+
+#include "gyro/ode/arkode.hpp"
+#include "gyro/ode/cvode.hpp"
 #include <cmath>
 #include <complex>
 #include <numbers>
@@ -155,12 +158,13 @@ TEST_CASE("the half-period fast path gives the same monodromy as the full period
 TEST_CASE("any driver of the common interface gives the monodromy matrix", "[analysis][floquet][drivers]") {
   const gyro::Gyrocompass<double> m({1.0, 0.3, 0.8, 0.1, 1.0});
   const auto ref = gyro::monodromy(m);
-  for (const char* name : {"cvode-adams", "arkode-verner65"}) {
-    CAPTURE(name);
-    FloquetOptions o;
-    o.driver = gyro::driver_options(name, {1e-11, 1e-13, {}});
-    CHECK((gyro::monodromy(m, o) - ref).lpNorm<Eigen::Infinity>() < 1e-7);  // global error ~ 100·rtol·|W|
-  }
+  gyro::BasicFloquetOptions<gyro::CvodeOptions> cv;  // Adams
+  cv.driver.tolerances = {1e-11, 1e-13, {}};
+  CHECK((gyro::monodromy(m, cv) - ref).lpNorm<Eigen::Infinity>() < 1e-7);  // global error ~ 100·rtol·|W|
+  gyro::BasicFloquetOptions<gyro::ArkodeOptions> ark;
+  ark.driver.table = gyro::ArkodeOptions::Table::verner_8_5_6;
+  ark.driver.tolerances = {1e-11, 1e-13, {}};
+  CHECK((gyro::monodromy(m, ark) - ref).lpNorm<Eigen::Infinity>() < 1e-7);
   // and the long double path agrees with the double one
   const gyro::Gyrocompass<long double> ml = m.cast<long double>();
   FloquetOptions ol;

@@ -1,6 +1,8 @@
 #include "gyro/models/gyrocompass.hpp"
 
 #include <catch2/catch.hpp>
+
+#include "gyro/ode/cvode.hpp"
 #include <cmath>
 #include <numbers>
 
@@ -158,8 +160,9 @@ TEST_CASE("at the paper's example the verdict agrees across paths, drivers and p
   const auto half = gyro::floquet(m);
   gyro::FloquetOptions full;
   full.use_half_period_symmetry = false;
-  gyro::FloquetOptions cv = full;
-  cv.driver = gyro::driver_options("cvode-adams", {1e-12, 1e-16, {}});
+  gyro::BasicFloquetOptions<gyro::CvodeOptions> cv;
+  cv.use_half_period_symmetry = false;
+  cv.driver.tolerances = {1e-12, 1e-16, {}};  // Adams, Newton
   gyro::FloquetOptions ld;
   gyro::Dop853Options d;
   d.tolerances.rtol = 1e-16;

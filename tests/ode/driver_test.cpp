@@ -1,7 +1,7 @@
 // One property suite run over every driver the CLI can name (dop853, CVODE and ARKODE variants),
 // through the run-time dispatch `integrate(model, ..., driver_options(name))`.
 
-#include "gyro/ode/driver.hpp"
+#include "cli/driver.hpp"
 
 #include <catch2/catch.hpp>
 #include <cmath>
@@ -13,9 +13,9 @@
 #include "support/test_models.hpp"
 
 using Catch::Matchers::Contains;
-using gyro::driver_options;
-using gyro::integrate;
-using gyro::kDriverNames;
+using gyro::cli::driver_options;
+using gyro::cli::integrate;
+using gyro::cli::kDriverNames;
 using gyro::Tolerances;
 using gyro::testing::HarmonicOscillator;
 
@@ -110,7 +110,7 @@ TEST_CASE("every driver stops at an event when observer.on_event returns false",
   for (auto name : kDriverNames) {
     INFO(std::string(name));
     auto opt = driver_options(name, tolerances(kTol));
-    gyro::set_output(opt, gyro::OutputSchedule::uniform(0.25));
+    gyro::cli::set_output(opt, gyro::OutputSchedule::uniform(0.25));
     double last_sample = -1;
     int events = 0;
     const auto r = integrate(model, 0.0, Osc::State(1, 0), 20.0,
@@ -137,7 +137,7 @@ TEST_CASE("every driver reports uniform output at exactly t0 + k dt with the sta
   for (auto name : kDriverNames) {
     INFO(std::string(name));
     auto opt = driver_options(name, tolerances(kTol));
-    gyro::set_output(opt, gyro::OutputSchedule::uniform(0.1));
+    gyro::cli::set_output(opt, gyro::OutputSchedule::uniform(0.1));
     std::vector<double> times;
     double worst = 0;
     integrate(
@@ -162,7 +162,7 @@ TEST_CASE("every driver calls the observer on every n-th step with every_step(n)
   for (auto name : kDriverNames) {
     INFO(std::string(name));
     auto opt = driver_options(name, tolerances(1e-9));
-    gyro::set_output(opt, gyro::OutputSchedule::every_step(kEvery));
+    gyro::cli::set_output(opt, gyro::OutputSchedule::every_step(kEvery));
     std::vector<double> times;
     const auto r = integrate(
         osc, 0.0, Osc::State(1, 0), 10.0, [&](double t, const auto&) { times.push_back(t); }, opt);

@@ -27,16 +27,10 @@
 #include <string_view>
 
 #include "gyro/errors.hpp"
-#include "gyro/ode/driver.hpp"
+#include "gyro/ode/dop853.hpp"
 #include "gyro/ode/model.hpp"
 
 namespace gyro {
-
-/// A linear periodic model that declares a constant J with A(t)ᵀ J + J A(t) = 0 (W is then symplectic).
-template <class M>
-concept HasSymplecticForm = LinearPeriodicModel<M> && requires(const M& m) {
-  { m.symplectic_form() } -> std::convertible_to<MatrixOf<M>>;
-};
 
 namespace detail {
 
@@ -63,10 +57,12 @@ class MatrixOdeModel {
 
 }  // namespace detail
 
-/// Options of the Floquet analysis. Defaults in brackets.
-struct FloquetOptions {
-  /// The driver and its tolerances [DOP853, rtol 1e-12, atol 1e-14].
-  DriverOptions driver = default_driver();
+/// Options of the Floquet analysis, for the driver whose options type is `Driver` (any driver of the common
+/// `integrate` interface; only the one named is compiled). Defaults in brackets.
+template <class Driver = Dop853Options>
+struct BasicFloquetOptions {
+  /// The driver and its tolerances [rtol 1e-12, atol 1e-14].
+  Driver driver = default_driver();
   /// Use W = (S X(T/2))² where the model declares S [true].
   bool use_half_period_symmetry = true;
   /// Verdict tolerance: |λ| ≤ 1 + tol, or for the quartic, Im u and |u| − 2 within tol [1e-9].
@@ -74,8 +70,8 @@ struct FloquetOptions {
   /// Quadrature points of ∫ tr A over a period (trapezoid rule: spectral for a smooth periodic A) [256].
   int liouville_points = 256;
 
-  static DriverOptions default_driver() {
-    Dop853Options o;
+  static Driver default_driver() {
+    Driver o;
     o.tolerances.rtol = 1e-12;
     o.tolerances.atol = 1e-14;
     return o;
@@ -87,10 +83,13 @@ struct FloquetOptions {
   }
 };
 
+/// The Floquet options of the default driver, DOP853.
+using FloquetOptions = BasicFloquetOptions<>;
+
 /// X(t) with X(0) = E, integrated from 0 to t with the driver of `opt`.
 /// @throws InvalidParameter for t < 0 or non-finite; SolverError when the driver fails.
-template <LinearPeriodicModel M>
-MatrixOf<M> fundamental_matrix(const M& model, typename M::Scalar t, const FloquetOptions& opt = {}) {
+template <LinearPeriodicModel M, class Driver = Dop853Options>
+MatrixOf<M> fundamental_matrix(const M& model, typename M::Scalar t, const BasicFloquetOptions<Driver>& opt = {}) {
   using Scalar = typename M::Scalar;
   detail::require_non_negative("t", t);
   detail::MatrixOdeModel<M> mm(model);
@@ -102,8 +101,8 @@ MatrixOf<M> fundamental_matrix(const M& model, typename M::Scalar t, const Floqu
 }
 
 /// The monodromy matrix W = X(T); (S X(T/2))² where the model has a half-period symmetry and the option is on.
-template <LinearPeriodicModel M>
-MatrixOf<M> monodromy(const M& model, const FloquetOptions& opt = {}) {
+template <LinearPeriodicModel M, class Driver = Dop853Options>
+MatrixOf<M> monodromy(const M& model, const BasicFloquetOptions<Driver>& opt = {}) {
   using Scalar = typename M::Scalar;
   const Scalar T = model.period();
   detail::require_positive("period", T);
@@ -297,8 +296,8 @@ typename M::Scalar trace_integral(const M& model, int n) {
 
 /// Monodromy, multipliers, exponents, invariants, the verdict and its accuracy checks.
 /// @throws InvalidParameter for bad options; SolverError when the driver fails.
-template <LinearPeriodicModel M>
-FloquetResult<typename M::Scalar, M::kStateSize> floquet(const M& model, const FloquetOptions& opt = {}) {
+template <LinearPeriodicModel M, class Driver = Dop853Options>
+FloquetResult<typename M::Scalar, M::kStateSize> floquet(const M& model, const BasicFloquetOptions<Driver>& opt = {}) {
   using S = typename M::Scalar;
   opt.validate();
   const auto W = monodromy(model, opt);

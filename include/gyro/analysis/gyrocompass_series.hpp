@@ -23,7 +23,7 @@
 
 #include "gyro/analysis/floquet.hpp"
 #include "gyro/models/gyrocompass.hpp"
-#include "gyro/ode/driver.hpp"
+#include "gyro/ode/dop853.hpp"
 
 namespace gyro {
 
@@ -130,9 +130,9 @@ struct GyrocompassEigenbasis {
 }  // namespace detail
 
 /// X0(t), …, XK(t) by integrating the recursion (2.8) with the driver in `opt` (the reference for the closed forms).
-template <int K, class S>
+template <int K, class S, class Driver = Dop853Options>
 std::array<Eigen::Matrix<S, 4, 4>, K + 1> series_terms(const Gyrocompass<S>& model, S t,
-                                                       const DriverOptions& opt = FloquetOptions::default_driver()) {
+                                                       const Driver& opt = BasicFloquetOptions<Driver>::default_driver()) {
   static_assert(K >= 0);
   detail::require_non_negative("t", t);
   using Ode = detail::GyrocompassSeriesOde<S, K>;

@@ -34,7 +34,7 @@
 #include "gyro/analysis/cardan_analysis.hpp"
 #include "gyro/analysis/marked_points.hpp"
 #include "gyro/models/cardan_gyro.hpp"
-#include "gyro/ode/driver.hpp"
+#include "gyro/ode/dop853.hpp"
 
 namespace gyro {
 
@@ -51,7 +51,9 @@ struct AveragingOptions {
   /// speed, so the stages of a long macro step stay close to it; `angles`: (α, β) [kinematic]
   enum class Chart { kinematic, angles };
   Chart chart = Chart::kinematic;
-  DriverOptions micro = default_micro();  ///< the micro-integrator [dop853, rtol = atol = 1e-13]
+  /// The micro-integrator: DOP853, whose dense output locates the marked points to round-off and which runs
+  /// in long double where asked [rtol = atol = 1e-13]
+  Dop853Options micro = default_micro();
   long max_macro_steps = 1'000'000;       ///< [1e6]
   int max_halvings = 30;                  ///< paper: halvings of t1 before giving up [30]
   double handover_periods = 3;            ///< direct integration over the last this-many nutation periods [3]
@@ -63,7 +65,7 @@ struct AveragingOptions {
   /// per cycle, and the drift is fitted from a few cycles, so the micro-integrations must be much tighter
   /// than a direct run's usual tolerance (at rtol 1e-10 the Earth day's macro steps fail on the noise).
   static constexpr double kMicroTolerance = 1e-13;
-  static DriverOptions default_micro() {
+  static Dop853Options default_micro() {
     Dop853Options o;
     o.tolerances.rtol = kMicroTolerance;
     o.tolerances.atol = kMicroTolerance;

@@ -14,16 +14,10 @@
 ///    ERKStepSetFixedStepBounds(1, 1) so h keeps adapting.
 /// SUNDIALS is built in double precision: models with Scalar = double only.
 
-#include <arkode/arkode_erkstep.h>
-
-#include <algorithm>
 #include <cmath>
-#include <memory>
 #include <string>
-#include <vector>
 
 #include "gyro/ode/detail/sundials.hpp"
-#include "gyro/ode/detail/sundials_loop.hpp"
 #include "gyro/ode/solve.hpp"
 
 namespace gyro {
@@ -100,36 +94,10 @@ struct ArkodeOptions {
 };
 
 namespace detail {
-
-struct ArkodeDeleter {
-  void operator()(void* mem) const { ERKStepFree(&mem); }
-};
-inline int no_postprocess(realtype, N_Vector, void*) { return 0; }
-inline ARKODE_ERKTableID arkode_table_id(ArkodeOptions::Table t) {
-  switch (t) {
-    case ArkodeOptions::Table::fehlberg_13_7_8:
-      return ARKODE_FEHLBERG_13_7_8;
-    case ArkodeOptions::Table::verner_8_5_6:
-      return ARKODE_VERNER_8_5_6;
-    case ArkodeOptions::Table::dormand_prince_7_4_5:
-      return ARKODE_DORMAND_PRINCE_7_4_5;
-  }
-  return ARKODE_FEHLBERG_13_7_8;
-}
-
-/// True when 6.4.1's ERKStep would wrongly reuse the last stage of `t` as the next step's first:
-/// c[s-1] = 1 but the last row of A differs from b.
-inline bool needs_fsal_workaround(ArkodeOptions::Table t) {
-  const std::unique_ptr<ARKodeButcherTableMem, void (*)(ARKodeButcherTable)> B(
-      ARKodeButcherTable_LoadERK(arkode_table_id(t)), ARKodeButcherTable_Free);
-  if (!B) return true;  // unknown: the no-op post-processing function is always safe
-  const int s = B->stages;
-  if (B->c[s - 1] != 1) return false;
-  for (int j = 0; j < s; ++j)
-    if (B->A[s - 1][j] != B->b[j]) return true;
-  return false;
-}
-
+/// The compiled ARKODE driver (src/arkode.cpp): integrates `model` from (t0, x) to t_end, leaving the final
+/// state in x. Options and span are validated by the caller.
+SundialsRun run_arkode(const SundialsModel& model, double t0, double* x, double t_end,
+                       const SundialsObserver& observer, const ArkodeOptions& opt, SolveStats& stats);
 }  // namespace detail
 
 /// Integrates `model` from (t0, x0) to t_end with ARKODE ERKStep.
@@ -139,88 +107,25 @@ template <OdeModel M, class Observer = NoObserver>
 SolveResult<double, M::kStateSize> integrate_arkode(const M& model, double t0, const typename M::State& x0,
                                                     double t_end, Observer&& observer = {},
                                                     const ArkodeOptions& opt = {}) {
-  static_assert(std::is_same_v<typename M::Scalar, realtype>,
+  static_assert(std::is_same_v<typename M::Scalar, double>,
                 "integrate_arkode needs a double model (SUNDIALS is built in double); use integrate_dop853 "
                 "for long double");
   constexpr int N = M::kStateSize;
   opt.validate(N);
   detail::validate_span(t0, x0, t_end);
-  detail::Stopwatch clock;
+  SolveResult<double, N> r{t0, x0, {}, Termination::reached_end};
+  const auto run = detail::run_arkode(detail::sundials_model(model), t0, r.x.data(), t_end,
+                                      detail::sundials_observer<N>(observer), opt, r.stats);
+  r.t = run.t;
+  r.termination = run.termination;
+  return r;
+}
 
-  detail::SunContext ctx;
-  detail::Callbacks<M> cb;
-  cb.model = &model;
-  const auto check = [&](int flag, const char* call) {
-    if (cb.error) std::rethrow_exception(cb.error);
-    if (flag < 0) throw detail::sundials_error(call, flag, detail::arkode_flag_name, t0, cb.capture);
-  };
-  detail::NVectorPtr y(N_VNew_Serial(N, ctx));
-  if (!y) throw SolverError("N_VNew_Serial", "NULL", t0);
-  detail::view<N>(y.get()) = x0;
-  std::unique_ptr<void, detail::ArkodeDeleter> mem(ERKStepCreate(detail::rhs_trampoline<M>, t0, y.get(), ctx));
-  if (!mem) throw SolverError("ERKStepCreate", "NULL", t0);
-  void* ark = mem.get();
-  check(ERKStepSetErrHandlerFn(ark, detail::capture_sundials_error, &cb.capture), "ERKStepSetErrHandlerFn");
-  check(ERKStepSetUserData(ark, &cb), "ERKStepSetUserData");
-  check(ERKStepSetMaxHnilWarns(ark, 1000000),
-        "ERKStepSetMaxHnilWarns");  // every "t + h = t" warning reaches the stall check
-  check(ERKStepSetTableNum(ark, detail::arkode_table_id(opt.table)), "ERKStepSetTableNum");
-  detail::NVectorPtr atolv;
-  if (opt.fixed_step > 0) {
-    check(ERKStepSetFixedStep(ark, opt.fixed_step), "ERKStepSetFixedStep");
-  } else if (opt.tolerances.atol_vector.empty()) {
-    check(ERKStepSStolerances(ark, opt.tolerances.rtol, opt.tolerances.atol), "ERKStepSStolerances");
-  } else {
-    atolv.reset(N_VNew_Serial(N, ctx));
-    for (int i = 0; i < N; ++i) NV_Ith_S(atolv.get(), i) = opt.tolerances.atol_vector[static_cast<std::size_t>(i)];
-    check(ERKStepSVtolerances(ark, opt.tolerances.rtol, atolv.get()), "ERKStepSVtolerances");
-  }
-  if (opt.fsal_workaround && detail::needs_fsal_workaround(opt.table))
-    check(ERKStepSetPostprocessStepFn(ark, detail::no_postprocess), "ERKStepSetPostprocessStepFn");
-  if (opt.hold_step_lb >= 0 || opt.hold_step_ub >= 0)
-    check(ERKStepSetFixedStepBounds(ark, opt.hold_step_lb >= 0 ? opt.hold_step_lb : 1.0,
-                                    opt.hold_step_ub >= 0 ? opt.hold_step_ub : 1.5),
-          "ERKStepSetFixedStepBounds");
-  if (opt.initial_step > 0) check(ERKStepSetInitStep(ark, opt.initial_step), "ERKStepSetInitStep");
-  if (opt.max_step > 0) check(ERKStepSetMaxStep(ark, opt.max_step), "ERKStepSetMaxStep");
-  check(ERKStepSetStopTime(ark, t_end), "ERKStepSetStopTime");
-  std::vector<int> directions = detail::event_directions(model);
-  if constexpr (HasEvents<M>) {
-    check(ERKStepRootInit(ark, M::kEventCount, detail::events_trampoline<M>), "ERKStepRootInit");
-    check(ERKStepSetRootDirection(ark, directions.data()), "ERKStepSetRootDirection");
-  }
-
-  SolveResult<double, N> result{t0, x0, {}, Termination::reached_end};
-  // Steps in chunks of kStepChunk: between chunks, a parked exception is rethrown and a solver whose
-  // step fell below round-off (it only warns, then crawls on) is stopped with a SolverError.
-  const auto evolve = [&](double tout, bool one_step, double* t) {
-    while (true) {
-      long steps = 0;
-      ERKStepGetNumSteps(mem.get(), &steps);
-      const long left = opt.max_steps - steps;
-      if (left <= 0) return ARK_TOO_MUCH_WORK;
-      ERKStepSetMaxNumSteps(mem.get(), std::min(left, detail::kStepChunk));
-      if (opt.exact_output && !one_step) check(ERKStepSetStopTime(ark, tout), "ERKStepSetStopTime");
-      const long warnings_before = cb.capture.round_off_warnings;
-      const int flag = ERKStepEvolve(mem.get(), tout, y.get(), t, one_step ? ARK_ONE_STEP : ARK_NORMAL);
-      if (flag != ARK_TOO_MUCH_WORK || cb.error || left <= detail::kStepChunk) return flag;
-      if (cb.capture.round_off_warnings - warnings_before >= 10)
-        throw detail::stalled_error("ERKStepEvolve", "ARK_", *t, cb.recoverable_failures, cb.capture);
-    }
-  };
-  const auto root_info = [&](int* found) { return ERKStepGetRootInfo(ark, found); };
-  double t = t0;
-  result.termination = detail::sundials_loop(model, opt.output, t0, t_end, y.get(), observer, evolve, root_info,
-                                             {ARK_SUCCESS, ARK_TSTOP_RETURN, ARK_ROOT_RETURN}, cb, "ERKStepEvolve",
-                                             detail::arkode_flag_name, result.stats, t);
-  result.t = t;
-  result.x = detail::view<N>(y.get());
-  SolveStats& s = result.stats;
-  ERKStepGetNumSteps(ark, &s.steps);
-  ERKStepGetNumRhsEvals(ark, &s.rhs_evals);
-  ERKStepGetNumErrTestFails(ark, &s.error_test_failures);
-  s.wall_seconds = clock.seconds();
-  return result;
+/// ARKODE as the common `integrate(model, t0, x0, t_end, observer, options)`.
+template <OdeModel M, class Observer = NoObserver>
+SolveResult<double, M::kStateSize> integrate(const M& model, double t0, const typename M::State& x0, double t_end,
+                                             Observer&& observer, const ArkodeOptions& opt) {
+  return integrate_arkode(model, t0, x0, t_end, std::forward<Observer>(observer), opt);
 }
 
 }  // namespace gyro

@@ -8,20 +8,10 @@
 /// SUNDIALS is built in double precision: this driver takes models with Scalar = double. The long
 /// double reference path is integrate_dop853.
 
-#include <cvode/cvode.h>
-#include <cvode/cvode_proj.h>
-#include <sunlinsol/sunlinsol_dense.h>
-#include <sunmatrix/sunmatrix_dense.h>
-#include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
-
-#include <algorithm>
 #include <cmath>
-#include <memory>
 #include <string>
-#include <vector>
 
 #include "gyro/ode/detail/sundials.hpp"
-#include "gyro/ode/detail/sundials_loop.hpp"
 #include "gyro/ode/solve.hpp"
 
 namespace gyro {
@@ -85,43 +75,10 @@ struct CvodeOptions {
 };
 
 namespace detail {
-
-template <class M>
-int jacobian_trampoline(realtype t, N_Vector y, N_Vector, SUNMatrix J, void* user_data, N_Vector, N_Vector,
-                        N_Vector) noexcept {
-  auto* cb = static_cast<Callbacks<M>*>(user_data);
-  try {
-    const typename M::State x = view<M::kStateSize>(y);
-    MatrixOf<M> jac;
-    cb->model->jacobian(t, x, jac);
-    // SUNDenseMatrix stores column-major, like Eigen's default
-    Eigen::Map<MatrixOf<M>>(SM_DATA_D(J)) = jac;
-    return jac.allFinite() ? 0 : 1;
-  } catch (...) {
-    cb->error = std::current_exception();
-    return -1;
-  }
-}
-
-template <class M>
-int projection_trampoline(realtype t, N_Vector ycur, N_Vector corr, realtype, N_Vector, void* user_data) noexcept {
-  auto* cb = static_cast<Callbacks<M>*>(user_data);
-  try {
-    const typename M::State x = view<M::kStateSize>(ycur);
-    typename M::State p = x;
-    cb->model->project(t, p);
-    view<M::kStateSize>(corr) = p - x;
-    return p.allFinite() ? 0 : 1;
-  } catch (...) {
-    cb->error = std::current_exception();
-    return -1;
-  }
-}
-
-struct CvodeDeleter {
-  void operator()(void* mem) const { CVodeFree(&mem); }
-};
-
+/// The compiled CVODE driver (src/cvode.cpp): integrates `model` from (t0, x) to t_end, leaving the final
+/// state in x. Options and span are validated by the caller.
+SundialsRun run_cvode(const SundialsModel& model, double t0, double* x, double t_end, const SundialsObserver& observer,
+                      const CvodeOptions& opt, SolveStats& stats);
 }  // namespace detail
 
 /// Integrates `model` from (t0, x0) to t_end with CVODE, calling `observer` as `options.output` says.
@@ -130,117 +87,26 @@ struct CvodeDeleter {
 template <OdeModel M, class Observer = NoObserver>
 SolveResult<double, M::kStateSize> integrate_cvode(const M& model, double t0, const typename M::State& x0, double t_end,
                                                    Observer&& observer = {}, const CvodeOptions& opt = {}) {
-  static_assert(std::is_same_v<typename M::Scalar, realtype>,
+  static_assert(std::is_same_v<typename M::Scalar, double>,
                 "integrate_cvode needs a double model (SUNDIALS is built in double); use integrate_dop853 "
                 "for long double");
   constexpr int N = M::kStateSize;
   opt.validate(N);
   detail::validate_span(t0, x0, t_end);
-  detail::Stopwatch clock;
+  SolveResult<double, N> r{t0, x0, {}, Termination::reached_end};
+  const auto run = detail::run_cvode(detail::sundials_model(model), t0, r.x.data(), t_end,
+                                     detail::sundials_observer<N>(observer), opt, r.stats);
+  r.t = run.t;
+  r.termination = run.termination;
+  return r;
+}
 
-  detail::SunContext ctx;
-  detail::Callbacks<M> cb;
-  cb.model = &model;
-  const auto check = [&](int flag, const char* call) {
-    if (cb.error) std::rethrow_exception(cb.error);
-    if (flag < 0) throw detail::sundials_error(call, flag, detail::cvode_flag_name, t0, cb.capture);
-  };
-
-  detail::NVectorPtr y(N_VNew_Serial(N, ctx));
-  if (!y) throw SolverError("N_VNew_Serial", "NULL", t0);
-  detail::view<N>(y.get()) = x0;
-  std::unique_ptr<void, detail::CvodeDeleter> mem(
-      CVodeCreate(opt.method == CvodeOptions::Method::adams ? CV_ADAMS : CV_BDF, ctx));
-  if (!mem) throw SolverError("CVodeCreate", "NULL", t0);
-  void* cv = mem.get();
-  check(CVodeSetErrHandlerFn(cv, detail::capture_sundials_error, &cb.capture), "CVodeSetErrHandlerFn");
-  check(CVodeInit(cv, detail::rhs_trampoline<M>, t0, y.get()), "CVodeInit");
-  check(CVodeSetUserData(cv, &cb), "CVodeSetUserData");
-  check(CVodeSetMaxHnilWarns(cv, 1000000),
-        "CVodeSetMaxHnilWarns");  // every "t + h = t" warning reaches the stall check
-
-  detail::NVectorPtr atolv;
-  if (opt.tolerances.atol_vector.empty()) {
-    check(CVodeSStolerances(cv, opt.tolerances.rtol, opt.tolerances.atol), "CVodeSStolerances");
-  } else {
-    atolv.reset(N_VNew_Serial(N, ctx));
-    for (int i = 0; i < N; ++i) NV_Ith_S(atolv.get(), i) = opt.tolerances.atol_vector[static_cast<std::size_t>(i)];
-    check(CVodeSVtolerances(cv, opt.tolerances.rtol, atolv.get()), "CVodeSVtolerances");
-  }
-
-  detail::MatrixPtr A;
-  detail::LinearSolverPtr LS;
-  detail::NonlinearSolverPtr NLS;
-  if (opt.iteration == CvodeOptions::Iteration::newton) {
-    A.reset(SUNDenseMatrix(N, N, ctx));
-    LS.reset(SUNLinSol_Dense(y.get(), A.get(), ctx));
-    check(CVodeSetLinearSolver(cv, LS.get(), A.get()), "CVodeSetLinearSolver");
-    if constexpr (HasJacobian<M>) check(CVodeSetJacFn(cv, detail::jacobian_trampoline<M>), "CVodeSetJacFn");
-  } else {
-    NLS.reset(SUNNonlinSol_FixedPoint(y.get(), 0, ctx));
-    check(CVodeSetNonlinearSolver(cv, NLS.get()), "CVodeSetNonlinearSolver");
-  }
-  if (opt.max_order > 0) check(CVodeSetMaxOrd(cv, opt.max_order), "CVodeSetMaxOrd");
-  if (opt.initial_step > 0) check(CVodeSetInitStep(cv, opt.initial_step), "CVodeSetInitStep");
-  if (opt.max_step > 0) check(CVodeSetMaxStep(cv, opt.max_step), "CVodeSetMaxStep");
-  check(CVodeSetStopTime(cv, t_end), "CVodeSetStopTime");
-  if (opt.hold_step_eta_min >= 0 || opt.hold_step_eta_max >= 0)
-    check(CVodeSetEtaFixedStepBounds(cv, opt.hold_step_eta_min >= 0 ? opt.hold_step_eta_min : 0.0,
-                                     opt.hold_step_eta_max >= 0 ? opt.hold_step_eta_max : 1.5),
-          "CVodeSetEtaFixedStepBounds");
-  std::vector<int> directions = detail::event_directions(model);
-  if constexpr (HasEvents<M>) {
-    check(CVodeRootInit(cv, M::kEventCount, detail::events_trampoline<M>), "CVodeRootInit");
-    check(CVodeSetRootDirection(cv, directions.data()), "CVodeSetRootDirection");
-  }
-  if constexpr (HasProjection<M>) {
-    if (opt.project && opt.method == CvodeOptions::Method::bdf)
-      check(CVodeSetProjFn(cv, detail::projection_trampoline<M>), "CVodeSetProjFn");
-  }
-
-  SolveResult<double, N> result{t0, x0, {}, Termination::reached_end};
-  // Steps in chunks of kStepChunk: between chunks, a parked exception is rethrown and a solver whose
-  // step fell below round-off (it only warns, then crawls on) is stopped with a SolverError.
-  const auto evolve = [&](double tout, bool one_step, double* t) {
-    while (true) {
-      long steps = 0;
-      CVodeGetNumSteps(mem.get(), &steps);
-      const long left = opt.max_steps - steps;
-      if (left <= 0) return CV_TOO_MUCH_WORK;
-      CVodeSetMaxNumSteps(mem.get(), std::min(left, detail::kStepChunk));
-      const long warnings_before = cb.capture.round_off_warnings;
-      const int flag = CVode(mem.get(), tout, y.get(), t, one_step ? CV_ONE_STEP : CV_NORMAL);
-      if (flag != CV_TOO_MUCH_WORK || cb.error || left <= detail::kStepChunk) return flag;
-      if (cb.capture.round_off_warnings - warnings_before >= 10)
-        throw detail::stalled_error("CVode", "CV_", *t, cb.recoverable_failures, cb.capture);
-    }
-  };
-  const auto root_info = [&](int* found) { return CVodeGetRootInfo(cv, found); };
-  const auto collect = [&] {
-    SolveStats& s = result.stats;
-    CVodeGetNumSteps(cv, &s.steps);
-    CVodeGetNumRhsEvals(cv, &s.rhs_evals);
-    CVodeGetNumErrTestFails(cv, &s.error_test_failures);
-    CVodeGetNumNonlinSolvIters(cv, &s.nonlinear_iterations);
-    CVodeGetNumNonlinSolvConvFails(cv, &s.nonlinear_failures);
-    if (opt.iteration == CvodeOptions::Iteration::newton) {
-      long lin_rhs = 0;
-      CVodeGetNumJacEvals(cv, &s.jacobian_evals);
-      CVodeGetNumLinRhsEvals(cv, &lin_rhs);
-      s.rhs_evals += lin_rhs;
-    }
-    s.wall_seconds = clock.seconds();
-  };
-  double t = t0;
-  result.termination = detail::sundials_loop(model, opt.output, t0, t_end, y.get(), observer, evolve, root_info,
-                                             {CV_SUCCESS, CV_TSTOP_RETURN, CV_ROOT_RETURN}, cb, "CVode",
-                                             detail::cvode_flag_name, result.stats, t);
-  result.t = t;
-  result.x = detail::view<N>(y.get());
-  const long events = result.stats.events;
-  collect();
-  result.stats.events = events;
-  return result;
+/// CVODE as the common `integrate(model, t0, x0, t_end, observer, options)` (driver-generic code picks it
+/// by the options type).
+template <OdeModel M, class Observer = NoObserver>
+SolveResult<double, M::kStateSize> integrate(const M& model, double t0, const typename M::State& x0, double t_end,
+                                             Observer&& observer, const CvodeOptions& opt) {
+  return integrate_cvode(model, t0, x0, t_end, std::forward<Observer>(observer), opt);
 }
 
 }  // namespace gyro

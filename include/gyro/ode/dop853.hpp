@@ -94,11 +94,13 @@ class Dop853Stepper {
   /// may keep the RHS out of line in a large translation unit (nutation benchmark: 47 ns per RHS, not 29).
   /// Each stage is x + sum (h a_ij) k_j with the newest k last, so a stage waits on the previous RHS for
   /// one multiply-add.
+  /// Only small models are flattened (kFlattenMaxStateSize): for the 16- and 96-state matrix and series
+  /// ODEs the RHS is a matrix product that GCC inlines anyway, and flattening them multiplies compile time.
   /// A model whose right-hand side is itself an integration (the averaging driver's macro flow) sets
-  /// `static constexpr bool kExpensiveRhs = true`: flattening it would inline whole drivers and blow up
-  /// compile time for no gain.
+  /// `static constexpr bool kExpensiveRhs = true`: flattening it would inline whole drivers.
+  static constexpr int kFlattenMaxStateSize = 8;
   Scalar attempt(Scalar t, const State& x, Scalar h, bool estimate_error) {
-    if constexpr (requires { requires M::kExpensiveRhs; })
+    if constexpr (N > kFlattenMaxStateSize || requires { requires M::kExpensiveRhs; })
       return attempt_stages(t, x, h, estimate_error);
     else
       return attempt_flat(t, x, h, estimate_error);
@@ -459,6 +461,15 @@ SolveResult<typename M::Scalar, M::kStateSize> integrate_dop853(const M& model, 
     }
   }
   return finish(t, x, Termination::reached_end);
+}
+
+/// DOP853 as the common `integrate(model, t0, x0, t_end, observer, options)`: code that is generic over the
+/// driver (the analyses) calls `integrate` and the options type picks the driver at compile time.
+template <OdeModel M, class Observer = NoObserver>
+SolveResult<typename M::Scalar, M::kStateSize> integrate(const M& model, typename M::Scalar t0,
+                                                         const typename M::State& x0, typename M::Scalar t_end,
+                                                         Observer&& observer, const Dop853Options& opt) {
+  return integrate_dop853(model, t0, x0, t_end, std::forward<Observer>(observer), opt);
 }
 
 }  // namespace gyro

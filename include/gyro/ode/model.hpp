@@ -6,10 +6,13 @@
 ///            `rhs(t, x, dxdt)` (one argument order everywhere, SUNDIALS' t, x, dxdt).
 /// Optional capabilities, detected by the drivers with `if constexpr`:
 ///   - HasJacobian:       `jacobian(t, x, J)` with `J` an N×N fixed-size matrix (CVODE Newton uses it);
-///   - HasFirstIntegral:  `first_integral(t, x) -> Scalar` (drivers monitor it);
+///   - HasFirstIntegral:  `first_integral(t, x) -> Scalar` (a conserved quantity: the tests check it; the
+///                        drivers do not monitor it, but CVODE projection requires it);
 ///   - HasProjection:     `project(t, x)` moves x back onto the invariant manifold (CVODE projection);
 ///   - HasEvents:         `kEventCount`, `events(t, x, g)`, `event_direction(i)` (root finding);
-///   - LinearPeriodicModel: `A(t)` and `period()` for x' = A(t) x with A(t + T) = A(t) (Floquet).
+///   - LinearPeriodicModel: `A(t)` and `period()` for x' = A(t) x with A(t + T) = A(t) (Floquet);
+///   - HasHalfPeriodSymmetry: `half_period_symmetry()`, S with S A(t + T/2) S = A(t) (Floquet at half cost);
+///   - HasSymplecticForm: `symplectic_form()`, J with Aᵀ J + J A = 0 (the monodromy is then symplectic).
 
 #include <Eigen/Core>
 #include <concepts>
@@ -83,6 +86,12 @@ concept LinearPeriodicModel = OdeModel<M> && requires(const M& m, typename M::Sc
 template <class M>
 concept HasHalfPeriodSymmetry = LinearPeriodicModel<M> && requires(const M& m) {
   { m.half_period_symmetry() } -> std::convertible_to<MatrixOf<M>>;
+};
+
+/// A linear periodic model that declares a constant J with A(t)ᵀ J + J A(t) = 0 (W is then symplectic).
+template <class M>
+concept HasSymplecticForm = LinearPeriodicModel<M> && requires(const M& m) {
+  { m.symplectic_form() } -> std::convertible_to<MatrixOf<M>>;
 };
 
 }  // namespace gyro

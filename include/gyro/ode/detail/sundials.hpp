@@ -1,132 +1,101 @@
 #pragma once
-// RAII ownership of SUNDIALS objects, flag checking, and the C-boundary trampolines shared by the
-// CVODE and ARKODE drivers. Compiled helpers live in src/sundials_support.cpp.
-
-#include <nvector/nvector_serial.h>
-#include <sundials/sundials_context.h>
-#include <sundials/sundials_linearsolver.h>
-#include <sundials/sundials_matrix.h>
-#include <sundials/sundials_nonlinearsolver.h>
+// The C boundary of gyro's SUNDIALS drivers. The drivers' bodies (CVODE and ARKODE set-up, the output and
+// event loop, error reporting) are compiled once in src/; a model reaches them as a SundialsModel, a table
+// of function pointers over raw double arrays, and an observer as a SundialsObserver. Only these small
+// adapters are instantiated per model type, so this header needs no SUNDIALS header.
 
 #include <Eigen/Core>
-#include <cmath>
-#include <exception>
-#include <memory>
-#include <string>
+#include <type_traits>
+#include <vector>
 
-#include "gyro/errors.hpp"
 #include "gyro/ode/model.hpp"
+#include "gyro/ode/solve.hpp"
 
 namespace gyro::detail {
 
-/// Captures the last message SUNDIALS' error handler reported, so SolverError can quote it, and counts
-/// the "t + h = t" warnings (the step size fell below round-off: the solver no longer advances).
-struct ErrorCapture {
-  std::string message;  ///< the last error
-  std::string warning;  ///< the last warning
-  long round_off_warnings = 0;
-};
-/// An error handler for CVodeSetErrHandlerFn / ERKStepSetErrHandlerFn; user_data is an ErrorCapture*.
-void capture_sundials_error(int error_code, const char* module, const char* function, char* msg, void* user_data);
-std::string cvode_flag_name(int flag);
-std::string arkode_flag_name(int flag);
-
-/// SUNContext owned for the lifetime of one integration.
-class SunContext {
- public:
-  SunContext();
-  ~SunContext();
-  SunContext(const SunContext&) = delete;
-  SunContext& operator=(const SunContext&) = delete;
-  operator SUNContext() const { return ctx_; }
-
- private:
-  SUNContext ctx_ = nullptr;
+/// A model as the compiled drivers see it. Each function returns 0 on success and writes its result; a
+/// thrown exception is caught on the compiled side and rethrown from the driver once SUNDIALS returns.
+struct SundialsModel {
+  int n = 0;                   ///< state size
+  int n_events = 0;            ///< event functions (0: none)
+  const void* model = nullptr; ///< the model object
+  void (*rhs)(const void* model, double t, const double* x, double* dxdt) = nullptr;
+  void (*jacobian)(const void* model, double t, const double* x, double* J) = nullptr;  ///< column-major, optional
+  void (*events)(const void* model, double t, const double* x, double* g) = nullptr;    ///< optional
+  void (*project)(const void* model, double t, const double* x, double* corr) = nullptr;  ///< corr = P(x) - x, optional
+  std::vector<int> directions;  ///< per event: +1 rising, -1 falling, 0 both
 };
 
-struct NVectorDeleter {
-  void operator()(N_Vector v) const { N_VDestroy(v); }
+/// An observer as the compiled drivers see it: `false` from either call stops the run.
+struct SundialsObserver {
+  void* observer = nullptr;
+  bool (*sample)(void* observer, double t, const double* x) = nullptr;
+  bool (*event)(void* observer, double t, const double* x, int index, int direction) = nullptr;
 };
-struct MatrixDeleter {
-  void operator()(SUNMatrix m) const { SUNMatDestroy(m); }
-};
-struct LinearSolverDeleter {
-  void operator()(SUNLinearSolver s) const { SUNLinSolFree(s); }
-};
-struct NonlinearSolverDeleter {
-  void operator()(SUNNonlinearSolver s) const { SUNNonlinSolFree(s); }
-};
-using NVectorPtr = std::unique_ptr<std::remove_pointer_t<N_Vector>, NVectorDeleter>;
-using MatrixPtr = std::unique_ptr<std::remove_pointer_t<SUNMatrix>, MatrixDeleter>;
-using LinearSolverPtr = std::unique_ptr<std::remove_pointer_t<SUNLinearSolver>, LinearSolverDeleter>;
-using NonlinearSolverPtr = std::unique_ptr<std::remove_pointer_t<SUNNonlinearSolver>, NonlinearSolverDeleter>;
 
-/// Returns a SolverError for a failed call; `name_of` maps the flag to its SUNDIALS name.
-SolverError sundials_error(const std::string& call, int flag, std::string (*name_of)(int), double t,
-                           const ErrorCapture& capture);
+/// What a compiled driver returns besides the state it leaves in its `x` argument.
+struct SundialsRun {
+  double t = 0;
+  Termination termination = Termination::reached_end;
+};
 
-/// A fixed-size Eigen view of a serial N_Vector.
-template <int N>
-Eigen::Map<Eigen::Matrix<realtype, N, 1>> view(N_Vector v) {
-  return Eigen::Map<Eigen::Matrix<realtype, N, 1>>(N_VGetArrayPointer(v));
+template <class M>
+SundialsModel sundials_model(const M& model) {
+  using State = typename M::State;
+  constexpr int N = M::kStateSize;
+  SundialsModel s;
+  s.n = N;
+  s.model = &model;
+  s.rhs = [](const void* m, double t, const double* x, double* dxdt) {
+    const State xs = Eigen::Map<const State>(x);
+    State dx;
+    static_cast<const M*>(m)->rhs(t, xs, dx);
+    Eigen::Map<State> out(dxdt);
+    out = dx;
+  };
+  if constexpr (HasJacobian<M>)
+    s.jacobian = [](const void* m, double t, const double* x, double* J) {
+      const State xs = Eigen::Map<const State>(x);
+      MatrixOf<M> jac;
+      static_cast<const M*>(m)->jacobian(t, xs, jac);
+      Eigen::Map<MatrixOf<M>> out(J);  // both column-major
+      out = jac;
+    };
+  if constexpr (HasEvents<M>) {
+    s.n_events = M::kEventCount;
+    s.events = [](const void* m, double t, const double* x, double* g) {
+      const State xs = Eigen::Map<const State>(x);
+      EventVectorOf<M> gv;
+      static_cast<const M*>(m)->events(t, xs, gv);
+      Eigen::Map<EventVectorOf<M>> out(g);
+      out = gv;
+    };
+    for (int i = 0; i < M::kEventCount; ++i) s.directions.push_back(model.event_direction(i));
+  }
+  if constexpr (HasProjection<M>)
+    s.project = [](const void* m, double t, const double* x, double* corr) {
+      const State xs = Eigen::Map<const State>(x);
+      State p = xs;
+      static_cast<const M*>(m)->project(t, p);
+      Eigen::Map<State> out(corr);
+      out = p - xs;
+    };
+  return s;
 }
 
-/// What the trampolines need: the model, and where an exception thrown by it is parked.
-template <class M>
-struct Callbacks {
-  const M* model = nullptr;
-  std::exception_ptr error;
-  ErrorCapture capture;
-  long recoverable_failures = 0;  ///< RHS calls that returned a non-finite derivative
-};
-
-/// A SUNDIALS solver called with a step budget: at most this many steps per call, so that the driver
-/// can check between calls for a parked exception or a stalled solver.
-inline constexpr long kStepChunk = 2000;
-
-/// The error for a solver whose step size fell below round-off while it kept running (SUNDIALS 6.4.1
-/// only warns "t + h = t ... will continue anyway" and would crawl on until max_steps). `prefix` is
-/// "CV_" or "ARK_". A right-hand side that kept returning non-finite values is the usual cause.
-SolverError stalled_error(const std::string& call, const std::string& prefix, double t, long recoverable_failures,
-                          const ErrorCapture& capture);
-
-/// RHS trampoline: 0 ok, +1 (recoverable: the solver retries with a smaller step) when the model
-/// returned a non-finite derivative, -1 (fatal) when it threw; no exception crosses into C.
-template <class M>
-int rhs_trampoline(realtype t, N_Vector y, N_Vector ydot, void* user_data) noexcept {
-  auto* cb = static_cast<Callbacks<M>*>(user_data);
-  if (cb->error) return -1;  // an exception is parked: stay failed until the solver returns
-  try {
-    typename M::State x = view<M::kStateSize>(y);
-    typename M::State dx;
-    cb->model->rhs(t, x, dx);
-    view<M::kStateSize>(ydot) = dx;
-    if (dx.allFinite()) return 0;
-    ++cb->recoverable_failures;
-    return 1;
-  } catch (...) {
-    cb->error = std::current_exception();
-    return -1;
-  }
-}
-
-template <class M>
-int jacobian_trampoline(realtype t, N_Vector y, N_Vector /*fy*/, SUNMatrix J, void* user_data, N_Vector, N_Vector,
-                        N_Vector) noexcept;
-
-template <class M>
-int events_trampoline(realtype t, N_Vector y, realtype* gout, void* user_data) noexcept {
-  auto* cb = static_cast<Callbacks<M>*>(user_data);
-  try {
-    typename M::State x = view<M::kStateSize>(y);
-    EventVectorOf<M> g;
-    cb->model->events(t, x, g);
-    for (int i = 0; i < M::kEventCount; ++i) gout[i] = g[i];
-    return 0;
-  } catch (...) {
-    cb->error = std::current_exception();
-    return -1;
-  }
+template <int N, class Observer>
+SundialsObserver sundials_observer(Observer& observer) {
+  using State = Eigen::Matrix<double, N, 1>;
+  SundialsObserver s;
+  s.observer = const_cast<std::remove_const_t<Observer>*>(&observer);
+  s.sample = [](void* o, double t, const double* x) {
+    return notify_sample(*static_cast<Observer*>(o), t, State(Eigen::Map<const State>(x)));
+  };
+  s.event = [](void* o, double t, const double* x, int index, int direction) {
+    const Event<double, N> e{t, State(Eigen::Map<const State>(x)), index, direction};
+    return notify_event(*static_cast<Observer*>(o), e);
+  };
+  return s;
 }
 
 }  // namespace gyro::detail

@@ -1,18 +1,20 @@
 #pragma once
 /// @file
 /// Choosing a driver by name at run time (the CLI, configuration files): one options value that holds
-/// any driver's options, and `integrate` that dispatches on it.
+/// any driver's options, and `integrate` that dispatches on it. This is the only place where every driver
+/// is instantiated for a model; the library's analyses are templated on the options type they are given.
 
 #include <array>
 #include <string>
 #include <string_view>
 #include <variant>
 
+#include "gyro/errors.hpp"
 #include "gyro/ode/arkode.hpp"
 #include "gyro/ode/cvode.hpp"
 #include "gyro/ode/dop853.hpp"
 
-namespace gyro {
+namespace gyro::cli {
 
 using DriverOptions = std::variant<Dop853Options, CvodeOptions, ArkodeOptions>;
 
@@ -74,17 +76,13 @@ SolveResult<typename M::Scalar, M::kStateSize> integrate(const M& model, typenam
   return std::visit(
       [&](const auto& o) -> Result {
         using O = std::decay_t<decltype(o)>;
-        if constexpr (std::is_same_v<O, Dop853Options>) {
-          return integrate_dop853(model, t0, x0, t_end, observer, o);
-        } else if constexpr (!std::is_same_v<typename M::Scalar, double>) {
-          throw InvalidParameter("driver", "dop853 for a model whose Scalar is not double", "a SUNDIALS driver");
-        } else if constexpr (std::is_same_v<O, CvodeOptions>) {
-          return integrate_cvode(model, t0, x0, t_end, observer, o);
+        if constexpr (std::is_same_v<O, Dop853Options> || std::is_same_v<typename M::Scalar, double>) {
+          return gyro::integrate(model, t0, x0, t_end, observer, o);
         } else {
-          return integrate_arkode(model, t0, x0, t_end, observer, o);
+          throw InvalidParameter("driver", "dop853 for a model whose Scalar is not double", "a SUNDIALS driver");
         }
       },
       opt);
 }
 
-}  // namespace gyro
+}  // namespace gyro::cli
