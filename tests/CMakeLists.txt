@@ -7,7 +7,7 @@ include(Catch)
 #
 # The sanitizer build (GYRO_SANITIZE) builds only what exercises memory and the C boundary: the ODE drivers
 # (tests/ode: DOP853's buffers, SUNDIALS' vectors, matrices and callbacks), the CLI with its readers and
-# writers (tests/cli), and the canaries that show the sanitizers are live (tests/sanitizer). The numerical
+# writers (tests/cli: its unit tests and its command-line tests), and the canaries that show the sanitizers are live (tests/sanitizer). The numerical
 # analyses run in the Release pass only: under ASan they cost minutes of compile time each and exercise no
 # memory the drivers' tests do not.
 add_library(gyro_catch_main OBJECT catch_main.cpp)
@@ -15,8 +15,9 @@ target_link_libraries(gyro_catch_main PUBLIC Catch2::Catch2)
 add_custom_target(gyro_tests)
 
 if(GYRO_SANITIZE)
-  set(GYRO_TEST_LABELS unit sanitize)
-  file(GLOB GYRO_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/ode/*_test.cpp)
+  set(GYRO_TEST_LABELS sanitize)  # one label: catch_discover_tests cannot pass a list
+  file(GLOB GYRO_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/ode/*_test.cpp
+                                               ${CMAKE_CURRENT_SOURCE_DIR}/cli/*_test.cpp)
 else()
   set(GYRO_TEST_LABELS unit)
   file(GLOB_RECURSE GYRO_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)

@@ -88,7 +88,11 @@ int run_averaged(const Options& o, const CardanGyro<double>& gyro, const CardanI
   s.add("final first-kind point t [s]", f.t);
   s.add("final alpha [rad]", f.alpha);
   s.add("final beta [rad]", f.beta);
-  s.add("return time t_N [s]", res.return_time ? *res.return_time : std::nan(""));
+  // the run may end before the marked trajectory returns (the flagship Earth day ends 0.1 s short of T)
+  if (res.return_time)
+    s.add("return time t_N [s]", *res.return_time);
+  else
+    s.add("return time t_N [s]", "not reached");
   s.add("return time T = 2pi/(omega Phi0) [s]", gyro.return_time());
   s.add("strip width [rad]", res.strip_width);
   s.add("macro steps", res.macro_steps);

@@ -10,12 +10,13 @@
 #include <numbers>
 #include <string>
 
+#include "cli/azimuth_record.hpp"
 #include "cli/command.hpp"
 #include "cli/csv.hpp"
 #include "cli/run_control.hpp"
 #include "cli/summary.hpp"
 #include "gyro/analysis/horizon_analysis.hpp"
-#include "gyro/analysis/horizon_observables.hpp"
+#include "gyro/models/horizon_observables.hpp"
 #include "gyro/analysis/imbalance_estimator.hpp"
 #include "gyro/models/base_motion.hpp"
 #include "gyro/models/horizon_compass.hpp"
@@ -69,7 +70,7 @@ int estimate(const Options& o) {
   validate_latitude_deg(o.latitude_deg);
   std::ifstream in(o.estimate_delta);
   if (!in) throw gyro::InvalidParameter("estimate-delta", "a readable CSV file", "'" + o.estimate_delta + "'");
-  const auto rec = gyro::read_azimuth_record(in, o.estimate_delta);
+  const auto rec = gyro::cli::read_azimuth_record(in, o.estimate_delta);
   const auto est = gyro::estimate_imbalance(rec, deg(o.latitude_deg));
   gyro::cli::Summary s;
   s.add("delta [rad]", est.delta);

@@ -24,7 +24,7 @@
 #include "gyro/analysis/floquet.hpp"
 #include "gyro/analysis/gyrocompass_series.hpp"
 #include "gyro/analysis/horizon_analysis.hpp"
-#include "gyro/analysis/horizon_observables.hpp"
+#include "gyro/models/horizon_observables.hpp"
 #include "gyro/analysis/imbalance_estimator.hpp"
 #include "gyro/analysis/level_curves.hpp"
 #include "gyro/analysis/marked_point_averaging.hpp"

@@ -1,16 +1,14 @@
 #include "gyro/analysis/imbalance_estimator.hpp"
 
 #include <catch2/catch.hpp>
-#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <numbers>
 #include <random>
-#include <sstream>
 #include <string>
 #include <vector>
 
-#include "gyro/analysis/horizon_observables.hpp"
+#include "gyro/models/horizon_observables.hpp"
 #include "gyro/models/horizon_compass.hpp"
 
 using Catch::Matchers::Contains;
@@ -103,12 +101,12 @@ TEST_CASE("the estimator recovers δ from a noisy 2-day record within its stated
   }
 }
 
-TEST_CASE("the estimator handles long and densely sampled records in bounded time", "[analysis][estimator]") {
+TEST_CASE("the estimator handles long and densely sampled records", "[analysis][estimator]") {
   // The grid search runs on the first 3 days, decimated; LM then widens the span. An 8-day record at 1 min
   // and a 2-day record at 1 s must give the answer of the first test (model error 2e-7 + 3e-3 |δ|) and the
-  // longer record a smaller standard error (σ ∝ duration^-3/2 for a frequency).
+  // longer record a smaller standard error (σ ∝ duration^-3/2 for a frequency). Their run time is measured
+  // in bench/horizon_timing.cpp, not here.
   const double lat = deg(60), delta = 1e-4;
-  const auto t0 = std::chrono::steady_clock::now();
   const auto long_rec = with_noise(simulated_record(lat, delta, 8 * kDay), 5e-5, 7);
   const auto est8 = gyro::estimate_imbalance(long_rec, lat);
   const auto est2 = gyro::estimate_imbalance(with_noise(simulated_record(lat, delta, 2 * kDay), 5e-5, 7), lat);
@@ -130,8 +128,6 @@ TEST_CASE("the estimator handles long and densely sampled records in bounded tim
   const auto estd = gyro::estimate_imbalance(dense, lat);
   CHECK(std::abs(estd.delta - delta) < 2e-7 + 3e-3 * delta);
   CHECK(estd.samples == 172801);
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  CHECK(seconds < 10);  // ~1 s here
 }
 
 TEST_CASE("the estimator's standard error matches the scatter of estimates over noise draws",
@@ -187,28 +183,4 @@ TEST_CASE("the estimator refuses bad latitudes, malformed and sparse records", "
   for (int i = 0; i < 40; ++i) sparse.t.push_back(3600.0 * i), sparse.azimuth_error.push_back(0);
   CHECK_THROWS_WITH(gyro::estimate_imbalance(sparse, deg(60)),
                     Contains("record sampling: expected samples at most T_schuler/4"));
-}
-
-TEST_CASE("an azimuth record is read from CSV by column name, and malformed rows are refused",
-          "[analysis][estimator][csv]") {
-  std::istringstream ok("# a comment\nt,tilt_n,tilt_e,azimuth_error\n0,1,2,3e-4\n\n60, 1, 2, -1.5e-4\n");
-  const auto rec = gyro::read_azimuth_record(ok);
-  REQUIRE(rec.t.size() == 2);
-  CHECK(rec.t[1] == 60);
-  CHECK(rec.azimuth_error[0] == 3e-4);
-  CHECK(rec.azimuth_error[1] == -1.5e-4);
-
-  std::istringstream no_col("t,tilt_n\n0,1\n");
-  CHECK_THROWS_WITH(gyro::read_azimuth_record(no_col),
-                    Contains("record header: expected a column named 'azimuth_error'"));
-  std::istringstream word("t,azimuth_error\n0,1\nabc,2\n");
-  CHECK_THROWS_WITH(gyro::read_azimuth_record(word),
-                    Contains("record line 3: expected a number in column 't', got 'abc'"));
-  std::istringstream trailing("t,azimuth_error\n0,1x\n");
-  CHECK_THROWS_WITH(gyro::read_azimuth_record(trailing),
-                    Contains("record line 2: expected a number in column 'azimuth_error'"));
-  std::istringstream fields("t,azimuth_error\n0,1,2\n");
-  CHECK_THROWS_WITH(gyro::read_azimuth_record(fields, "f.csv"), Contains("f.csv line 2: expected 2 fields, got 3"));
-  std::istringstream empty("");
-  CHECK_THROWS_WITH(gyro::read_azimuth_record(empty), Contains("expected a CSV header"));
 }

@@ -1,7 +1,6 @@
 #include "gyro/analysis/resonance.hpp"
 
 #include <catch2/catch.hpp>
-#include <chrono>
 #include <cmath>
 
 using gyro::GridAxis;

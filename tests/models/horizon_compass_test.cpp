@@ -1,24 +1,24 @@
 #include "gyro/models/horizon_compass.hpp"
 
 #include <catch2/catch.hpp>
-#include <chrono>
 #include <cmath>
 #include <string>
 
-#include "gyro/analysis/horizon_observables.hpp"
+#include "gyro/models/horizon_observables.hpp"
 
+#include "support/matchers.hpp"
+
+// The generic model checks (finite RHS, long double against double, |r|² conserved by the RHS, the
+// capabilities, every member in both scalar types, bad parameters) are in tests/models/conformance_test.cpp.
+
+using Catch::Matchers::Contains;
+using Catch::Matchers::WithinAbs;
 using gyro::AnyBaseTrajectory;
 using gyro::deg;
 using gyro::EarthParameters;
 using gyro::HorizonCompass;
 using gyro::HorizonCompassParameters;
 using gyro::Route;
-
-static_assert(gyro::OdeModel<HorizonCompass<double>>);
-static_assert(gyro::HasFirstIntegral<HorizonCompass<double>>);
-static_assert(gyro::OdeModel<HorizonCompass<long double, gyro::ShipTrajectory<long double>>>);
-template class gyro::HorizonCompass<double, gyro::ShipTrajectory<double>>;  // every member compiles
-template class gyro::HorizonCompass<long double, gyro::AnyBaseTrajectory<long double>>;
 
 namespace {
 
@@ -138,7 +138,7 @@ TEST_CASE("a 1 % detuned compass loses the ideal property at the arcminute level
   const double rho_s = 0.01 * kEarth.radius / kEarth.gravity * v1 * kEarth.rotation_rate * std::sin(deg(60));
   CHECK(ex.tilt > 0.99 * rho_osc);
   CHECK(ex.tilt < 1.01 * (rho_osc + 2 * rho_s));
-  CHECK(ex.azimuth == Approx(0.01).epsilon(0.1));  // w = ε v1 turns ⊥ v1 within 6 h: azimuth amplitude ε
+  CHECK_THAT(ex.azimuth, WithinAbs(0.01, 0.1 * 0.01));  // w = ε v1 turns ⊥ v1 within 6 h: azimuth amplitude ε (10 %)
 }
 
 TEST_CASE("a variable metacentric height keeps the ideal property only with the moment (ȧ/a)H", "[models][horizon]") {
@@ -200,19 +200,17 @@ TEST_CASE("the compass integrates in long double and agrees with double", "[mode
       cl, 0, cl.tilted_start(0, 1e-3L, 0), 7200,
       [&](long double t, const auto& x) { az_l = gyro::horizon_observables(cl.base().sample(t), x).azimuth_error; },
       opt);
-  CHECK(std::abs(az_d - double(az_l)) < 1e-10);  // double at rtol 1e-12 over 1.4 Schuler periods
+  CHECK_THAT(az_d, WithinAbs(double(az_l), 1e-10));  // double at rtol 1e-12 over 1.4 Schuler periods
   CHECK(std::abs(az_d) > 1e-5);
 }
 
-TEST_CASE("a multi-day run at one-minute output takes well under a second", "[models][horizon][timing]") {
+TEST_CASE("a multi-day run at one-minute output reports every minute", "[models][horizon]") {
+  // (Its run time is measured in bench/, not asserted here.)
   HorizonCompassParameters p;
   p.delta = 1e-4;
   const auto compass = ideal_on<double>(gyro::at_rest<double>(kEarth, {deg(55), 0}), p);
-  const auto t0 = std::chrono::steady_clock::now();
   const auto ex = run(compass, compass.tilted_start(0, 1e-3, 0), 3 * kDay, 1e-10);
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   CHECK(ex.outputs == 3 * 1440 + 1);
-  CHECK(seconds < 2.0);  // generous for a loaded CI machine; ~0.05 s here
 }
 
 namespace {
@@ -249,14 +247,15 @@ TEST_CASE("(3.2) keeps |r| = 1 only with the bracket [v² + r·f] (the printed m
   opt.tolerances.atol = 1e-16;
   const auto good = gyro::integrate_dop853(Eq32{base, +1}, 0.0, x0, 3600.0, gyro::NoObserver{}, opt);
   const auto bad = gyro::integrate_dop853(Eq32{base, -1}, 0.0, x0, 3600.0, gyro::NoObserver{}, opt);
-  CHECK(std::abs(good.x.tail<3>().norm() - 1) < 1e-12);
+  CHECK_THAT(good.x.tail<3>().norm(), WithinAbs(1, 1e-12));
   CHECK(std::abs(bad.x.tail<3>().norm() - 1) > 1e-3);
   const HorizonCompass<double> c(HorizonCompassParameters{}, base);
   const auto amR = c.parameters().amR();
   HorizonCompass<double>::State y0;
   y0 << amR * r0.cross(x0.head<3>()), r0;  // H = amR r × v (1.3)
   const auto ref = gyro::integrate_dop853(c, 0.0, y0, 3600.0, gyro::NoObserver{}, opt);
-  CHECK((ref.x.tail<3>() - good.x.tail<3>()).norm() < 1e-10);
+  // |Δr| < 1e-10 in the 2-norm: entrywise 5e-11 (< 1e-10/√3) is at least as strict
+  CHECK_THAT(Eigen::Vector3d(ref.x.tail<3>()), gyro::testing::IsApprox(Eigen::Vector3d(good.x.tail<3>()), 5e-11));
 }
 
 TEST_CASE("(3.3) holds with θ = -u·ρ/k (the printed sign is a slip)", "[models][horizon][slip]") {
@@ -286,18 +285,8 @@ TEST_CASE("(3.3) holds with θ = -u·ρ/k (the printed sign is a slip)", "[model
   CHECK(theta_max > 1e-8);     // θ is not trivially zero
 }
 
-TEST_CASE("bad compass parameters and spans are refused", "[models][horizon][errors]") {
-  using Catch::Matchers::Contains;
+TEST_CASE("integrate_horizon refuses bad spans and reports its outputs", "[models][horizon][errors]") {
   const auto base = gyro::at_rest<double>(kEarth, {deg(45), 0});
-  HorizonCompassParameters p;
-  p.mass = -1;
-  CHECK_THROWS_WITH(ideal_on<double>(base, p), Contains("mass: expected a finite value > 0, got -1"));
-  p = {};
-  p.delta = std::nan("");
-  CHECK_THROWS_WITH(ideal_on<double>(base, p), Contains("delta: expected a finite value"));
-  p = {};
-  p.height_variation = 1.5;
-  CHECK_THROWS_WITH(ideal_on<double>(base, p), Contains("height_variation: expected |height_variation| < 1"));
   const auto c = ideal_on<double>(base);
   const auto noop = [](double, const auto&) {};
   CHECK_THROWS_WITH(gyro::integrate_horizon(c, 0, c.ideal_start(0), -10, noop),

@@ -38,9 +38,17 @@
 
 namespace gyro {
 
-/// Options of marked_point_average. Defaults in brackets.
-struct AveragingOptions {
-  enum class Macro { paper, adaptive };
+/// The macro method of marked_point_average: the paper's extrapolation over t1, or an adaptive DOP853 step of
+/// the macro flow.
+enum class AveragingMacro { paper, adaptive };
+/// The coordinates of the macro step (see BasicAveragingOptions::chart).
+enum class AveragingChart { kinematic, angles };
+
+/// Options of marked_point_average, for a micro-integrator whose options type is `Micro` (any driver of the
+/// common `integrate` interface; only the one named is compiled). Defaults in brackets.
+template <class Micro = Dop853Options>
+struct BasicAveragingOptions {
+  using Macro = AveragingMacro;
   Macro macro = Macro::adaptive;  ///< [adaptive]
   int micro_cycles = 3;           ///< M: first-kind points after the start in each micro-integration [3]
   double t1_periods = 150;        ///< paper: extrapolation span t1 in nutation periods [150]
@@ -49,11 +57,10 @@ struct AveragingOptions {
   /// coordinates of the macro step (both methods). `kinematic`: (Φ, ψ), Φ's level and the phase ψ along
   /// the kinematic trajectory (1.9), in which the marked trajectory is nearly a straight line at uniform
   /// speed, so the stages of a long macro step stay close to it; `angles`: (α, β) [kinematic]
-  enum class Chart { kinematic, angles };
+  using Chart = AveragingChart;
   Chart chart = Chart::kinematic;
-  /// The micro-integrator: DOP853, whose dense output locates the marked points to round-off and which runs
-  /// in long double where asked [rtol = atol = 1e-13]
-  Dop853Options micro = default_micro();
+  /// The micro-integrator [DOP853, whose dense output locates the marked points to round-off; rtol = atol = 1e-13]
+  Micro micro = default_micro();
   long max_macro_steps = 1'000'000;       ///< [1e6]
   int max_halvings = 30;                  ///< paper: halvings of t1 before giving up [30]
   double handover_periods = 3;            ///< direct integration over the last this-many nutation periods [3]
@@ -65,8 +72,8 @@ struct AveragingOptions {
   /// per cycle, and the drift is fitted from a few cycles, so the micro-integrations must be much tighter
   /// than a direct run's usual tolerance (at rtol 1e-10 the Earth day's macro steps fail on the noise).
   static constexpr double kMicroTolerance = 1e-13;
-  static Dop853Options default_micro() {
-    Dop853Options o;
+  static Micro default_micro() {
+    Micro o;
     o.tolerances.rtol = kMicroTolerance;
     o.tolerances.atol = kMicroTolerance;
     return o;
@@ -81,6 +88,9 @@ struct AveragingOptions {
     detail::require_positive("handover_periods", handover_periods);
   }
 };
+
+/// The averaging options of the default micro-integrator, DOP853.
+using AveragingOptions = BasicAveragingOptions<>;
 
 /// A point of the marked trajectory of the first kind, with the rates (4.1) set there.
 struct MacroPoint {
@@ -105,12 +115,12 @@ namespace detail {
 
 /// Everything the two macro methods share: the reconstruction (4.1), the micro-integration and the
 /// bookkeeping of marked points.
+template <class Options>
 class MarkedPointStepper {
  public:
   using State = CardanGyro<double>::State;
 
-  MarkedPointStepper(const CardanGyro<double>& g, const CardanInitial& ic, const AveragingOptions& opt,
-                     AveragingResult& res)
+  MarkedPointStepper(const CardanGyro<double>& g, const CardanInitial& ic, const Options& opt, AveragingResult& res)
       : g_(g), ic_(ic), opt_(opt), res_(res), events_(marked_point_events(g)) {}
 
   /// The state at a first-kind marked point at (α, β): rates (4.1). NaN rates outside G_ω⁺ (K ≤ 0).
@@ -169,7 +179,7 @@ class MarkedPointStepper {
  private:
   const CardanGyro<double>& g_;
   CardanInitial ic_;
-  const AveragingOptions& opt_;
+  const Options& opt_;
   AveragingResult& res_;
   decltype(marked_point_events(std::declval<const CardanGyro<double>&>())) events_;
 };
@@ -194,8 +204,8 @@ inline double fitted_slope_at_zero(const std::vector<double>& y, int q) {
 /// uniformly, one turn per return time T. `angles`: (α, β) themselves.
 class MarkedPointChart {
  public:
-  MarkedPointChart(const CardanGyro<double>& g, AveragingOptions::Chart kind) : g_(g), kind_(kind) {}
-  bool kinematic() const { return kind_ == AveragingOptions::Chart::kinematic; }
+  MarkedPointChart(const CardanGyro<double>& g, AveragingChart kind) : g_(g), kind_(kind) {}
+  bool kinematic() const { return kind_ == AveragingChart::kinematic; }
 
   Eigen::Vector2d to_chart(double al, double be) const {
     if (!kinematic()) return {al, be};
@@ -224,10 +234,11 @@ class MarkedPointChart {
 
  private:
   const CardanGyro<double>& g_;
-  AveragingOptions::Chart kind_;
+  AveragingChart kind_;
 };
 
 /// The macro flow in k for DOP853: state (c1, c2, t) in chart coordinates, G from a micro-integration.
+template <class Options>
 class MarkedPointFlow {
  public:
   using Scalar = double;
@@ -237,7 +248,7 @@ class MarkedPointFlow {
   static constexpr bool kExpensiveRhs = true;  // each evaluation is a micro-integration: do not inline it
 
   /// `section`: (c_r, v): the return is the rising zero of (c − c_r)·v in chart coordinates.
-  MarkedPointFlow(MarkedPointStepper& st, const MarkedPointChart& chart, const AveragingOptions& opt, double t_handover,
+  MarkedPointFlow(MarkedPointStepper<Options>& st, const MarkedPointChart& chart, const Options& opt, double t_handover,
                   Eigen::Vector4d section, double alpha_ref)
       : st_(st), chart_(chart), opt_(opt), t_handover_(t_handover), section_(section), alpha_ref_(alpha_ref) {}
 
@@ -245,7 +256,7 @@ class MarkedPointFlow {
 
   void rhs(double, const State& y, State& dy) const {
     const Eigen::Vector2d p = angles(y);
-    const auto x = p.allFinite() ? st_.state_at(p[0], p[1]) : MarkedPointStepper::State::Constant(NAN);
+    const auto x = p.allFinite() ? st_.state_at(p[0], p[1]) : MarkedPointStepper<Options>::State::Constant(NAN);
     if (!x.allFinite()) {  // off the chart or outside G_ω⁺: the driver rejects the step and shrinks it
       dy.setConstant(std::numeric_limits<double>::quiet_NaN());
       return;
@@ -274,9 +285,9 @@ class MarkedPointFlow {
   void set_alpha_reference(double a) { alpha_ref_ = a; }
 
  private:
-  MarkedPointStepper& st_;
+  MarkedPointStepper<Options>& st_;
   const MarkedPointChart& chart_;
-  const AveragingOptions& opt_;
+  const Options& opt_;
   double t_handover_;
   Eigen::Vector4d section_;
   double alpha_ref_;
@@ -288,14 +299,16 @@ class MarkedPointFlow {
 /// @throws InvalidParameter for bad options, an end time before the first marked point, or a start
 ///         whose first marked point lies outside G_ω⁺.
 /// @throws SolverError when the macro step keeps failing (the controller's step underflows).
-inline AveragingResult marked_point_average(const CardanGyro<double>& g, const CardanInitial& ic, double t_end,
-                                            const AveragingOptions& opt = {}) {
+template <class Micro = Dop853Options>
+AveragingResult marked_point_average(const CardanGyro<double>& g, const CardanInitial& ic, double t_end,
+                                     const BasicAveragingOptions<Micro>& opt = {}) {
+  using Options = BasicAveragingOptions<Micro>;
   opt.validate();
   ic.validate();
   detail::require_positive("t-end", t_end);
   const auto clock0 = std::chrono::steady_clock::now();
   AveragingResult res;
-  detail::MarkedPointStepper st(g, ic, opt, res);
+  detail::MarkedPointStepper<Options> st(g, ic, opt, res);
 
   // 1. the first first-kind marked point, by integrating the full equations from the initial conditions
   const auto x0 = ic.state(g);
@@ -443,11 +456,11 @@ inline AveragingResult marked_point_average(const CardanGyro<double>& g, const C
     } else {
       const detail::MarkedPointChart chart(g, opt.chart);
       const Eigen::Vector2d c0 = chart.to_chart(al, be);
-      detail::MarkedPointFlow flow(st, chart, opt, t_handover, Eigen::Vector4d::Zero(), al);
-      detail::MarkedPointFlow::State y0(c0[0], c0[1], t);
+      detail::MarkedPointFlow<Options> flow(st, chart, opt, t_handover, Eigen::Vector4d::Zero(), al);
+      typename detail::MarkedPointFlow<Options>::State y0(c0[0], c0[1], t);
       {  // the return section, across the initial drift: in (Φ, ψ) one turn of ψ; in (α, β) the line
          // through the start (shifted by 2π in α on an open line)
-        detail::MarkedPointFlow::State dy;
+        typename detail::MarkedPointFlow<Options>::State dy;
         flow.rhs(0, y0, dy);
         if (!dy.allFinite())
           throw SolverError("marked_point_average", "no macro derivative at the first marked point", t);
@@ -470,7 +483,7 @@ inline AveragingResult marked_point_average(const CardanGyro<double>& g, const C
         const double k_max = 2 * (t_end - t) / st.period_at(be) + 10;
         const auto r = integrate_dop853(flow, 0.0, y0, k_max,
                                         observe(
-                                            [&](double, const detail::MarkedPointFlow::State& y) {
+                                            [&](double, const typename detail::MarkedPointFlow<Options>::State& y) {
                                               const Eigen::Vector2d p = flow.angles(y);
                                               flow.set_alpha_reference(p[0]);
                                               const auto x = st.state_at(p[0], p[1]);
@@ -489,12 +502,12 @@ inline AveragingResult marked_point_average(const CardanGyro<double>& g, const C
         res.rejected_macro_steps = r.stats.error_test_failures;
         // the handover time falls between two first-kind points: finish the flow at the next whole k, so
         // the direct part continues from a marked point of the same trajectory
-        detail::MarkedPointFlow::State y = r.x;
+        typename detail::MarkedPointFlow<Options>::State y = r.x;
         const double k_int = std::ceil(r.t);
         if (k_int > r.t) {
           Dop853Options last = mo;
           last.output = OutputSchedule::end_only();
-          detail::MarkedPointFlow tail(st, chart, opt, std::numeric_limits<double>::infinity(), Eigen::Vector4d::Zero(),
+          detail::MarkedPointFlow<Options> tail(st, chart, opt, std::numeric_limits<double>::infinity(), Eigen::Vector4d::Zero(),
                                        flow.angles(y)[0]);
           const auto r2 = integrate_dop853(tail, r.t, y, k_int, NoObserver{}, last);
           y = r2.x;

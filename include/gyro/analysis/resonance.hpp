@@ -41,7 +41,8 @@ struct StabilityPoint {
 };
 
 /// Floquet analysis of the gyrocompass at `q`. @throws InvalidParameter for bad parameters.
-inline StabilityPoint gyrocompass_stability(const GyrocompassParams<double>& q, const FloquetOptions& opt = {}) {
+template <class Driver = Dop853Options>
+StabilityPoint gyrocompass_stability(const GyrocompassParams<double>& q, const BasicFloquetOptions<Driver>& opt = {}) {
   const auto r = floquet(Gyrocompass<double>(q), opt);
   return {q, r.invariants, r.max_abs_multiplier, r.stability, r.criterion_41, r.multipliers};
 }
@@ -120,8 +121,9 @@ std::vector<UnstableInterval> unstable_intervals(At&& at, const GridAxis& axis, 
 }
 
 /// The instability tongues crossed when ω runs over `omega` at fixed g, ν, p, μ (bisection to xtol).
-inline std::vector<UnstableInterval> tongues_in_omega(const GyrocompassParams<double>& q, const GridAxis& omega,
-                                                      double xtol, const FloquetOptions& opt = {}) {
+template <class Driver = Dop853Options>
+std::vector<UnstableInterval> tongues_in_omega(const GyrocompassParams<double>& q, const GridAxis& omega,
+                                                      double xtol, const BasicFloquetOptions<Driver>& opt = {}) {
   return unstable_intervals(
       [&](double w) {
         auto qq = q;
@@ -132,8 +134,9 @@ inline std::vector<UnstableInterval> tongues_in_omega(const GyrocompassParams<do
 }
 
 /// The same over the compass frequency p at fixed g, ν, μ, ω.
-inline std::vector<UnstableInterval> tongues_in_p(const GyrocompassParams<double>& q, const GridAxis& p, double xtol,
-                                                  const FloquetOptions& opt = {}) {
+template <class Driver = Dop853Options>
+std::vector<UnstableInterval> tongues_in_p(const GyrocompassParams<double>& q, const GridAxis& p, double xtol,
+                                                  const BasicFloquetOptions<Driver>& opt = {}) {
   return unstable_intervals(
       [&](double pp) {
         auto qq = q;
@@ -172,8 +175,9 @@ inline std::vector<ResonanceCandidate> resonance_candidates(double nu, double p,
 
 /// The verdict at each of `points`, computed on `threads` threads (0: all cores), in order. Exceptions from a
 /// worker are rethrown (the first one).
-inline std::vector<StabilityPoint> stability_points(const std::vector<GyrocompassParams<double>>& points,
-                                                    unsigned threads = 0, const FloquetOptions& opt = {}) {
+template <class Driver = Dop853Options>
+std::vector<StabilityPoint> stability_points(const std::vector<GyrocompassParams<double>>& points,
+                                                    unsigned threads = 0, const BasicFloquetOptions<Driver>& opt = {}) {
   const std::size_t n = points.size();
   std::vector<StabilityPoint> out(n);
   if (n == 0) return out;
@@ -201,9 +205,10 @@ inline std::vector<StabilityPoint> stability_points(const std::vector<Gyrocompas
 
 /// The stability chart over an (ω, μ) grid, row-major in μ (index = i_mu · n_omega + i_omega), on `threads`
 /// threads (0: all cores). @throws InvalidParameter for a bad grid or base parameters.
-inline std::vector<StabilityPoint> stability_chart(const GyrocompassParams<double>& base, const GridAxis& omega,
+template <class Driver = Dop853Options>
+std::vector<StabilityPoint> stability_chart(const GyrocompassParams<double>& base, const GridAxis& omega,
                                                    const GridAxis& mu, unsigned threads = 0,
-                                                   const FloquetOptions& opt = {}) {
+                                                   const BasicFloquetOptions<Driver>& opt = {}) {
   omega.validate("omega");
   mu.validate("mu");
   if (!(omega[0] > 0)) throw InvalidParameter("omega lo", "a finite value > 0", detail::format_value(omega.lo));

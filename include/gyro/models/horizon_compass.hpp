@@ -29,6 +29,7 @@
 #include "gyro/errors.hpp"
 #include "gyro/models/base_motion.hpp"
 #include "gyro/ode/dop853.hpp"
+#include "gyro/ode/piecewise.hpp"
 #include "gyro/ode/model.hpp"
 
 namespace gyro {
@@ -193,50 +194,31 @@ struct HorizonIntegrationOptions {
 };
 
 /// Integrates a compass (any OdeModel whose base() is a BaseTrajectory) from (t0, x0) to t_end with DOP853,
-/// restarting at the trajectory's breakpoints, calling observer(t, x) at t0 + k dt_out and t_end.
-/// The observer may return false to stop. Returns the number of outputs written.
+/// restarting at the trajectory's breakpoints (integrate_piecewise), calling observer(t, x) at t0 + k dt_out
+/// and t_end. The observer may return false to stop. Returns the number of outputs written.
+/// The tolerances are scaled to the state: H is of order a·m·R·|ṙ1|, r is a unit vector.
 /// @throws InvalidParameter for bad options or a trajectory not defined up to t_end.
 template <class Model, class Observer>
 long integrate_horizon(const Model& model, double t0, const typename Model::State& x0, double t_end,
                        Observer&& observer, const HorizonIntegrationOptions& opt = {}) {
-  using S = typename Model::Scalar;
+  using Base = std::decay_t<decltype(model.base())>;
   detail::require_finite("t0", t0);
   detail::require_finite("t_end", t_end);
   if (!(t_end >= t0))
     throw InvalidParameter("t_end", "t_end >= t0 = " + detail::format_value(t0), detail::format_value(t_end));
   detail::require_positive("dt_out", opt.dt_out);
-  if constexpr (HasSpanCheck<std::decay_t<decltype(model.base())>>) model.base().check_span(t_end);
+  if constexpr (HasSpanCheck<Base>) model.base().check_span(t_end);
   std::vector<double> bps;
-  if constexpr (HasBreakpoints<std::decay_t<decltype(model.base())>>) bps = model.base().breakpoints();
+  if constexpr (HasBreakpoints<Base>) bps = model.base().breakpoints();
+  std::sort(bps.begin(), bps.end());
 
   Dop853Options dop;
   dop.tolerances.rtol = opt.rtol;
   const double hscale = static_cast<double>(x0.template head<3>().norm());
   dop.tolerances.atol_vector = {opt.rtol * hscale, opt.rtol * hscale, opt.rtol * hscale, opt.rtol, opt.rtol, opt.rtol};
   dop.max_steps = opt.max_steps;
-
-  typename Model::State x = x0;
-  long outputs = 1;
-  if (!detail::notify_sample(observer, S(t0), x) || t_end == t0) return outputs;
-  double h_guess = 0;
-  std::size_t ib = 0;
-  for (long k = 1;; ++k) {
-    const double tk = std::min(t0 + static_cast<double>(k) * opt.dt_out, t_end);
-    double a = t0 + static_cast<double>(k - 1) * opt.dt_out;
-    while (a < tk) {
-      while (ib < bps.size() && bps[ib] <= a) ++ib;
-      const double b = (ib < bps.size() && bps[ib] < tk) ? bps[ib] : tk;
-      dop.initial_step = h_guess > 0 ? std::min(h_guess, b - a) : 0;
-      const auto res = integrate_dop853(model, S(a), x, S(b), NoObserver{}, dop);
-      if (res.stats.steps > 1) h_guess = (b - a) / static_cast<double>(res.stats.steps - 1);
-      x = res.x;
-      a = b;
-    }
-    ++outputs;
-    if (!detail::notify_sample(observer, S(tk), x)) break;
-    if (tk >= t_end) break;
-  }
-  return outputs;
+  using S = typename Model::Scalar;
+  return integrate_piecewise(model, S(t0), x0, S(t_end), opt.dt_out, std::forward<Observer>(observer), dop, bps);
 }
 
 }  // namespace gyro

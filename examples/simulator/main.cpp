@@ -1,9 +1,11 @@
-// Integrates the Cardan gyro with each driver through the installed package; exits non-zero when
+// Integrates the Cardan gyro with DOP853 and with CVODE through the installed package; exits non-zero when
 // the drivers disagree or the first integral drifts.
 #include <cmath>
 #include <cstdio>
-#include <gyro/gyro.hpp>
 #include <gyro/models/cardan_gyro.hpp>
+#include <gyro/ode/cvode.hpp>
+#include <gyro/ode/dop853.hpp>
+#include <gyro/version.hpp>
 
 int main() {
   const gyro::CardanGyro<double> g(gyro::CardanParameters{});

@@ -1,0 +1,5 @@
+# Wall times of the gyrohorizoncompass runs and the imbalance estimator (ctest -L bench -R horizon)
+add_executable(horizon_timing ${CMAKE_CURRENT_LIST_DIR}/horizon_timing.cpp)
+target_link_libraries(horizon_timing PRIVATE gyro::core gyro_warnings)
+add_test(NAME "bench: horizon compass and estimator wall times" COMMAND horizon_timing)
+set_tests_properties("bench: horizon compass and estimator wall times" PROPERTIES LABELS bench TIMEOUT 600)
