@@ -1,11 +1,17 @@
 #include "gyro/ode/arkode.hpp"
 
+// What only ARKODE does: its tables' orders, the measured effect of the first-same-as-last workaround,
+// stepping to output times instead of interpolating, its step-holding bounds and the long-run remedy. The
+// checks every driver shares, for each table (accuracy and tolerance proportionality, per-component
+// tolerances, output schedules, events, stops, errors, option checks), are in driver_conformance_test.cpp.
+
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
-#include <vector>
 
 #include "support/test_models.hpp"
 
+using Catch::Matchers::WithinAbs;
 using gyro::ArkodeOptions;
 using gyro::integrate_arkode;
 using gyro::testing::HarmonicOscillator;
@@ -42,9 +48,9 @@ double observed_order(Table table, double h, bool workaround) {
 TEST_CASE("ARKODE's tables reach their orders with fixed steps when the FSAL workaround is on", "[ode][arkode]") {
   // Global error C h^p: halving h divides it by 2^p. The steps keep the errors between 1e-12 and 1e-5,
   // far above round-off, so the measured order is the table's (measured 8.06, 6.21, 5.09).
-  CHECK_THAT(observed_order(Table::fehlberg_13_7_8, 0.4, true), Catch::Matchers::WithinAbs(8, 0.4));
-  CHECK_THAT(observed_order(Table::verner_8_5_6, 0.4, true), Catch::Matchers::WithinAbs(6, 0.4));
-  CHECK_THAT(observed_order(Table::dormand_prince_7_4_5, 0.2, true), Catch::Matchers::WithinAbs(5, 0.4));
+  CHECK_THAT(observed_order(Table::fehlberg_13_7_8, 0.4, true), WithinAbs(8, 0.4));
+  CHECK_THAT(observed_order(Table::verner_8_5_6, 0.4, true), WithinAbs(6, 0.4));
+  CHECK_THAT(observed_order(Table::dormand_prince_7_4_5, 0.2, true), WithinAbs(5, 0.4));
   for (auto t : {Table::fehlberg_13_7_8, Table::verner_8_5_6, Table::dormand_prince_7_4_5})
     CHECK(ArkodeOptions::order(t) == (t == Table::fehlberg_13_7_8 ? 8 : t == Table::verner_8_5_6 ? 6 : 5));
 }
@@ -53,14 +59,14 @@ TEST_CASE("SUNDIALS 6.4.1 loses orders on tables it wrongly treats as first-same
   // Without the workaround ERKStep reuses the last stage of Fehlberg 13(7)8 and Verner 8(5)6 as the next
   // step's first stage although their last row of A is not b: Verner drops to order 3 (measured 3.19,
   // 3.04), Fehlberg to order 7 (6.61, 6.96). Dormand-Prince 7(4)5 really is FSAL: it keeps order 5.
-  CHECK_THAT(observed_order(Table::verner_8_5_6, 0.2, false), Catch::Matchers::WithinAbs(3, 0.3));
-  CHECK_THAT(observed_order(Table::fehlberg_13_7_8, 0.2, false), Catch::Matchers::WithinAbs(7, 0.3));
-  CHECK_THAT(observed_order(Table::dormand_prince_7_4_5, 0.2, false), Catch::Matchers::WithinAbs(5, 0.4));
+  CHECK_THAT(observed_order(Table::verner_8_5_6, 0.2, false), WithinAbs(3, 0.3));
+  CHECK_THAT(observed_order(Table::fehlberg_13_7_8, 0.2, false), WithinAbs(7, 0.3));
+  CHECK_THAT(observed_order(Table::dormand_prince_7_4_5, 0.2, false), WithinAbs(5, 0.4));
   // the wrong reuse shows as one RHS evaluation per step too few (13 stages, 8 stages)
-  CHECK_THAT(fixed_step(Table::fehlberg_13_7_8, 0.2, false).rhs_per_step, Catch::Matchers::WithinAbs(12, 0.1));
-  CHECK_THAT(fixed_step(Table::fehlberg_13_7_8, 0.2, true).rhs_per_step, Catch::Matchers::WithinAbs(13, 0.1));
-  CHECK_THAT(fixed_step(Table::verner_8_5_6, 0.2, false).rhs_per_step, Catch::Matchers::WithinAbs(7, 0.1));
-  CHECK_THAT(fixed_step(Table::verner_8_5_6, 0.2, true).rhs_per_step, Catch::Matchers::WithinAbs(8, 0.1));
+  CHECK_THAT(fixed_step(Table::fehlberg_13_7_8, 0.2, false).rhs_per_step, WithinAbs(12, 0.1));
+  CHECK_THAT(fixed_step(Table::fehlberg_13_7_8, 0.2, true).rhs_per_step, WithinAbs(13, 0.1));
+  CHECK_THAT(fixed_step(Table::verner_8_5_6, 0.2, false).rhs_per_step, WithinAbs(7, 0.1));
+  CHECK_THAT(fixed_step(Table::verner_8_5_6, 0.2, true).rhs_per_step, WithinAbs(8, 0.1));
 }
 
 TEST_CASE("ARKODE keeps the stage reuse of a table that really is first-same-as-last", "[ode][arkode]") {
@@ -68,28 +74,10 @@ TEST_CASE("ARKODE keeps the stage reuse of a table that really is first-same-as-
   // with the workaround requested or not (the driver installs it only where a table needs it).
   for (bool workaround : {true, false}) {
     const auto run = fixed_step(Table::dormand_prince_7_4_5, 0.2, workaround);
-    CHECK_THAT(run.rhs_per_step, Catch::Matchers::WithinAbs(6, 0.1));
+    CHECK_THAT(run.rhs_per_step, WithinAbs(6, 0.1));
   }
   CHECK(fixed_step(Table::dormand_prince_7_4_5, 0.2, true).error ==
         fixed_step(Table::dormand_prince_7_4_5, 0.2, false).error);
-}
-
-TEST_CASE("ARKODE's end error falls as the tolerance tightens", "[ode][arkode]") {
-  // Per-step error control with an order-8 table: the global error is roughly proportional to the
-  // tolerance; three decades of tolerance buy at least two decades of error.
-  const gyro::testing::LinearSpiral<double> sys;
-  const gyro::testing::LinearSpiral<double>::State x0(1, -0.5, 2);
-  std::vector<double> errors;
-  for (double tol : {1e-6, 1e-9, 1e-12}) {
-    ArkodeOptions opt;
-    opt.tolerances.rtol = tol;
-    opt.tolerances.atol = tol;
-    const auto r = integrate_arkode(sys, 0.0, x0, 5.0, gyro::NoObserver{}, opt);
-    errors.push_back((r.x - sys.exact(5.0, x0)).lpNorm<Eigen::Infinity>());
-    CHECK(errors.back() < 100 * tol);
-  }
-  CHECK(errors[0] / errors[1] > 100);
-  CHECK(errors[1] / errors[2] > 100);
 }
 
 TEST_CASE("ARKODE steps to uniform output times instead of using its low-degree interpolant", "[ode][arkode][output]") {
@@ -114,7 +102,7 @@ TEST_CASE("ARKODE steps to uniform output times instead of using its low-degree 
   };
   const double stepped = worst_output_error(true), interpolated = worst_output_error(false);
   CAPTURE(stepped, interpolated);
-  CHECK(stepped < 1e-8);
+  CHECK_THAT(stepped, WithinAbs(0, 1e-8));
   CHECK(interpolated > 10 * stepped);
 }
 
@@ -145,7 +133,7 @@ TEST_CASE("ARKODE's default step holding floors the long-run error and long_run(
   const double remedied = long_run_error(kPeriods, ArkodeOptions::long_run(Table::fehlberg_13_7_8, 1e-13, 1e-15));
   CAPTURE(default_best, remedied);
   CHECK(default_best > 1e-8);
-  CHECK(remedied < 1e-9);
+  CHECK_THAT(remedied, WithinAbs(0, 1e-9));
 }
 
 TEST_CASE("ARKODE's long-run floor over 1e4 periods", "[ode][arkode][long run][.slow]") {
@@ -157,7 +145,7 @@ TEST_CASE("ARKODE's long-run floor over 1e4 periods", "[ode][arkode][long run][.
   const double remedied = long_run_error(kPeriods, ArkodeOptions::long_run(Table::fehlberg_13_7_8, 1e-13, 1e-15));
   CAPTURE(default_best, remedied);
   CHECK(default_best > 1e-7);
-  CHECK(remedied < 3e-9);
+  CHECK_THAT(remedied, WithinAbs(0, 3e-9));
 }
 
 TEST_CASE("ARKODE rejects step-holding bounds that SUNDIALS 6.4.1 would silently ignore", "[ode][arkode][errors]") {
@@ -169,18 +157,4 @@ TEST_CASE("ARKODE rejects step-holding bounds that SUNDIALS 6.4.1 would silently
   opt.hold_step_ub = 0.9;
   REQUIRE_THROWS_WITH(integrate_arkode(Osc{}, 0.0, Osc::State(1, 0), 1.0, gyro::NoObserver{}, opt),
                       "hold_step_ub: expected a value >= 1 (or < 0 for the default), got 0.90000000000000002");
-}
-
-TEST_CASE("ARKODE reports too many steps with ARK_TOO_MUCH_WORK and the time reached", "[ode][arkode][errors]") {
-  ArkodeOptions opt;
-  opt.max_steps = 30;
-  try {
-    integrate_arkode(Osc{}, 0.0, Osc::State(1, 0), 1000.0, gyro::NoObserver{}, opt);
-    FAIL("no exception");
-  } catch (const gyro::SolverError& e) {
-    CHECK(e.call() == "ERKStepEvolve");
-    CHECK(e.flag() == "ARK_TOO_MUCH_WORK");
-    CHECK(e.time() > 0);
-    CHECK(e.time() < 1000);
-  }
 }

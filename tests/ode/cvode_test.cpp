@@ -1,90 +1,25 @@
 #include "gyro/ode/cvode.hpp"
 
+// What only CVODE does: Newton's analytic and difference-quotient Jacobians, projection onto the model's
+// invariant manifold (BDF), its step-holding bounds and the long-run remedy. The checks every driver
+// shares, for Adams with Newton and fixed-point iteration and for BDF (accuracy and tolerance
+// proportionality, per-component tolerances, output schedules, events, stops, errors, option checks), are
+// in driver_conformance_test.cpp.
+
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
-#include <string>
-#include <vector>
 
 #include "support/test_models.hpp"
 
-using Catch::Matchers::Contains;
+using Catch::Matchers::WithinAbs;
 using gyro::CvodeOptions;
 using gyro::integrate_cvode;
 using gyro::testing::HarmonicOscillator;
-using gyro::testing::LinearSpiral;
 
 namespace {
-
 using Osc = HarmonicOscillator<double>;
-using Spiral = LinearSpiral<double>;
 
-/// Least-squares slope of log(err) against log(tol).
-double log_log_slope(const std::vector<double>& tol, const std::vector<double>& err) {
-  const auto n = static_cast<double>(tol.size());
-  double sx = 0, sy = 0, sxx = 0, sxy = 0;
-  for (std::size_t i = 0; i < tol.size(); ++i) {
-    const double x = std::log(tol[i]), y = std::log(err[i]);
-    sx += x;
-    sy += y;
-    sxx += x * x;
-    sxy += x * y;
-  }
-  return (n * sxy - sx * sy) / (n * sxx - sx * sx);
-}
-
-CvodeOptions variant(const std::string& name) {
-  CvodeOptions o;
-  if (name == "adams fixed point") o.iteration = CvodeOptions::Iteration::fixed_point;
-  if (name == "bdf") o.method = CvodeOptions::Method::bdf;
-  return o;
-}
-
-/// End errors against the exact solution for rtol = atol = 1e-4, 1e-6, ..., 1e-12.
-template <class Model>
-std::vector<double> end_errors(const Model& m, const typename Model::State& x0, double t_end, const CvodeOptions& base,
-                               const std::vector<double>& tols) {
-  std::vector<double> errors;
-  for (double tol : tols) {
-    CvodeOptions o = base;
-    o.tolerances.rtol = tol;
-    o.tolerances.atol = tol;
-    const auto r = integrate_cvode(m, 0.0, x0, t_end, gyro::NoObserver{}, o);
-    REQUIRE(r.t == t_end);
-    errors.push_back((r.x - m.exact(t_end, x0)).template lpNorm<Eigen::Infinity>());
-  }
-  return errors;
-}
-
-}  // namespace
-
-TEST_CASE("CVODE's end error is proportional to the tolerance for Adams (Newton, fixed point) and BDF",
-          "[ode][cvode]") {
-  // CVODE controls the local error per step against rtol |y| + atol; the global error of a
-  // variable-order, variable-step multistep method is then (approximately) proportional to the
-  // tolerance: log err against log tol has slope ~1. Measured slopes are 0.84..1.01; 0.75..1.25 allows
-  // for the order switching, and any broken tolerance path (ignored, or fixed step) gives ~0.
-  const std::vector<double> tols = {1e-4, 1e-6, 1e-8, 1e-10, 1e-12};
-  for (const std::string name : {"adams newton", "adams fixed point", "bdf"}) {
-    INFO(name);
-    const auto osc_err = end_errors(Osc{}, Osc::State(1, 0), 10.0, variant(name), tols);
-    const auto sp_err = end_errors(Spiral{}, Spiral::State(1, -0.5, 2), 5.0, variant(name), tols);
-    for (std::size_t i = 0; i + 1 < tols.size(); ++i) {
-      CAPTURE(i, osc_err[i], sp_err[i]);
-      CHECK(osc_err[i + 1] < osc_err[i]);
-      CHECK(sp_err[i + 1] < sp_err[i]);
-    }
-    const double osc_slope = log_log_slope(tols, osc_err), sp_slope = log_log_slope(tols, sp_err);
-    CAPTURE(osc_slope, sp_slope);
-    CHECK(osc_slope > 0.75);
-    CHECK(osc_slope < 1.25);
-    CHECK(sp_slope > 0.75);
-    CHECK(sp_slope < 1.25);
-    // over 10 time units the global error stays within a few hundred tolerances (measured <= 244 tol, BDF)
-    for (std::size_t i = 0; i < tols.size(); ++i) CHECK(osc_err[i] < 500 * tols[i]);
-  }
-}
-
-namespace {
 /// The oscillator with a Jacobian that counts its calls.
 struct CountingJacobianOscillator {
   using Scalar = double;
@@ -140,45 +75,6 @@ TEST_CASE("CVODE counts the RHS evaluations of a difference-quotient Jacobian", 
 }
 
 namespace {
-/// x0' = -x0 (decays to e^-30 ~ 1e-13 by t = 30) beside a slow decay x1' = -x1 / 100.
-struct FastAndSlowDecay {
-  using Scalar = double;
-  static constexpr int kStateSize = 2;
-  using State = Eigen::Vector2d;
-  void rhs(double, const State& x, State& dx) const { dx << -x[0], -0.01 * x[1]; }
-  State exact(double t) const { return State(std::exp(-t), std::exp(-0.01 * t)); }
-};
-double decayed_relative_error(const std::vector<double>& atol) {
-  CvodeOptions opt;
-  opt.tolerances.rtol = 1e-6;
-  opt.tolerances.atol_vector = atol;
-  const FastAndSlowDecay m;
-  const auto r = integrate_cvode(m, 0.0, m.exact(0), 30.0, gyro::NoObserver{}, opt);
-  return std::abs(r.x[0] - m.exact(30)[0]) / m.exact(30)[0];
-}
-}  // namespace
-
-TEST_CASE("CVODE applies a per-component absolute tolerance to its own component", "[ode][cvode][tolerances]") {
-  // Once x0 ~ 1e-13 < atol0, an atol0 of 1e-6 leaves x0 uncontrolled (relative error >> 1%);
-  // atol0 = 1e-20 keeps it under relative control. Measured relative errors: 8.2e-5 and 2.0e4.
-  const double tight = decayed_relative_error({1e-20, 1e-6});
-  const double loose = decayed_relative_error({1e-6, 1e-20});
-  CAPTURE(tight, loose);
-  CHECK(tight < 1e-3);
-  CHECK(loose > 1e-2);
-}
-
-TEST_CASE("CVODE rejects a per-component tolerance of the wrong size or sign", "[ode][cvode][errors]") {
-  CvodeOptions opt;
-  opt.tolerances.atol_vector = {1e-8};
-  REQUIRE_THROWS_WITH(integrate_cvode(Osc{}, 0.0, Osc::State(1, 0), 1.0, gyro::NoObserver{}, opt),
-                      "atol_vector: expected size 2, got size 1");
-  opt.tolerances.atol_vector = {1e-8, -1};
-  REQUIRE_THROWS_WITH(integrate_cvode(Osc{}, 0.0, Osc::State(1, 0), 1.0, gyro::NoObserver{}, opt),
-                      "atol_vector: expected a finite value >= 0, got -1");
-}
-
-namespace {
 /// End error after `periods` periods of the unit oscillator x0 = (1, 0).
 double long_run_error(double periods, const CvodeOptions& opt) {
   const Osc osc;
@@ -206,7 +102,7 @@ TEST_CASE("CVODE's default step holding floors the long-run error and long_run()
   const double remedied = long_run_error(kPeriods, CvodeOptions::long_run(1e-13, 1e-15));
   CAPTURE(default_best, remedied);
   CHECK(default_best > 1e-8);
-  CHECK(remedied < 5e-9);
+  CHECK_THAT(remedied, WithinAbs(0, 5e-9));
 }
 
 TEST_CASE("CVODE's long-run floor over 1e4 periods", "[ode][cvode][long run][.slow]") {
@@ -219,7 +115,7 @@ TEST_CASE("CVODE's long-run floor over 1e4 periods", "[ode][cvode][long run][.sl
   const double remedied = long_run_error(kPeriods, CvodeOptions::long_run(1e-13, 1e-15));
   CAPTURE(default_best, remedied);
   CHECK(default_best > 5e-7);
-  CHECK(remedied < 3e-8);
+  CHECK_THAT(remedied, WithinAbs(0, 3e-8));
 }
 
 TEST_CASE("CVODE rejects step-holding bounds that SUNDIALS 6.4.1 would silently ignore", "[ode][cvode][errors]") {
@@ -231,21 +127,6 @@ TEST_CASE("CVODE rejects step-holding bounds that SUNDIALS 6.4.1 would silently 
   opt.hold_step_eta_min = 0.5;
   REQUIRE_THROWS_WITH(integrate_cvode(Osc{}, 0.0, Osc::State(1, 0), 1.0, gyro::NoObserver{}, opt),
                       "hold_step_eta_max: expected a value > 1 (or < 0 for the default), got 1");
-}
-
-TEST_CASE("CVODE reports too many steps with CV_TOO_MUCH_WORK and the time reached", "[ode][cvode][errors]") {
-  CvodeOptions opt;
-  opt.max_steps = 50;
-  try {
-    integrate_cvode(Osc{}, 0.0, Osc::State(1, 0), 1000.0, gyro::NoObserver{}, opt);
-    FAIL("no exception");
-  } catch (const gyro::SolverError& e) {
-    CHECK(e.call() == "CVode");
-    CHECK(e.flag() == "CV_TOO_MUCH_WORK");
-    CHECK(e.time() > 0);
-    CHECK(e.time() < 1000);
-    CHECK_THAT(e.what(), Contains("CVode failed with CV_TOO_MUCH_WORK at t = "));
-  }
 }
 
 namespace {
