@@ -10,6 +10,7 @@
 #include "gyro/ode/cvode.hpp"
 #include "gyro/ode/dop853.hpp"
 #include "gyro/ode/model.hpp"
+#include "gyro/ode/piecewise.hpp"
 #include "gyro/ode/solve.hpp"
 
 // the instruments
@@ -18,13 +19,14 @@
 #include "gyro/models/fluid_top.hpp"
 #include "gyro/models/gyrocompass.hpp"
 #include "gyro/models/horizon_compass.hpp"
+#include "gyro/models/horizon_observables.hpp"
+#include "gyro/models/linear_horizon_compass.hpp"
 
 // the papers' analyses
 #include "gyro/analysis/cardan_analysis.hpp"
 #include "gyro/analysis/floquet.hpp"
 #include "gyro/analysis/gyrocompass_series.hpp"
 #include "gyro/analysis/horizon_analysis.hpp"
-#include "gyro/models/horizon_observables.hpp"
 #include "gyro/analysis/imbalance_estimator.hpp"
 #include "gyro/analysis/level_curves.hpp"
 #include "gyro/analysis/marked_point_averaging.hpp"
