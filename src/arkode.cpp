@@ -44,31 +44,24 @@ bool needs_fsal_workaround(ArkodeOptions::Table t) {
   return false;
 }
 
-/// ERKStepEvolve in chunks of kStepChunk steps (as the CVODE backend); with exact_output the stop time is
-/// each output time, so outputs are stepped to, not interpolated.
+/// With exact_output the stop time is each output time, so outputs are stepped to, not interpolated.
 struct ArkodeBackend final : SundialsBackend {
   void* mem = nullptr;
   N_Vector y = nullptr;
   Callbacks* cb = nullptr;
-  long max_steps = 0;
   bool exact_output = true;
 
-  int evolve(double tout, bool one_step, double* t) override {
-    while (true) {
-      long steps = 0;
-      ERKStepGetNumSteps(mem, &steps);
-      const long left = max_steps - steps;
-      if (left <= 0) return ARK_TOO_MUCH_WORK;
-      ERKStepSetMaxNumSteps(mem, std::min(left, kStepChunk));
-      if (exact_output && !one_step)
-        if (int f = ERKStepSetStopTime(mem, tout); f < 0)
-          throw sundials_error("ERKStepSetStopTime", f, arkode_flag_name, *t, cb->capture);
-      const long warnings_before = cb->capture.round_off_warnings;
-      const int flag = ERKStepEvolve(mem, tout, y, t, one_step ? ARK_ONE_STEP : ARK_NORMAL);
-      if (flag != ARK_TOO_MUCH_WORK || cb->error || left <= kStepChunk) return flag;
-      if (cb->capture.round_off_warnings - warnings_before >= 10)
-        throw stalled_error("ERKStepEvolve", "ARK_", *t, cb->recoverable_failures, cb->capture);
-    }
+  long steps() override {
+    long n = 0;
+    ERKStepGetNumSteps(mem, &n);
+    return n;
+  }
+  void set_step_budget(long n) override { ERKStepSetMaxNumSteps(mem, n); }
+  int solve(double tout, bool one_step, double* t) override {
+    if (exact_output && !one_step)
+      if (int f = ERKStepSetStopTime(mem, tout); f < 0)
+        throw sundials_error("ERKStepSetStopTime", f, arkode_flag_name, *t, cb->capture);
+    return ERKStepEvolve(mem, tout, y, t, one_step ? ARK_ONE_STEP : ARK_NORMAL);
   }
   int root_info(int* found) override { return ERKStepGetRootInfo(mem, found); }
 };
@@ -127,10 +120,10 @@ SundialsRun run_arkode(const SundialsModel& model, double t0, double* x, double 
   backend.cb = &cb;
   backend.max_steps = opt.max_steps;
   backend.exact_output = opt.exact_output;
-  backend.success = ARK_SUCCESS;
-  backend.tstop_return = ARK_TSTOP_RETURN;
+  backend.too_much_work = ARK_TOO_MUCH_WORK;
   backend.root_return = ARK_ROOT_RETURN;
   backend.call = "ERKStepEvolve";
+  backend.prefix = "ARK_";
   backend.flag_name = arkode_flag_name;
 
   SundialsRun run;

@@ -52,27 +52,18 @@ struct CvodeDeleter {
   void operator()(void* mem) const { CVodeFree(&mem); }
 };
 
-/// CVode in chunks of kStepChunk steps: between chunks, a parked exception is rethrown by the loop and a
-/// solver whose step fell below round-off (it only warns, then crawls on) is stopped with a SolverError.
 struct CvodeBackend final : SundialsBackend {
   void* mem = nullptr;
   N_Vector y = nullptr;
-  Callbacks* cb = nullptr;
-  long max_steps = 0;
 
-  int evolve(double tout, bool one_step, double* t) override {
-    while (true) {
-      long steps = 0;
-      CVodeGetNumSteps(mem, &steps);
-      const long left = max_steps - steps;
-      if (left <= 0) return CV_TOO_MUCH_WORK;
-      CVodeSetMaxNumSteps(mem, std::min(left, kStepChunk));
-      const long warnings_before = cb->capture.round_off_warnings;
-      const int flag = CVode(mem, tout, y, t, one_step ? CV_ONE_STEP : CV_NORMAL);
-      if (flag != CV_TOO_MUCH_WORK || cb->error || left <= kStepChunk) return flag;
-      if (cb->capture.round_off_warnings - warnings_before >= 10)
-        throw stalled_error("CVode", "CV_", *t, cb->recoverable_failures, cb->capture);
-    }
+  long steps() override {
+    long n = 0;
+    CVodeGetNumSteps(mem, &n);
+    return n;
+  }
+  void set_step_budget(long n) override { CVodeSetMaxNumSteps(mem, n); }
+  int solve(double tout, bool one_step, double* t) override {
+    return CVode(mem, tout, y, t, one_step ? CV_ONE_STEP : CV_NORMAL);
   }
   int root_info(int* found) override { return CVodeGetRootInfo(mem, found); }
 };
@@ -140,12 +131,11 @@ SundialsRun run_cvode(const SundialsModel& model, double t0, double* x, double t
   CvodeBackend backend;
   backend.mem = cv;
   backend.y = y.get();
-  backend.cb = &cb;
   backend.max_steps = opt.max_steps;
-  backend.success = CV_SUCCESS;
-  backend.tstop_return = CV_TSTOP_RETURN;
+  backend.too_much_work = CV_TOO_MUCH_WORK;
   backend.root_return = CV_ROOT_RETURN;
   backend.call = "CVode";
+  backend.prefix = "CV_";
   backend.flag_name = cvode_flag_name;
 
   SundialsRun run;

@@ -89,16 +89,24 @@ inline constexpr long kStepChunk = 2000;
 int rhs_callback(double t, N_Vector y, N_Vector ydot, void* user_data) noexcept;
 int events_callback(double t, N_Vector y, double* gout, void* user_data) noexcept;
 
-/// A backend of the output loop: its one-call evolution, its root information and its flag constants.
+/// A backend of the output loop: the few calls in which CVODE and ARKODE differ, and their flag constants.
 struct SundialsBackend {
   virtual ~SundialsBackend() = default;
-  /// Advances towards tout (one internal step when one_step), writing the time reached.
-  virtual int evolve(double tout, bool one_step, double* t) = 0;
+  virtual long steps() = 0;                          ///< steps taken so far
+  virtual void set_step_budget(long n) = 0;          ///< most steps the next solve() may take
+  virtual int solve(double tout, bool one_step, double* t) = 0;  ///< CVode / ERKStepEvolve
   virtual int root_info(int* found) = 0;
-  int success = 0, tstop_return = 0, root_return = 0;
-  std::string call;                       ///< "CVode" or "ERKStepEvolve"
+  long max_steps = 0;                                ///< over the whole run
+  int too_much_work = 0, root_return = 0;
+  std::string call;                                  ///< "CVode" or "ERKStepEvolve"
+  std::string prefix;                                ///< "CV_" or "ARK_"
   std::string (*flag_name)(int) = nullptr;
 };
+
+/// Advances towards tout (one internal step when one_step) in chunks of kStepChunk steps: between chunks, a
+/// parked exception is rethrown by the loop and a solver whose step fell below round-off (it only warns, then
+/// crawls on) is stopped with a SolverError.
+int evolve(SundialsBackend& backend, Callbacks& cb, double tout, bool one_step, double* t);
 
 /// The output / event loop shared by CVODE and ARKODE: calls the observer as `output` says, reports
 /// events, and returns why it stopped; t is the time reached and y the state there.

@@ -4,6 +4,7 @@
 #include <arkode/arkode_erkstep.h>
 #include <cvode/cvode.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <string_view>
@@ -96,6 +97,19 @@ int events_callback(double t, N_Vector y, double* gout, void* user_data) noexcep
   }
 }
 
+int evolve(SundialsBackend& backend, Callbacks& cb, double tout, bool one_step, double* t) {
+  while (true) {
+    const long left = backend.max_steps - backend.steps();
+    if (left <= 0) return backend.too_much_work;
+    backend.set_step_budget(std::min(left, kStepChunk));
+    const long warnings_before = cb.capture.round_off_warnings;
+    const int flag = backend.solve(tout, one_step, t);
+    if (flag != backend.too_much_work || cb.error || left <= kStepChunk) return flag;
+    if (cb.capture.round_off_warnings - warnings_before >= 10)
+      throw stalled_error(backend.call, backend.prefix, *t, cb.recoverable_failures, cb.capture);
+  }
+}
+
 Termination sundials_loop(SundialsBackend& backend, const OutputSchedule& output, double t0, double t_end,
                           N_Vector y, const SundialsObserver& observer, Callbacks& cb, SolveStats& stats, double& t) {
   const double* x = N_VGetArrayPointer(y);
@@ -111,7 +125,7 @@ Termination sundials_loop(SundialsBackend& backend, const OutputSchedule& output
       tout = t0 + static_cast<double>(k) * output.dt;
       if (tout > t_end) tout = t_end;
     }
-    const int flag = backend.evolve(tout, one_step, &t);
+    const int flag = evolve(backend, cb, tout, one_step, &t);
     if (cb.error) std::rethrow_exception(cb.error);
     if (flag < 0) throw sundials_error(backend.call, flag, backend.flag_name, t, cb.capture);
     if (flag == backend.root_return) {

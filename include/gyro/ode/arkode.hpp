@@ -110,15 +110,7 @@ SolveResult<double, M::kStateSize> integrate_arkode(const M& model, double t0, c
   static_assert(std::is_same_v<typename M::Scalar, double>,
                 "integrate_arkode needs a double model (SUNDIALS is built in double); use integrate_dop853 "
                 "for long double");
-  constexpr int N = M::kStateSize;
-  opt.validate(N);
-  detail::validate_span(t0, x0, t_end);
-  SolveResult<double, N> r{t0, x0, {}, Termination::reached_end};
-  const auto run = detail::run_arkode(detail::sundials_model(model), t0, r.x.data(), t_end,
-                                      detail::sundials_observer<N>(observer), opt, r.stats);
-  r.t = run.t;
-  r.termination = run.termination;
-  return r;
+  return detail::integrate_sundials(detail::run_arkode, model, t0, x0, t_end, observer, opt);
 }
 
 /// ARKODE as the common `integrate(model, t0, x0, t_end, observer, options)`.

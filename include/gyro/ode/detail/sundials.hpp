@@ -98,4 +98,25 @@ SundialsObserver sundials_observer(Observer& observer) {
   return s;
 }
 
+/// A compiled SUNDIALS driver: `run_cvode` or `run_arkode`.
+template <class Options>
+using SundialsDriver = SundialsRun (*)(const SundialsModel&, double t0, double* x, double t_end,
+                                       const SundialsObserver&, const Options&, SolveStats&);
+
+/// What integrate_cvode and integrate_arkode share: validation, the model and observer through the C
+/// boundary, the result.
+template <OdeModel M, class Observer, class Options>
+SolveResult<double, M::kStateSize> integrate_sundials(SundialsDriver<Options> run, const M& model, double t0,
+                                                      const typename M::State& x0, double t_end, Observer& observer,
+                                                      const Options& opt) {
+  constexpr int N = M::kStateSize;
+  opt.validate(N);
+  validate_span(t0, x0, t_end);
+  SolveResult<double, N> r{t0, x0, {}, Termination::reached_end};
+  const SundialsRun out = run(sundials_model(model), t0, r.x.data(), t_end, sundials_observer<N>(observer), opt, r.stats);
+  r.t = out.t;
+  r.termination = out.termination;
+  return r;
+}
+
 }  // namespace gyro::detail
