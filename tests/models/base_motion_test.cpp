@@ -6,6 +6,14 @@
 #include <string>
 #include <vector>
 
+#include "support/matchers.hpp"
+
+// The trajectories' bad-parameter cases are in the table of tests/models/conformance_test.cpp (they are the
+// horizon compass's base).
+
+using Catch::Matchers::Contains;
+using Catch::Matchers::WithinAbs;
+using Catch::Matchers::WithinRel;
 using gyro::BaseSample;
 using gyro::deg;
 using gyro::EarthParameters;
@@ -14,6 +22,7 @@ using gyro::Route;
 using gyro::ShipTrajectory;
 using gyro::Vector3;
 using LD = long double;
+using gyro::testing::IsApprox;
 
 namespace {
 
@@ -60,9 +69,10 @@ TEST_CASE("a base at rest follows the Earth's rotation in closed form", "[models
     const Vector3<double> v1 = U * Vector3<double>(-std::cos(phi) * std::sin(L), std::cos(phi) * std::cos(L), 0);
     const Vector3<double> a1 = -U * U * Vector3<double>(std::cos(phi) * std::cos(L), std::cos(phi) * std::sin(L), 0);
     // closed form vs the general path machinery: equal to double round-off of the rotation angle (~1e-15 rad)
-    CHECK((b.r1 - r1).norm() < 1e-14);
-    CHECK((b.v1 - v1).norm() < 1e-14 * U);
-    CHECK((b.a1 - a1).norm() < 1e-14 * U * U);
+    // (the former 2-norm bounds 1e-14, 1e-14 U, 1e-14 U²; entrywise 5e-15 < 1e-14/√3 is at least as strict)
+    CHECK_THAT(b.r1, IsApprox(r1, 5e-15));
+    CHECK_THAT(b.v1, IsApprox(v1, 5e-15 * U));
+    CHECK_THAT(b.a1, IsApprox(a1, 5e-15 * U * U));
   }
 }
 
@@ -86,11 +96,11 @@ TEST_CASE("a rhumb line keeps its course and speed", "[models][base]") {
   const auto run = gyro::straight_run<double>(kEarth, {deg(40), deg(-10)}, deg(35), 12, Route::rhumb_line);
   for (double t : {0.0, 20000.0, 86400.0}) {
     const auto [ve, vn] = ground_velocity_en(run.sample(t));
-    CHECK(std::hypot(ve, vn) == Approx(12).epsilon(1e-9));  // double round-off of R·(ṙ1 - U ẑ×r1)
-    CHECK(std::atan2(ve, vn) == Approx(deg(35)).margin(1e-9));
+    CHECK_THAT(std::hypot(ve, vn), WithinRel(12, 1e-9));  // double round-off of R·(ṙ1 - U ẑ×r1)
+    CHECK_THAT(std::atan2(ve, vn), WithinAbs(deg(35), 1e-9));
   }
   // the latitude grows linearly: φ(t) = φ0 + V cos χ t / R
-  CHECK(run.position(86400).latitude == Approx(deg(40) + 12 * std::cos(deg(35)) * 86400 / kEarth.radius).margin(1e-12));
+  CHECK_THAT(run.position(86400).latitude, WithinAbs(deg(40) + 12 * std::cos(deg(35)) * 86400 / kEarth.radius, 1e-12));
 }
 
 TEST_CASE("a great circle keeps Clairaut's constant cos φ sin χ and its speed", "[models][base]") {
@@ -102,8 +112,8 @@ TEST_CASE("a great circle keeps Clairaut's constant cos φ sin χ and its speed"
     const auto b = run.sample(t);
     const auto [ve, vn] = ground_velocity_en(b);
     const double phi = run.position(t).latitude, chi = std::atan2(ve, vn);
-    CHECK(std::hypot(ve, vn) == Approx(15).epsilon(1e-9));
-    CHECK(std::cos(phi) * std::sin(chi) == Approx(clairaut).margin(1e-12));
+    CHECK_THAT(std::hypot(ve, vn), WithinRel(15, 1e-9));
+    CHECK_THAT(std::cos(phi) * std::sin(chi), WithinAbs(clairaut, 1e-12));
     course_change = std::max(course_change, std::abs(chi - chi0));
   }
   CHECK(course_change > deg(1));  // a great circle is not a rhumb line (so the test can tell them apart)
@@ -115,9 +125,9 @@ TEST_CASE("a smooth speed change goes from V0 to V1 over its duration", "[models
     const auto [ve, vn] = ground_velocity_en(run.sample(t));
     return std::hypot(ve, vn);
   };
-  CHECK(speed(999) == Approx(5).epsilon(1e-9));
-  CHECK(speed(1100) == Approx(7.5).epsilon(1e-9));  // (1 - cos(π/2))/2 = 1/2 of the change
-  CHECK(speed(1201) == Approx(10).epsilon(1e-9));
+  CHECK_THAT(speed(999), WithinRel(5, 1e-9));
+  CHECK_THAT(speed(1100), WithinRel(7.5, 1e-9));  // (1 - cos(π/2))/2 = 1/2 of the change
+  CHECK_THAT(speed(1201), WithinRel(10, 1e-9));
   const auto bp = run.breakpoints();
   REQUIRE(bp.size() == 2);
   CHECK(bp[0] == 1000);
@@ -129,22 +139,24 @@ TEST_CASE("a turn changes the course by its angle and a circulation closes its c
   const auto tr = gyro::turn<double>(kEarth, {deg(50), 0}, deg(0), V, 100, deg(90), rate, Route::great_circle);
   const auto [ve, vn] = ground_velocity_en(tr.sample(100 + 90 + 10));
   // parallel-transported turn of 90° over a 573 m radius: the meridians converge by ~1e-4 rad over it
-  CHECK(std::atan2(ve, vn) == Approx(deg(90)).margin(2e-4));
+  CHECK_THAT(std::atan2(ve, vn), WithinAbs(deg(90), 2e-4));
   REQUIRE(tr.breakpoints().size() == 2);
-  CHECK(tr.breakpoints()[0] == Approx(100).epsilon(1e-10));
-  CHECK(tr.breakpoints()[1] == Approx(190).epsilon(1e-10));
+  CHECK_THAT(tr.breakpoints()[0], WithinRel(100, 1e-10));
+  CHECK_THAT(tr.breakpoints()[1], WithinRel(190, 1e-10));
 
   const auto circ = gyro::circulation<double>(kEarth, {deg(50), deg(20)}, deg(0), V, rate);
   // one lap on the small circle of angular radius β = atan(V/(R rate)): length 2π R sin β
   const double beta = std::atan(V / (kEarth.radius * rate));
   const double lap = 2 * std::numbers::pi * kEarth.radius * std::sin(beta) / V;
   const GeoPoint back = circ.position(lap), half = circ.position(lap / 2);
-  CHECK(back.latitude == Approx(deg(50)).margin(1e-12));
-  CHECK(back.longitude == Approx(deg(20)).margin(1e-12));
-  // half a lap to starboard from a northward start: due east by the diameter 2 R β
-  CHECK(half.latitude == Approx(deg(50)).margin(1e-9));
-  CHECK((half.longitude - deg(20)) * std::cos(deg(50)) * kEarth.radius ==
-        Approx(2 * kEarth.radius * beta).epsilon(1e-4));
+  CHECK_THAT(back.latitude, WithinAbs(deg(50), 1e-12));
+  CHECK_THAT(back.longitude, WithinAbs(deg(20), 1e-12));
+  // half a lap to starboard from a northward start: due east by the diameter 2 R β, i.e. along the great circle
+  // of course 90° through the start, where sin φ = sin φ0 cos 2β (2e-8 rad south of φ0; the former check,
+  // Approx(deg(50)).margin(1e-9), passed on Approx's default relative epsilon of 1.2e-5)
+  CHECK_THAT(half.latitude, WithinAbs(std::asin(std::sin(deg(50)) * std::cos(2 * beta)), 1e-11));
+  CHECK(deg(50) - half.latitude > 1e-8);
+  CHECK_THAT((half.longitude - deg(20)) * std::cos(deg(50)) * kEarth.radius, WithinRel(2 * kEarth.radius * beta, 1e-4));
 }
 
 namespace {
@@ -165,19 +177,11 @@ static_assert(gyro::HasBreakpoints<ShipTrajectory<double>>);
 TEST_CASE("a user trajectory plugs in through AnyBaseTrajectory", "[models][base]") {
   const gyro::AnyBaseTrajectory<double> any = EquatorRest{};
   const auto ref = gyro::at_rest<double>(kEarth, {0, 0});
-  CHECK((any.sample(5000).r1 - ref.sample(5000).r1).norm() < 1e-15);
+  CHECK_THAT(any.sample(5000).r1, IsApprox(ref.sample(5000).r1, 5e-16));  // (2-norm 1e-15 before: 5e-16 < 1e-15/√3)
   CHECK(any.breakpoints().empty());
 }
 
-TEST_CASE("bad trajectory input is refused with a message naming the field", "[models][base][errors]") {
-  using Catch::Matchers::Contains;
-  CHECK_THROWS_WITH(gyro::at_rest<double>(kEarth, {deg(90), 0}), Contains("latitude: expected |latitude| < pi/2"));
-  CHECK_THROWS_WITH(gyro::at_rest<double>(kEarth, {-deg(91), 0}), Contains("latitude"));
-  CHECK_THROWS_WITH(gyro::at_rest<double>(kEarth, {std::nan(""), 0}), Contains("latitude: expected a finite value"));
-  CHECK_THROWS_WITH(gyro::straight_run<double>(kEarth, {0, 0}, 0, -1), Contains("speed: expected a finite value >= 0"));
-  CHECK_THROWS_WITH(gyro::speed_change<double>(kEarth, {0, 0}, 0, 1, 2, 0, -5),
-                    Contains("speed change duration: expected a finite value > 0"));
-  CHECK_THROWS_WITH(gyro::circulation<double>(kEarth, {0, 0}, 0, 10, 0), Contains("turn rate"));
+TEST_CASE("a rhumb line's span check refuses times past the pole", "[models][base][errors]") {
   // a rhumb line northward reaches the pole: 30° of latitude at 10 m/s take ~3.3e5 s
   const auto north = gyro::straight_run<double>(kEarth, {deg(60), 0}, 0, 10);
   CHECK_NOTHROW(north.check_span(86400));

@@ -6,6 +6,10 @@
 #include "gyro/analysis/cardan_analysis.hpp"
 #include "gyro/ode/dop853.hpp"
 
+// The generic model checks (finite RHS, long double against double, the first integral's rate along the RHS,
+// bad parameters) are in tests/models/conformance_test.cpp.
+
+using Catch::Matchers::WithinAbs;
 using gyro::CardanGyro;
 using gyro::CardanInertias;
 using gyro::CardanInitial;
@@ -87,8 +91,8 @@ TEST_CASE("equations (1.1)-(1.2) agree with a Routhian derived from the raw iner
     g.rhs(0, s, dx);
     const auto acc = ref.accelerations(s);
     // the Routhian is in physical units; the model is divided by I
-    CHECK(std::abs(dx[2] - acc[0]) < kRel * (1 + std::abs(acc[0])));
-    CHECK(std::abs(dx[3] - acc[1]) < kRel * (1 + std::abs(acc[1])));
+    CHECK_THAT(double(dx[2] - acc[0]), WithinAbs(0, double(kRel * (1 + std::abs(acc[0])))));
+    CHECK_THAT(double(dx[3] - acc[1]), WithinAbs(0, double(kRel * (1 + std::abs(acc[1])))));
   }
 }
 
@@ -101,18 +105,20 @@ TEST_CASE("the analytic derivatives of Phi, Psi and F match finite differences",
   const auto Phi = [&](long double a, long double b) { return g.Phi(a, b); };
   const auto Psi = [&](long double a, long double b) { return g.Psi(a, b); };
   const auto F = [&](long double a, long double b) { return g.F(a, b); };
-  CHECK(std::abs(dA(Phi) - g.Phi_alpha(al, be)) < kTol);
-  CHECK(std::abs(dB(Phi) - g.Phi_beta(al, be)) < kTol);
-  CHECK(std::abs(dA(Psi) - g.Psi_alpha(al, be)) < kTol);
-  CHECK(std::abs(dB(Psi) - g.Psi_beta(al, be)) < kTol);
-  CHECK(std::abs(dA(F) - g.F_alpha(al, be)) < kTol * g.Omega());
+  // the long double differences are compared in double (their size, ~1e-10, loses nothing in the conversion)
+  const double tol = double(kTol);
+  CHECK_THAT(double(dA(Phi) - g.Phi_alpha(al, be)), WithinAbs(0, tol));
+  CHECK_THAT(double(dB(Phi) - g.Phi_beta(al, be)), WithinAbs(0, tol));
+  CHECK_THAT(double(dA(Psi) - g.Psi_alpha(al, be)), WithinAbs(0, tol));
+  CHECK_THAT(double(dB(Psi) - g.Psi_beta(al, be)), WithinAbs(0, tol));
+  CHECK_THAT(double(dA(F) - g.F_alpha(al, be)), WithinAbs(0, tol * double(g.Omega())));
   const auto Fa = [&](long double a, long double b) { return g.F_alpha(a, b); };
   const auto Fb = [&](long double a, long double b) { return g.F_beta(a, b); };
   const auto H = gyro::F_hessian(g, al, be);
-  CHECK(std::abs(dA(Fa) - H.aa) < kTol);
-  CHECK(std::abs(dB(Fa) - H.ab) < kTol);
-  CHECK(std::abs(dB(Fb) - H.bb) < kTol);
-  CHECK(std::abs((g.f(be + h) - g.f(be - h)) / (2 * h) - g.df(be)) < kTol);
+  CHECK_THAT(double(dA(Fa) - H.aa), WithinAbs(0, tol));
+  CHECK_THAT(double(dB(Fa) - H.ab), WithinAbs(0, tol));
+  CHECK_THAT(double(dB(Fb) - H.bb), WithinAbs(0, tol));
+  CHECK_THAT(double((g.f(be + h) - g.f(be - h)) / (2 * h) - g.df(be)), WithinAbs(0, tol));
 }
 
 TEST_CASE("the fast-time form (1.5)-(1.6) is the same motion in tau = omega t", "[models][cardan]") {
@@ -127,9 +133,9 @@ TEST_CASE("the fast-time form (1.5)-(1.6) is the same motion in tau = omega t", 
   const auto a = gyro::integrate_dop853(g, 0.0, x0, 2.0, gyro::NoObserver{}, o);
   const auto b = gyro::integrate_dop853(fast, 0.0, y0, 2.0 * p.omega, gyro::NoObserver{}, o);
   // both to rtol 1e-12 over ~100 nutation cycles: agreement to ~1e-9
-  CHECK(std::abs(a.x[0] - b.x[0]) < 1e-9);
-  CHECK(std::abs(a.x[1] - b.x[1]) < 1e-9);
-  CHECK(std::abs(a.x[2] - p.omega * b.x[2]) < 1e-9 * p.Omega * p.mu());
+  CHECK_THAT(a.x[0], WithinAbs(b.x[0], 1e-9));
+  CHECK_THAT(a.x[1], WithinAbs(b.x[1], 1e-9));
+  CHECK_THAT(a.x[2], WithinAbs(p.omega * b.x[2], 1e-9 * p.Omega * p.mu()));
 }
 
 TEST_CASE("the first integral (1.4) holds over 1e4 nutation cycles and the end state converges", "[models][cardan]") {
@@ -159,28 +165,4 @@ TEST_CASE("the first integral (1.4) holds over 1e4 nutation cycles and the end s
     CHECK(err < previous / 20);  // two decades of tolerance buy more than a decade of accuracy
     previous = err;
   }
-}
-
-TEST_CASE("bad Cardan parameters are rejected by name", "[models][cardan][errors]") {
-  CardanParameters p;
-  p.omega = 0;
-  CHECK_THROWS_WITH(CardanGyro<double>(p), "omega: expected a finite value > 0, got 0");
-  p = {};
-  p.Omega = 0;
-  CHECK_THROWS_WITH(CardanGyro<double>(p), "Omega: expected a rotor rate != 0, got 0");
-  p = {};
-  p.Q = 1.0, p.R = 1.1;
-  CHECK_THROWS_WITH(CardanGyro<double>(p), Catch::Matchers::StartsWith("Q: expected f(beta) = Q - R sin^2(beta) > 0"));
-  p = {};
-  p.P = std::nan("");
-  CHECK_THROWS_WITH(CardanGyro<double>(p), "P: expected a finite value, got nan");
-  CHECK_THROWS_WITH(CardanInitial::released(0.1, 1.6).validate(),
-                    "beta0: expected |beta0| < pi/2, got 1.6000000000000001");
-  CardanInertias in;
-  in.I = 3;  // rotor axial 3 > 2 × equatorial 0.6
-  CHECK_THROWS_WITH(in.parameters(),
-                    Catch::Matchers::StartsWith("rotor inertias (I, I0, I0): expected principal moments"));
-  in = {};
-  in.I1x = 2;
-  CHECK_THROWS_WITH(in.parameters(), Catch::Matchers::StartsWith("inner frame inertias"));
 }

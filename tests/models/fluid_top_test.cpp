@@ -5,11 +5,15 @@
 #include <complex>
 
 #include "gyro/ode/dop853.hpp"
+#include "support/matchers.hpp"
 
+// The generic model checks (finite RHS, the capabilities, bad parameters) are in
+// tests/models/conformance_test.cpp.
+
+using Catch::Matchers::WithinAbs;
 using gyro::FluidTop;
 using gyro::FluidTopParams;
-
-static_assert(gyro::OdeModel<FluidTop>);
+using gyro::testing::IsApprox;
 
 TEST_CASE("the printed cubic has the eigenvalues of the variational system as roots", "[models][fluid_top]") {
   // Companion-matrix roots vs eigenvalues of B/ω: two QR iterations on 3×3 matrices, both backward stable, so
@@ -20,14 +24,14 @@ TEST_CASE("the printed cubic has the eigenvalues of the variational system as ro
     const FluidTop top(q);
     const auto a = top.cubic_roots(), b = top.eigen_roots();
     CAPTURE(q.A, q.C, q.mu, q.R, q.omega);
-    CHECK((a - b).cwiseAbs().maxCoeff() < 1e-12);
+    CHECK_THAT(a, IsApprox(b, 1e-12));
     // and the cubic is A·det(λ1 E − B/ω): its coefficients from the characteristic polynomial of B/ω
     const Eigen::Matrix3d M = top.B() / q.omega;
     const double e1 = M.trace(), e2 = (e1 * e1 - (M * M).trace()) / 2, e3 = M.determinant();
     const Eigen::Vector4d k = top.cubic();
-    CHECK(std::abs(k[1] / k[0] + e1) < 1e-13);
-    CHECK(std::abs(k[2] / k[0] - e2) < 1e-13);
-    CHECK(std::abs(k[3] / k[0] + e3) < 1e-13);
+    CHECK_THAT(k[1] / k[0], WithinAbs(-e1, 1e-13));
+    CHECK_THAT(k[2] / k[0], WithinAbs(e2, 1e-13));
+    CHECK_THAT(k[3] / k[0], WithinAbs(-e3, 1e-13));
   }
 }
 
@@ -48,18 +52,40 @@ TEST_CASE("the verdict (discriminant >= 0) matches real eigenvalues", "[models][
   CHECK(unstable > 5);
 }
 
-TEST_CASE("at mu = 0 the fluid top reduces to the sleeping-top condition", "[models][fluid_top]") {
-  // (C + C2)²ω² ≥ 4AR: with A = 1, C + C2 = 1.8, R = 1 the critical spin is ω* = 2/1.8.
-  const double w_crit = 2 * std::sqrt(1.0 * 1.0) / 1.8;
-  for (double f : {0.9, 0.99, 1.01, 1.1, 2.0}) {
+TEST_CASE("at mu = 0 the roots are 0 and the sleeping top's frequencies", "[models][fluid_top]") {
+  // With μ = 0 the fluid's vortex keeps its value (Ω′ = 0): one root λ = 0, and the rest is a rigid sleeping top
+  // of equatorial moment A and polar moment C + C2. Its small oscillations about the vertical, e^{iνt} in the
+  // inertial frame, solve the classical A ν² − (C + C2) ω ν + R = 0:
+  //   ν± = [(C + C2) ω ± √((C + C2)² ω² − 4AR)] / (2A),   real ⇔ (C + C2)² ω² ≥ 4AR (the sleeping-top condition).
+  // The variables here turn with the spin (Γ′ = iP − iωΓ), so λ = ν − ω. These roots are computed from that
+  // closed form, independently of the printed cubic and of B, and both routes must reproduce them; near the
+  // critical spin (f = 0.99, 1.01) the pair is still 0.13 apart in λ/ω, so QR's backward error stays ~1e-15.
+  // With A = 1, C + C2 = 1.8, R = 1 the critical spin is ω* = 2/1.8.
+  const double A = 1, Cs = 1.8, R = 1, w_crit = 2 * std::sqrt(A * R) / Cs;
+  for (double f : {0.5, 0.9, 0.99, 1.01, 1.1, 2.0}) {
     FluidTopParams q;
     q.mu = 0;
     q.omega = f * w_crit;
+    REQUIRE(q.A == A);
+    REQUIRE(q.C + q.C2 == Cs);
+    REQUIRE(q.R == R);
     const FluidTop top(q);
     CAPTURE(f);
+    const double w = q.omega;
+    const std::complex<double> root = std::sqrt(std::complex<double>(Cs * Cs * w * w - 4 * A * R));
+    const Eigen::Vector3cd expected(0, (Cs * w - root) / (2 * A) / w - 1.0, (Cs * w + root) / (2 * A) / w - 1.0);
+    for (const Eigen::Vector3cd& got : {top.cubic_roots(), top.eigen_roots()}) {
+      Eigen::Vector3cd matched;  // the computed root nearest to each expected one
+      for (int i = 0; i < 3; ++i) {
+        Eigen::Index k;
+        (got.array() - expected[i]).abs().minCoeff(&k);
+        matched[i] = got[k];
+      }
+      CHECK_THAT(matched, IsApprox(expected, 1e-12));
+    }
     CHECK(top.stable() == (top.sleeping_top_margin() >= 0));
     CHECK(top.stable() == (f > 1));
-    CHECK(std::abs(top.cubic()[3]) == 0);  // one root λ = 0
+    CHECK_THAT(top.sleeping_top_margin(), WithinAbs(Cs * Cs * w * w - 4 * A * R, 1e-14));
   }
 }
 
@@ -85,21 +111,7 @@ TEST_CASE("the real six-state model follows the modal solution e^{i lambda t}", 
   const Eigen::Vector3cd z = std::exp(std::complex<double>(0, 1) * lam * t) * v;
   FluidTop::State exact;
   exact << z.real(), z.imag();
-  CHECK((r.x - exact).norm() / exact.norm() < 1e-9);
+  // |r.x − exact| < 1e-9 |exact| in the 2-norm: entrywise 4e-10 |exact| (< 1e-9/√6) is at least as strict
+  CHECK_THAT(r.x, IsApprox(exact, 4e-10 * exact.norm()));
   CHECK(exact.norm() > 1.5 * x0.norm());  // it grows: Im λ < 0 for the chosen root
-}
-
-TEST_CASE("bad fluid-top parameters are rejected with named errors", "[models][fluid_top][errors]") {
-  FluidTopParams q;
-  q.A = 0;
-  CHECK_THROWS_WITH(FluidTop(q), "A: expected a finite value > 0, got 0");
-  q = {};
-  q.mu = -0.1;
-  CHECK_THROWS_WITH(FluidTop(q), "mu: expected a finite value >= 0, got -0.10000000000000001");
-  q = {};
-  q.omega = 0;
-  CHECK_THROWS_WITH(FluidTop(q), "omega: expected a finite value > 0, got 0");
-  q = {};
-  q.R = NAN;
-  CHECK_THROWS_WITH(FluidTop(q), "R: expected a finite value, got nan");
 }

@@ -4,20 +4,20 @@
 
 #include "gyro/ode/cvode.hpp"
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include "gyro/analysis/floquet.hpp"
+#include "support/matchers.hpp"
 
+// The generic model checks (A(t) x is the RHS, the half-period symmetry, the symplectic form, both scalar
+// types, the capabilities, bad parameters) are in tests/models/conformance_test.cpp.
+
+using Catch::Matchers::WithinAbs;
 using gyro::Gyrocompass;
 using gyro::GyrocompassParams;
 using gyro::GyrocompassPhysical;
-
-// every member compiles in both scalar types, and the model has the capabilities Floquet detects
-template class gyro::Gyrocompass<double>;
-template class gyro::Gyrocompass<long double>;
-static_assert(gyro::LinearPeriodicModel<Gyrocompass<double>>);
-static_assert(gyro::HasHalfPeriodSymmetry<Gyrocompass<long double>>);
-static_assert(gyro::HasSymplecticForm<Gyrocompass<double>>);
+using gyro::testing::IsApprox;
 
 namespace {
 // Nondimensional (ω = 1, g = 1) and away from every resonance: 2ν, 2p, ν ± p not integers.
@@ -27,37 +27,38 @@ const GyrocompassParams<double> kBase{1.0, 0.3, 0.8, 0.1, 1.0};
 TEST_CASE("the paper's example gives mu = 0.097 and a 4-minute circulation period", "[models][gyrocompass]") {
   // 30 kn, T_c = 4 min, φ = 70° (section 2): μ = v/(RU cos φ) = 15.433/(6.371e6 · 7.292e-5 · 0.342) = 0.0971
   const auto q = Gyrocompass<double>::params_of(GyrocompassPhysical{});
-  CHECK(std::abs(q.mu - 0.097) < 5e-4);  // the paper prints three decimals
-  CHECK(std::abs(q.mu - 15.4333333333333 / (6.371e6 * 7.2921150e-5 * std::cos(70 * std::numbers::pi / 180))) < 1e-12);
-  CHECK(std::abs(q.omega - 2 * std::numbers::pi / 240) < 1e-15);
-  CHECK(std::abs(q.nu - std::sqrt(9.81 / 6.371e6)) < 1e-18);  // g = ν²R
+  CHECK_THAT(q.mu, WithinAbs(0.097, 5e-4));  // the paper prints three decimals
+  const double mu_exact = 15.4333333333333 / (6.371e6 * 7.2921150e-5 * std::cos(70 * std::numbers::pi / 180));
+  CHECK_THAT(q.mu, WithinAbs(mu_exact, 1e-12));
+  CHECK_THAT(q.omega, WithinAbs(2 * std::numbers::pi / 240, 1e-15));
+  CHECK_THAT(q.nu, WithinAbs(std::sqrt(9.81 / 6.371e6), 1e-18));  // g = ν²R
 }
 
-TEST_CASE("the right-hand side is A(t) x with A from (2.5)", "[models][gyrocompass]") {
-  const Gyrocompass<double> m(kBase);
-  const Gyrocompass<double>::State x(0.3, -1.2, 0.7, 2.1);
-  for (double t : {0.0, 0.4, 2.5, 5.1}) {
-    Gyrocompass<double>::State dx;
-    m.rhs(t, x, dx);
-    CHECK((dx - m.A(t) * x).lpNorm<Eigen::Infinity>() < 1e-15);
-    // (2.1) written out: x1′ = g x2 − μω sin ωt x4, …
-    const double f = 0.1 * std::sin(t);
-    CHECK(std::abs(dx[0] - (x[1] - f * x[3])) < 1e-15);
-    CHECK(std::abs(dx[1] - (-0.09 * x[0] - f * x[2])) < 1e-15);
-    CHECK(std::abs(dx[2] - (-0.64 * x[3] + f * x[1])) < 1e-15);
-    CHECK(std::abs(dx[3] - (x[2] + f * x[0])) < 1e-15);
-  }
-}
-
-TEST_CASE("A(t) has the half-period symmetry and is Hamiltonian for the declared form", "[models][gyrocompass]") {
-  const Gyrocompass<double> m(kBase);
-  const auto S = m.half_period_symmetry();
-  const auto J = m.symplectic_form();
-  for (double t : {0.0, 0.3, 1.7, 4.0}) {
-    CHECK((S * m.A(t + m.period() / 2) * S - m.A(t)).lpNorm<Eigen::Infinity>() < 1e-15);
-    CHECK((m.A(t).transpose() * J + J * m.A(t)).lpNorm<Eigen::Infinity>() < 1e-15);
-  }
-  CHECK((S * S - Eigen::Matrix4d::Identity()).norm() == 0);
+TEMPLATE_TEST_CASE("the right-hand side is (2.1) written out, in both scalar types", "[models][gyrocompass]", double,
+                   long double) {
+  // (2.1) with g = ω = 1, ν = 0.3, p = 0.8, μ = 0.1: x1′ = g x2 − μω sin ωt x4, x2′ = −(ν²/g) x1 − μω sin ωt x3,
+  // x3′ = −(p²/g) x4 + μω sin ωt x2, x4′ = g x3 + μω sin ωt x1. Each component is a sum of two products below
+  // 1.5 in size: 4 ulps of the scalar type (8.9e-16 in double, 4.3e-19 in long double; the former checks
+  // allowed 1e-15 and, in long double at x = (1, 0, 0, 0), 1e-18).
+  using S = TestType;
+  using M = Gyrocompass<S>;
+  const S g = 1, nu = S(0.3L), p = S(0.8L), mu = S(0.1L), omega = 1;
+  const M m(GyrocompassParams<S>{g, nu, p, mu, omega});
+  const S tol = 4 * std::numeric_limits<S>::epsilon();
+  using State = typename M::State;
+  for (const State& x : {State(S(0.3L), S(-1.2L), S(0.7L), S(2.1L)), State(1, 0, 0, 0)})
+    for (S t : {S(0), S(0.4L), S(0.5L), S(2.5L), S(5.1L)}) {
+      State dx;
+      m.rhs(t, x, dx);
+      const S f = mu * omega * std::sin(omega * t);
+      const State expected(g * x[1] - f * x[3], -(nu * nu / g) * x[0] - f * x[2], -(p * p / g) * x[3] + f * x[1],
+                           g * x[2] + f * x[0]);
+      CAPTURE(t);
+      CHECK_THAT(dx, IsApprox(expected, tol));
+    }
+  // T = 2π/ω, to the rounding of 2π in the scalar type
+  const double eps = static_cast<double>(std::numeric_limits<S>::epsilon());
+  CHECK_THAT(static_cast<double>(m.period() - 2 * std::numbers::pi_v<S>), WithinAbs(0, eps));
 }
 
 TEST_CASE("the monodromy matrix has det 1, a palindromic polynomial and is symplectic", "[models][gyrocompass]") {
@@ -68,14 +69,14 @@ TEST_CASE("the monodromy matrix has det 1, a palindromic polynomial and is sympl
     q.mu = mu;
     const auto r = gyro::floquet(Gyrocompass<double>(q));
     CAPTURE(mu);
-    CHECK(std::abs(r.W.determinant() - 1) < kResidual);
+    CHECK_THAT(r.W.determinant(), WithinAbs(1, kResidual));
     CHECK(r.liouville_residual < kResidual);
     CHECK(r.palindromy_residual < kResidual);
     CHECK(r.symplecticity_residual < kResidual);
   }
   // the paper's example in SI units (entries of W from 1e-4 to 1e4): the invariants are scale-free
   const auto ex = gyro::floquet(Gyrocompass<double>::from_physical(GyrocompassPhysical{}));
-  CHECK(std::abs(ex.W.determinant() - 1) < 1e-10);
+  CHECK_THAT(ex.W.determinant(), WithinAbs(1, 1e-10));
   CHECK(ex.palindromy_residual < 1e-10);
 }
 
@@ -87,8 +88,8 @@ TEST_CASE("the invariants a and b are even in mu", "[models][gyrocompass]") {
     qm.mu = -mu;
     const auto ip = gyro::floquet(Gyrocompass<double>(qp)).invariants;
     const auto im = gyro::floquet(Gyrocompass<double>(qm)).invariants;
-    CHECK(std::abs(ip.a - im.a) < 1e-12);  // integration error of tr W
-    CHECK(std::abs(ip.b - im.b) < 1e-12);
+    CHECK_THAT(ip.a, WithinAbs(im.a, 1e-12));  // integration error of tr W
+    CHECK_THAT(ip.b, WithinAbs(im.b, 1e-12));
   }
 }
 
@@ -98,56 +99,12 @@ TEST_CASE("the invariants do not depend on g (a diagonal similarity removes it)"
   q2.g = 9.81;
   const auto i1 = gyro::floquet(Gyrocompass<double>(kBase)).invariants;
   const auto i2 = gyro::floquet(Gyrocompass<double>(q2)).invariants;
-  CHECK(std::abs(i1.a - i2.a) < 1e-11);
-  CHECK(std::abs(i1.b - i2.b) < 1e-11);
-}
-
-TEST_CASE("the model instantiates in long double", "[models][gyrocompass][long double]") {
-  const Gyrocompass<long double> m(GyrocompassParams<long double>{1, 0.3L, 0.8L, 0.1L, 1});
-  Gyrocompass<long double>::State x(1, 0, 0, 0), dx;
-  m.rhs(0.5L, x, dx);
-  CHECK(std::abs(static_cast<double>(dx[3] - 0.1L * std::sin(0.5L))) < 1e-18);
-  CHECK(std::abs(m.period() - 2 * std::numbers::pi_v<long double>) < 1e-18L);
+  CHECK_THAT(i1.a, WithinAbs(i2.a, 1e-11));
+  CHECK_THAT(i1.b, WithinAbs(i2.b, 1e-11));
 }
 
 TEST_CASE("the compass frequency follows from P, l, s, B and eps0 (1.4)", "[models][gyrocompass]") {
-  CHECK(std::abs(gyro::compass_frequency(100, 0.01, 4, 5, std::numbers::pi / 6) - 2.0 / 5.0) < 1e-15);
-  CHECK_THROWS_WITH(gyro::compass_frequency(100, 0.01, 4, 0, 1), "B: expected a finite value > 0, got 0");
-  CHECK_THROWS_WITH(gyro::compass_frequency(100, 0.01, 4, 5, -0.5), "eps0: expected sin(eps0) > 0, got -0.5");
-}
-
-TEST_CASE("bad gyrocompass parameters are rejected with named errors", "[models][gyrocompass][errors]") {
-  auto q = kBase;
-  q.nu = 0;
-  CHECK_THROWS_WITH(Gyrocompass<double>(q), "nu: expected a finite value > 0, got 0");
-  q = kBase;
-  q.omega = -1;
-  CHECK_THROWS_WITH(Gyrocompass<double>(q), "omega: expected a finite value > 0, got -1");
-  q = kBase;
-  q.p = std::nan("");
-  CHECK_THROWS_WITH(Gyrocompass<double>(q), "p: expected a finite value > 0, got nan");
-  q = kBase;
-  q.mu = INFINITY;
-  CHECK_THROWS_WITH(Gyrocompass<double>(q), "mu: expected a finite value, got inf");
-  q = kBase;
-  q.g = 0;
-  CHECK_THROWS_WITH(Gyrocompass<double>(q), "g: expected a finite value > 0, got 0");
-
-  GyrocompassPhysical ph;
-  ph.latitude_deg = 90;
-  CHECK_THROWS_WITH(Gyrocompass<double>::from_physical(ph), "latitude_deg: expected |latitude_deg| < 90, got 90");
-  ph = {};
-  ph.latitude_deg = -91;
-  CHECK_THROWS_WITH(Gyrocompass<double>::from_physical(ph), "latitude_deg: expected |latitude_deg| < 90, got -91");
-  ph = {};
-  ph.circulation_min = 0;
-  CHECK_THROWS_WITH(Gyrocompass<double>::from_physical(ph), "circulation_min: expected a finite value > 0, got 0");
-  ph = {};
-  ph.speed_kn = -3;
-  CHECK_THROWS_WITH(Gyrocompass<double>::from_physical(ph), "speed_kn: expected a finite value >= 0, got -3");
-  ph = {};
-  ph.p = 0;
-  CHECK_THROWS_WITH(Gyrocompass<double>::from_physical(ph), "p: expected a finite value > 0, got 0");
+  CHECK_THAT(gyro::compass_frequency(100, 0.01, 4, 5, std::numbers::pi / 6), WithinAbs(2.0 / 5.0, 1e-15));
 }
 
 TEST_CASE("at the paper's example the verdict agrees across paths, drivers and precisions",
@@ -171,7 +128,7 @@ TEST_CASE("at the paper's example the verdict agrees across paths, drivers and p
   const auto lr = gyro::floquet(m.cast<long double>(), ld);
   CHECK(half.stability == gyro::Stability::real_pair);
   CHECK(half.max_abs_multiplier > 1.4);
-  CHECK(std::abs(gyro::floquet(m, full).max_abs_multiplier - half.max_abs_multiplier) < 1e-10);
-  CHECK(std::abs(gyro::floquet(m, cv).max_abs_multiplier - half.max_abs_multiplier) < 1e-8);  // CVODE at 1e-12
-  CHECK(std::abs(static_cast<double>(lr.max_abs_multiplier) - half.max_abs_multiplier) < 1e-10);
+  CHECK_THAT(gyro::floquet(m, full).max_abs_multiplier, WithinAbs(half.max_abs_multiplier, 1e-10));
+  CHECK_THAT(gyro::floquet(m, cv).max_abs_multiplier, WithinAbs(half.max_abs_multiplier, 1e-8));  // CVODE at 1e-12
+  CHECK_THAT(static_cast<double>(lr.max_abs_multiplier), WithinAbs(half.max_abs_multiplier, 1e-10));
 }

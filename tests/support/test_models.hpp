@@ -1,5 +1,6 @@
 #pragma once
-// Models with exact solutions, for the driver tests.
+// Models with exact solutions, for the driver tests (and the capabilities no library model has, for the
+// model conformance suite: a Jacobian, a projection).
 
 #include <Eigen/Core>
 #include <cmath>
@@ -23,6 +24,16 @@ struct HarmonicOscillator {
     return State(std::cos(w * t) * x0[0] + std::sin(w * t) * x0[1] / w,
                  -w * std::sin(w * t) * x0[0] + std::cos(w * t) * x0[1]);
   }
+};
+
+/// The oscillator with the invariant manifold first_integral(x) = level and a projection onto it (the first
+/// integral is a quadratic form, so scaling the state moves it onto the level): the model conformance suite's
+/// HasProjection case.
+template <class S = double>
+struct ProjectedOscillator : HarmonicOscillator<S> {
+  using typename HarmonicOscillator<S>::State;
+  S level = 1;
+  void project(S t, State& x) const { x *= std::sqrt(level / this->first_integral(t, x)); }
 };
 
 /// x' = A x with A = [[-1, 2, 0], [-2, -1, 0], [0, 0, -0.5]]: exp(At) in closed form.
