@@ -1,5 +1,4 @@
-// `gyro gyrocompass`: Floquet stability of the double-rotor gyrocompass in a circulation (seed 001), and
-// `gyro fluid-top`: the cubic of the fluid-filled top (seed 002 fragment).
+// `gyro gyrocompass`: Floquet stability of the double-rotor gyrocompass in a circulation (seed 001).
 //
 // One CSV row per parameter point:
 //   omega,mu,a,b,abs_lambda_max,stable,lambda1_re,lambda1_im,...,lambda4_im,p,kind,criterion_41
@@ -16,36 +15,12 @@
 
 #include "cli/command.hpp"
 #include "cli/csv.hpp"
+#include "cli/range.hpp"
 #include "cli/summary.hpp"
 #include "gyro/analysis/gyrocompass_series.hpp"
 #include "gyro/analysis/resonance.hpp"
-#include "gyro/models/fluid_top.hpp"
 
 namespace {
-
-/// "LO:HI:N" -> GridAxis. @throws InvalidParameter naming the option.
-gyro::GridAxis parse_range(const std::string& option, const std::string& text) {
-  const auto bad = [&] {
-    return gyro::InvalidParameter(option, "LO:HI:N with finite LO < HI and N >= 2", "'" + text + "'");
-  };
-  const auto c1 = text.find(':');
-  const auto c2 = c1 == std::string::npos ? c1 : text.find(':', c1 + 1);
-  if (c2 == std::string::npos) throw bad();
-  gyro::GridAxis g;
-  try {
-    std::size_t used = 0;
-    g.lo = std::stod(text.substr(0, c1), &used);
-    if (used != c1) throw bad();
-    g.hi = std::stod(text.substr(c1 + 1, c2 - c1 - 1), &used);
-    if (used != c2 - c1 - 1) throw bad();
-    g.n = std::stoi(text.substr(c2 + 1), &used);
-    if (used != text.size() - c2 - 1) throw bad();
-  } catch (const std::logic_error&) {
-    throw bad();
-  }
-  if (!(std::isfinite(g.lo) && std::isfinite(g.hi) && g.hi > g.lo && g.n >= 2)) throw bad();
-  return g;
-}
 
 struct Options {
   double g = 1, nu = 0.3, mu = 0.1, omega = 1;
@@ -88,9 +63,9 @@ int run_gyrocompass(const Options& o) {
     return v;
   };
   std::optional<gyro::GridAxis> omega_axis, p_axis;
-  if (!o.omega_range.empty()) omega_axis = parse_range("omega-range", o.omega_range), omegas = axis_values(*omega_axis);
-  if (!o.mu_range.empty()) mus = axis_values(parse_range("mu-range", o.mu_range));
-  if (!o.p_range.empty()) p_axis = parse_range("p-range", o.p_range), ps = axis_values(*p_axis);
+  if (!o.omega_range.empty()) omega_axis = gyro::cli::parse_range("omega-range", o.omega_range), omegas = axis_values(*omega_axis);
+  if (!o.mu_range.empty()) mus = axis_values(gyro::cli::parse_range("mu-range", o.mu_range));
+  if (!o.p_range.empty()) p_axis = gyro::cli::parse_range("p-range", o.p_range), ps = axis_values(*p_axis);
   if (omegas.front() <= 0)
     throw gyro::InvalidParameter("omega-range", "LO > 0", gyro::detail::format_value(omegas.front()));
   if (ps.front() <= 0) throw gyro::InvalidParameter("p-range", "LO > 0", gyro::detail::format_value(ps.front()));
@@ -208,61 +183,6 @@ const bool registered_gyrocompass = gyro::cli::register_command(
        sub.add_option("--out", o->out, "CSV output (- = stdout)")->capture_default_str();
        sub.add_option("--summary", o->summary, "write the summary as JSON");
        return [o] { return run_gyrocompass(*o); };
-     }});
-
-struct FluidOptions {
-  gyro::FluidTopParams q;
-  std::string omega_range;
-  std::string out = "-";
-};
-
-int run_fluid_top(const FluidOptions& o) {
-  std::vector<double> omegas{o.q.omega};
-  if (!o.omega_range.empty()) {
-    const auto ax = parse_range("omega-range", o.omega_range);
-    omegas.clear();
-    for (int i = 0; i < ax.n; ++i) omegas.push_back(ax[i]);
-  }
-  std::vector<gyro::FluidTop> tops;
-  for (double w : omegas) {
-    auto q = o.q;
-    q.omega = w;
-    tops.emplace_back(q);  // validates every point before writing
-  }
-  gyro::cli::CsvWriter csv(o.out, {"omega", "stable", "discriminant", "root1_re", "root1_im", "root2_re", "root2_im",
-                                   "root3_re", "root3_im", "sleeping_top_margin"});
-  for (const auto& t : tops) {
-    const auto r = t.cubic_roots();
-    csv.row({t.params().omega, t.stable() ? 1.0 : 0.0, t.discriminant(), r[0].real(), r[0].imag(), r[1].real(),
-             r[1].imag(), r[2].real(), r[2].imag(), t.sleeping_top_margin()});
-  }
-  csv.flush();
-  if (tops.size() == 1) {
-    gyro::cli::Summary s;
-    s.add("model", "fluid-filled top, sleeping motion (seed 002 fragment)");
-    s.add("verdict", tops[0].stable() ? "stable (three real roots)" : "unstable (complex roots)");
-    s.add("discriminant", tops[0].discriminant());
-    s.add("sleeping-top margin (C+C2)^2 w^2 - 4AR", tops[0].sleeping_top_margin());
-    std::cerr << "gyro fluid-top summary:\n";
-    s.print(std::cerr);
-  }
-  return gyro::cli::kExitOk;
-}
-
-const bool registered_fluid_top = gyro::cli::register_command(
-    {"fluid-top", "the cubic of the fluid-filled top and its stability verdict (seed 002 fragment)",
-     [](CLI::App& sub) -> gyro::cli::RunFn {
-       auto o = std::make_shared<FluidOptions>();
-       sub.add_option("--A", o->q.A, "equatorial moment of the shell")->capture_default_str();
-       sub.add_option("--C", o->q.C, "polar moment of the shell")->capture_default_str();
-       sub.add_option("--A2", o->q.A2, "equatorial moment of the fluid")->capture_default_str();
-       sub.add_option("--C2", o->q.C2, "polar moment of the fluid")->capture_default_str();
-       sub.add_option("--mu", o->q.mu, "cavity parameter mu >= 0")->capture_default_str();
-       sub.add_option("--R", o->q.R, "gravity-moment parameter")->capture_default_str();
-       sub.add_option("--omega", o->q.omega, "spin rate [rad/s]")->capture_default_str();
-       sub.add_option("--omega-range", o->omega_range, "grid in omega: LO:HI:N");
-       sub.add_option("--out", o->out, "CSV output (- = stdout)")->capture_default_str();
-       return [o] { return run_fluid_top(*o); };
      }});
 
 }  // namespace

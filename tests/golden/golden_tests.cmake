@@ -33,3 +33,7 @@ gyro_golden_test(gyrocompass 1e-7 1e-7 gyrocompass --omega-range 0.5:1.5:5 --mu-
 # components that pass through zero.
 gyro_golden_test(horizon 1e-7 1e-10 horizon --speed 10 --manoeuvre turn --manoeuvre-start 1800 --delta 1e-4
                  --start steady --t-end 10800 --dt-out 900)
+# Fluid-filled top over a spin-rate grid through the stability boundary: closed-form coefficients and the
+# eigenvalues of a 3x3 companion matrix, accurate to ~1e-14 relative; roots at a double root (the boundary)
+# move as the square root of round-off, so the grid avoids it and atol 1e-9 covers the imaginary parts near 0.
+gyro_golden_test(fluid-top 1e-10 1e-9 fluid-top --omega-range 0.5:4:8)
