@@ -9,9 +9,13 @@
 #include <numbers>
 
 #include "gyro/models/gyrocompass.hpp"
+#include "support/matchers.hpp"
 
+using Catch::Matchers::WithinAbs;
+using Catch::Matchers::WithinRel;
 using gyro::FloquetOptions;
 using gyro::Stability;
+using gyro::testing::IsApprox;
 
 namespace {
 
@@ -90,16 +94,16 @@ TEST_CASE("the Floquet code reproduces the Mathieu transition curves from the ch
   // A&S Table 20.1, q = 5: a0 −5.80004602, b1 −5.79008060, a1 1.85818754, b2 2.09946045, a2 7.44910974;
   // q = 10: a0 −13.93697996, b1 −13.93655248, a1 −2.39914240, b2 −2.38215824, a2 7.71736985.
   constexpr double kTableRounding = 5.1e-9;  // half a unit in the 8th decimal
-  CHECK(std::abs(rows[2].a0 - -5.80004602) < kTableRounding);
-  CHECK(std::abs(rows[2].b1 - -5.79008060) < kTableRounding);
-  CHECK(std::abs(rows[2].a1 - 1.85818754) < kTableRounding);
-  CHECK(std::abs(rows[2].b2 - 2.09946045) < kTableRounding);
-  CHECK(std::abs(rows[2].a2 - 7.44910974) < kTableRounding);
-  CHECK(std::abs(rows[3].a0 - -13.93697996) < kTableRounding);
-  CHECK(std::abs(rows[3].b1 - -13.93655248) < kTableRounding);
-  CHECK(std::abs(rows[3].a1 - -2.39914240) < kTableRounding);
-  CHECK(std::abs(rows[3].b2 - -2.38215824) < kTableRounding);
-  CHECK(std::abs(rows[3].a2 - 7.71736985) < kTableRounding);
+  CHECK_THAT(rows[2].a0, WithinAbs(-5.80004602, kTableRounding));
+  CHECK_THAT(rows[2].b1, WithinAbs(-5.79008060, kTableRounding));
+  CHECK_THAT(rows[2].a1, WithinAbs(1.85818754, kTableRounding));
+  CHECK_THAT(rows[2].b2, WithinAbs(2.09946045, kTableRounding));
+  CHECK_THAT(rows[2].a2, WithinAbs(7.44910974, kTableRounding));
+  CHECK_THAT(rows[3].a0, WithinAbs(-13.93697996, kTableRounding));
+  CHECK_THAT(rows[3].b1, WithinAbs(-13.93655248, kTableRounding));
+  CHECK_THAT(rows[3].a1, WithinAbs(-2.39914240, kTableRounding));
+  CHECK_THAT(rows[3].b2, WithinAbs(-2.38215824, kTableRounding));
+  CHECK_THAT(rows[3].a2, WithinAbs(7.71736985, kTableRounding));
 
   // DOP853 at rtol 1e-12 gives tr W to ~1e-12·|W|; dtrW/dδ ~ |W|·T, so δ is located to ~1e-12: 1e-9 is the
   // acceptance bound with three decades of margin.
@@ -107,11 +111,11 @@ TEST_CASE("the Floquet code reproduces the Mathieu transition curves from the ch
   for (const Row& r : rows) {
     const double eps = r.q / 2;
     CAPTURE(r.q);
-    CHECK(std::abs(transition_delta(eps, r.a0 / 4, 2, 1e-6) - r.a0 / 4) < kDeltaTol);
-    CHECK(std::abs(transition_delta(eps, r.b2 / 4, 2, 1e-6) - r.b2 / 4) < kDeltaTol);
-    CHECK(std::abs(transition_delta(eps, r.a2 / 4, 2, 1e-6) - r.a2 / 4) < kDeltaTol);
-    CHECK(std::abs(transition_delta(eps, r.b1 / 4, -2, 1e-6) - r.b1 / 4) < kDeltaTol);
-    CHECK(std::abs(transition_delta(eps, r.a1 / 4, -2, 1e-6) - r.a1 / 4) < kDeltaTol);
+    CHECK_THAT(transition_delta(eps, r.a0 / 4, 2, 1e-6), WithinAbs(r.a0 / 4, kDeltaTol));
+    CHECK_THAT(transition_delta(eps, r.b2 / 4, 2, 1e-6), WithinAbs(r.b2 / 4, kDeltaTol));
+    CHECK_THAT(transition_delta(eps, r.a2 / 4, 2, 1e-6), WithinAbs(r.a2 / 4, kDeltaTol));
+    CHECK_THAT(transition_delta(eps, r.b1 / 4, -2, 1e-6), WithinAbs(r.b1 / 4, kDeltaTol));
+    CHECK_THAT(transition_delta(eps, r.a1 / 4, -2, 1e-6), WithinAbs(r.a1 / 4, kDeltaTol));
   }
 }
 
@@ -123,7 +127,7 @@ TEST_CASE("Mathieu points inside and outside the first tongue get the right verd
   CHECK(in.multipliers[0].real() < -1);  // the 4π-periodic tongue: negative real multiplier
   const auto out = gyro::floquet(Mathieu{0.8, 1.0});
   CHECK(out.stability == Stability::stable);
-  CHECK(std::abs(out.max_abs_multiplier - 1) < 1e-10);  // |λ| = 1 to the integration accuracy
+  CHECK_THAT(out.max_abs_multiplier, WithinAbs(1, 1e-10));  // |λ| = 1 to the integration accuracy
 }
 
 TEST_CASE("the monodromy of a constant system is exp(A T)", "[analysis][floquet]") {
@@ -132,15 +136,15 @@ TEST_CASE("the monodromy of a constant system is exp(A T)", "[analysis][floquet]
   const auto r = gyro::floquet(Mathieu{w * w, 0});
   Eigen::Matrix2d exact;
   exact << std::cos(w * T), std::sin(w * T) / w, -w * std::sin(w * T), std::cos(w * T);
-  CHECK((r.W - exact).lpNorm<Eigen::Infinity>() < 1e-11);  // rtol 1e-12 over 0.7 periods of oscillation
-  CHECK(std::abs(std::abs(std::arg(r.multipliers[0])) - std::abs(std::remainder(w * T, 2 * kPi))) < 1e-11);
-  CHECK(std::abs(r.exponents[0].real()) < 1e-12);
+  CHECK_THAT(r.W, IsApprox(exact, 1e-11));  // rtol 1e-12 over 0.7 periods of oscillation
+  CHECK_THAT(std::abs(std::arg(r.multipliers[0])), WithinAbs(std::abs(std::remainder(w * T, 2 * kPi)), 1e-11));
+  CHECK_THAT(r.exponents[0].real(), WithinAbs(0, 1e-12));
 }
 
 TEST_CASE("det W equals exp of the integrated trace for a non-conservative system (Liouville)", "[analysis][floquet]") {
   const auto r = gyro::floquet(Damped{});
   const double expected = std::exp(-0.3 * 2 * kPi);
-  CHECK(std::abs(r.W.determinant() / expected - 1) < 1e-11);  // DOP853 at rtol 1e-12
+  CHECK_THAT(r.W.determinant(), WithinRel(expected, 1e-11));  // DOP853 at rtol 1e-12
   CHECK(r.liouville_residual < 1e-11);
   CHECK_FALSE(r.palindromic_verdict);       // det W ≠ 1: not palindromic, the modulus decides
   CHECK(r.stability == Stability::stable);  // |λ| < 1: damped
@@ -152,7 +156,8 @@ TEST_CASE("the half-period fast path gives the same monodromy as the full period
   FloquetOptions full;
   full.use_half_period_symmetry = false;
   const auto Wh = gyro::monodromy(m), Wf = gyro::monodromy(m, full);
-  CHECK((Wh - Wf).lpNorm<Eigen::Infinity>() < 1e-11 * Wf.lpNorm<Eigen::Infinity>());  // two rtol-1e-12 paths
+  const double tol = 1e-11 * Wf.lpNorm<Eigen::Infinity>();  // two rtol-1e-12 paths
+  CHECK_THAT(Wh, IsApprox(Wf, tol));
 }
 
 TEST_CASE("any driver of the common interface gives the monodromy matrix", "[analysis][floquet][drivers]") {
@@ -160,11 +165,11 @@ TEST_CASE("any driver of the common interface gives the monodromy matrix", "[ana
   const auto ref = gyro::monodromy(m);
   gyro::BasicFloquetOptions<gyro::CvodeOptions> cv;  // Adams
   cv.driver.tolerances = {1e-11, 1e-13, {}};
-  CHECK((gyro::monodromy(m, cv) - ref).lpNorm<Eigen::Infinity>() < 1e-7);  // global error ~ 100·rtol·|W|
+  CHECK_THAT(gyro::monodromy(m, cv), IsApprox(ref, 1e-7));  // global error ~ 100·rtol·|W|
   gyro::BasicFloquetOptions<gyro::ArkodeOptions> ark;
   ark.driver.table = gyro::ArkodeOptions::Table::verner_8_5_6;
   ark.driver.tolerances = {1e-11, 1e-13, {}};
-  CHECK((gyro::monodromy(m, ark) - ref).lpNorm<Eigen::Infinity>() < 1e-7);
+  CHECK_THAT(gyro::monodromy(m, ark), IsApprox(ref, 1e-7));
   // and the long double path agrees with the double one
   const gyro::Gyrocompass<long double> ml = m.cast<long double>();
   FloquetOptions ol;
@@ -173,7 +178,7 @@ TEST_CASE("any driver of the common interface gives the monodromy matrix", "[ana
   d.tolerances.atol = 1e-17;
   ol.driver = d;
   const auto Wl = gyro::monodromy(ml, ol);
-  CHECK((Wl.cast<double>() - ref).lpNorm<Eigen::Infinity>() < 1e-11);
+  CHECK_THAT(Wl.cast<double>().eval(), IsApprox(ref, 1e-11));
 }
 
 TEST_CASE("the quartic verdict classifies real pairs and complex quadruplets", "[analysis][floquet]") {
