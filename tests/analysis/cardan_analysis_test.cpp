@@ -7,6 +7,8 @@
 #include "gyro/analysis/marked_points.hpp"
 #include "gyro/ode/dop853.hpp"
 
+using Catch::Matchers::WithinAbs;
+using Catch::Matchers::WithinRel;
 using gyro::CardanGyro;
 using gyro::CardanInitial;
 using gyro::CardanParameters;
@@ -59,9 +61,9 @@ TEST_CASE("the kinematic trajectory returns after T = 2pi/(omega Phi0), open and
     // a closed line comes back to α0; an open one comes back after one full turn of α
     const double dalpha = r.x[0] - c.alpha0, turns = std::round(dalpha / (2 * M_PI));
     CHECK(std::abs(turns) == (c.open ? 1.0 : 0.0));
-    CHECK(std::abs(dalpha - 2 * M_PI * turns) < 1e-10 * 2 * M_PI);  // rtol 1e-14 over one period
-    CHECK(std::abs(r.x[1] - c.beta0) < 1e-10);
-    CHECK(std::abs(kin.first_integral(T, r.x) - Phi0) < 1e-12);
+    CHECK_THAT(dalpha, WithinAbs(2 * M_PI * turns, 1e-10 * 2 * M_PI));  // rtol 1e-14 over one period
+    CHECK_THAT(r.x[1], WithinAbs(c.beta0, 1e-10));
+    CHECK_THAT(kin.first_integral(T, r.x), WithinAbs(Phi0, 1e-12));
   }
 }
 
@@ -78,7 +80,7 @@ TEST_CASE("the segment time of section 2 holds with the corrected numerator Phi0
   REQUIRE(std::sin(r.x[0]) * std::sin(a0) > 0);
   const int sgn = std::sin(a0) > 0 ? 1 : -1;
   const double t_formula = gyro::kinematic_segment_time(g, Phi0, b0, r.x[1], sgn);
-  CHECK(std::abs(t_formula - t1) < 1e-10 * t1);
+  CHECK_THAT(t_formula, WithinRel(t1, 1e-10));
   // the printed numerator Φ⁰ sin β − κΦ0 is off when a != 0 (documented in docs/cardan.md)
   const double den = g.cos_phi() * std::sqrt(N * N - Phi0 * Phi0);
   const double printed =
@@ -89,10 +91,10 @@ TEST_CASE("the segment time of section 2 holds with the corrected numerator Phi0
 TEST_CASE("the stationary points of Phi have the types section 2 gives", "[analysis][cardan][kinematic]") {
   const CardanGyro<double> g(params(0.3, 1e-3));
   for (const auto& s : gyro::stationary_points(g)) {
-    CHECK(std::abs(g.Phi(s.alpha, s.beta) - s.Phi) < 1e-14);
+    CHECK_THAT(g.Phi(s.alpha, s.beta), WithinAbs(s.Phi, 1e-14));
     if (s.type == gyro::StationaryType::saddle) continue;  // at β = ±π/2 the chart degenerates
-    CHECK(std::abs(g.Phi_alpha(s.alpha, s.beta)) < 1e-14);
-    CHECK(std::abs(g.Phi_beta(s.alpha, s.beta)) < 1e-14);
+    CHECK_THAT(g.Phi_alpha(s.alpha, s.beta), WithinAbs(0, 1e-14));
+    CHECK_THAT(g.Phi_beta(s.alpha, s.beta), WithinAbs(0, 1e-14));
     const double haa = g.Phi_alpha_alpha(s.alpha, s.beta), hbb = g.Phi_beta_beta(s.alpha, s.beta),
                  hab = g.Phi_alpha_beta(s.alpha, s.beta);
     CHECK(haa * hbb - hab * hab > 0);
@@ -136,8 +138,8 @@ TEST_CASE("the nutation ellipse of (3.1) has the corrected semi-axes", "[analysi
     const double a = fo.alpha(t) - p.omega * fo.chi1_star * t, b = fo.beta(t) - p.omega * fo.chi2_star * t;
     amin = std::min(amin, a), amax = std::max(amax, a), bmin = std::min(bmin, b), bmax = std::max(bmax, b);
   }
-  CHECK(std::abs((amax - amin) / 2 - fo.semi_axis_alpha()) < 1e-6 * fo.semi_axis_alpha());
-  CHECK(std::abs((bmax - bmin) / 2 - fo.semi_axis_beta()) < 1e-6 * fo.semi_axis_beta());
+  CHECK_THAT((amax - amin) / 2, WithinRel(fo.semi_axis_alpha(), 1e-6));
+  CHECK_THAT((bmax - bmin) / 2, WithinRel(fo.semi_axis_beta(), 1e-6));
   // the printed α semi-axis ω√(M1²+M2²)/(|A| f0) is not the ellipse's
   const double printed = p.omega * std::hypot(fo.M1, fo.M2) / (std::abs(fo.A) * g.f(0.2));
   CHECK(std::abs(printed - fo.semi_axis_alpha()) > 0.05 * fo.semi_axis_alpha());
@@ -193,9 +195,10 @@ TEST_CASE("(1.10) equals the first-order estimate from (1.8) on the kinematic tr
   // The identity needs cos γ = cos γ0, true on the kinematic trajectory of a balanced gyro.
   const CardanGyro<double> g(params(0, 1e-3));
   const auto ic = CardanInitial::compensating(g, 0.3, 0.2);
+  const double tol = 1e-14 * g.mu() + 1e-17;
   for (const auto& k : kinematic_samples(1e-3, 6.0))
-    CHECK(std::abs(gyro::cos_gamma_error_1_10(g, 0.3, 0.2, k[0], k[1]) -
-                   gyro::cos_gamma_error_estimate(g, ic, k[0], k[1])) < 1e-14 * g.mu() + 1e-17);
+    CHECK_THAT(gyro::cos_gamma_error_1_10(g, 0.3, 0.2, k[0], k[1]),
+               WithinAbs(gyro::cos_gamma_error_estimate(g, ic, k[0], k[1]), tol));
 }
 
 TEST_CASE("(1.10) matches the computed cos(gamma0) - cos(gamma) up to O(mu^2)", "[analysis][cardan][estimates]") {
@@ -273,7 +276,8 @@ TEST_CASE("marked points alternate, are minima and maxima of F, and follow the n
                                if (marks.back().kind == gyro::MarkKind::first) {
                                  // K = 2Pf d²F/dt² at a first-kind point (corrected bracket)
                                  const double K = gyro::energy_function_K(g, ic, e.x[0], e.x[1]);
-                                 CHECK(std::abs(K - 2 * g.P() * g.f(e.x[1]) * d2) < 1e-6 * std::abs(K) + 1e-9);
+                                 const double tol = 1e-6 * std::abs(K) + 1e-9;
+                                 CHECK_THAT(K, WithinAbs(2 * g.P() * g.f(e.x[1]) * d2, tol));
                                }
                              }),
                          o);
@@ -285,7 +289,7 @@ TEST_CASE("marked points alternate, are minima and maxima of F, and follow the n
   // one first-kind point per nutation cycle; the local frequency differs from A by O(ω) = O(μ A)
   const double measured = 2 * M_PI * static_cast<double>(first - 1) / (marks.back().t - marks.front().t);
   INFO("measured nutation frequency " << measured << " vs A = " << A);
-  CHECK(std::abs(measured / A - 1) < 20 * mu);
+  CHECK_THAT(measured, WithinRel(A, 20 * mu));
 }
 
 TEST_CASE("the motion is mirror-symmetric about alpha = j pi where beta_dot = 0 (section 5)", "[analysis][cardan]") {
@@ -295,10 +299,10 @@ TEST_CASE("the motion is mirror-symmetric about alpha = j pi where beta_dot = 0 
     const auto fwd = gyro::integrate_dop853(g, 0.0, x0, 0.8, gyro::NoObserver{}, tight());
     const auto bwd = gyro::integrate_dop853(Reversed{g}, 0.0, x0, 0.8, gyro::NoObserver{}, tight());
     // x(−s) = (2jπ − α(s), β(s), α̇(s), −β̇(s))
-    CHECK(std::abs(bwd.x[0] - (2 * j * M_PI - fwd.x[0])) < 1e-9);
-    CHECK(std::abs(bwd.x[1] - fwd.x[1]) < 1e-9);
-    CHECK(std::abs(bwd.x[2] - fwd.x[2]) < 1e-9 * g.Omega());
-    CHECK(std::abs(bwd.x[3] + fwd.x[3]) < 1e-9 * g.Omega());
+    CHECK_THAT(bwd.x[0], WithinAbs(2 * j * M_PI - fwd.x[0], 1e-9));
+    CHECK_THAT(bwd.x[1], WithinAbs(fwd.x[1], 1e-9));
+    CHECK_THAT(bwd.x[2], WithinAbs(fwd.x[2], 1e-9 * g.Omega()));
+    CHECK_THAT(bwd.x[3], WithinAbs(-fwd.x[3], 1e-9 * g.Omega()));
     // with β̇ ≠ 0 at the crossing (the printed "β = 0" condition) the mirror image is not the motion
     const State y0(j * M_PI, 0.0, 0.37, 0.5);
     const auto f2 = gyro::integrate_dop853(g, 0.0, y0, 0.8, gyro::NoObserver{}, tight());
