@@ -4,8 +4,13 @@
 #include <cmath>
 #include <vector>
 
+#include "support/matchers.hpp"
+
+using Catch::Matchers::WithinAbs;
+using Catch::Matchers::WithinRel;
 using gyro::Gyrocompass;
 using gyro::GyrocompassParams;
+using gyro::testing::IsApprox;
 
 namespace {
 
@@ -15,6 +20,12 @@ const GyrocompassParams<double> kBase{1.3, 0.3, 0.8, 0.0, 1.0};
 /// max |A − B| / max |B| over the entries.
 double rel_err(const Eigen::Matrix4d& A, const Eigen::Matrix4d& B) {
   return (A - B).lpNorm<Eigen::Infinity>() / B.lpNorm<Eigen::Infinity>();
+}
+
+/// Matches A with rel_err(A, B) <= rel_tol: every entry within rel_tol · max |B| of B's (max-abs norm).
+gyro::testing::IsApproxMatcher<Eigen::Matrix4d> IsRelApprox(const Eigen::Matrix4d& B, double rel_tol) {
+  const double abs_tol = rel_tol * B.lpNorm<Eigen::Infinity>();
+  return IsApprox(B, abs_tol);
 }
 
 /// Least-squares slope of log y against log x.
@@ -40,8 +51,8 @@ TEST_CASE("the closed forms X0 (2.9) and X1 (2.10)-(2.11) match the recursion (2
     for (double t : {0.37, 2.9, 6.0, 11.5}) {
       CAPTURE(q.g, q.nu, q.p, t);
       const auto X = gyro::series_terms<1>(m, t);
-      CHECK(rel_err(gyro::gyrocompass_x0(q, t), X[0]) < kClosedFormTol);
-      CHECK(rel_err(gyro::gyrocompass_x1(q, t), X[1]) < kClosedFormTol);
+      CHECK_THAT(gyro::gyrocompass_x0(q, t), IsRelApprox(X[0], kClosedFormTol));
+      CHECK_THAT(gyro::gyrocompass_x1(q, t), IsRelApprox(X[1], kClosedFormTol));
     }
   }
 }
@@ -52,24 +63,24 @@ TEST_CASE("the printed x31 line and the x34 label of (2.10) are OCR slips", "[an
   const Gyrocompass<double> m(kBase);
   const double t = 2.9;
   const auto X = gyro::series_terms<1>(m, t);
-  CHECK(std::abs(X[1](2, 3)) < 1e-14);  // x34 ≡ 0 (diagonal block of X1)
-  CHECK(std::abs(X[1](1, 3)) > 0.1);    // x24 ≠ 0
+  CHECK_THAT(X[1](2, 3), WithinAbs(0, 1e-14));  // x34 ≡ 0 (diagonal block of X1)
+  CHECK(std::abs(X[1](1, 3)) > 0.1);            // x24 ≠ 0
   const auto& q = kBase;
   const double w = q.omega, nu = q.nu, p = q.p, wmn = w - nu, wpn = w + nu;
   const double literal = 1 / (2 * q.g) * (w * nu * wmn - p * p) / (p * wmn * wmn - p * p) *
                              (wmn * std::sin(p * t) - p * std::sin(wmn * t)) -
                          (nu * wpn + p * p) / (wpn * wpn - p * p) * (wpn * std::sin(p * t) - p * std::sin(wpn * t));
   CHECK(std::abs(literal - X[1](2, 0)) > 1e-3 * std::abs(X[1](2, 0)));
-  CHECK(std::abs(gyro::gyrocompass_x1(q, t)(2, 0) - X[1](2, 0)) < 1e-12);
+  CHECK_THAT(gyro::gyrocompass_x1(q, t)(2, 0), WithinAbs(X[1](2, 0), 1e-12));
 }
 
 TEST_CASE("W1 and W2 in closed form match the recursion at t = T", "[analysis][series]") {
   const Gyrocompass<double> m(kBase);
   const auto X = gyro::series_terms<2>(m, m.period());
   const auto w = gyro::gyrocompass_w1_w2(kBase);
-  CHECK(rel_err(w[0], X[1]) < 1e-11);  // rtol 1e-12 reference
-  CHECK(rel_err(w[1], X[2]) < 1e-11);
-  CHECK(rel_err(w[0], gyro::gyrocompass_x1(kBase, m.period())) < 1e-12);  // two closed forms agree
+  CHECK_THAT(w[0], IsRelApprox(X[1], 1e-11));  // rtol 1e-12 reference
+  CHECK_THAT(w[1], IsRelApprox(X[2], 1e-11));
+  CHECK_THAT(w[0], IsRelApprox(gyro::gyrocompass_x1(kBase, m.period()), 1e-12));  // two closed forms agree
 }
 
 TEST_CASE("the paper's (3.3)-(3.4) are the invariants of the truncated W0 + mu W1", "[analysis][series]") {
@@ -77,12 +88,12 @@ TEST_CASE("the paper's (3.3)-(3.4) are the invariants of the truncated W0 + mu W
     const auto paper = gyro::gyrocompass_invariants_paper(q);
     const auto corr = gyro::gyrocompass_invariants_corrected(q);
     const auto w = gyro::gyrocompass_w1_w2(q);
-    CHECK(std::abs(paper.a0 - corr.a0) < 1e-14);  // the μ⁰ terms are right
-    CHECK(std::abs(paper.b0 - corr.b0) < 1e-14);
+    CHECK_THAT(paper.a0, WithinAbs(corr.a0, 1e-14));  // the μ⁰ terms are right
+    CHECK_THAT(paper.b0, WithinAbs(corr.b0, 1e-14));
     CHECK(paper.a2 == 0);            // printed: no μ² term in a
     CHECK(std::abs(corr.a2) > 0.1);  // but tr W2 ≠ 0
     // printed b2 = −tr(W1²)/4: the X2 contribution is missing
-    CHECK(std::abs(paper.b2 + (w[0] * w[0]).trace() / 4) < 1e-12 * std::abs(paper.b2));
+    CHECK_THAT(paper.b2, WithinRel(-(w[0] * w[0]).trace() / 4, 1e-12));
     CHECK(std::abs(paper.b2 - corr.b2) > 0.1);
   }
 }
@@ -104,10 +115,10 @@ TEST_CASE("the corrected O(mu^2) invariants err like mu^4, the printed ones like
     eb_p.push_back(num.b - paper.at(mu).b);
   }
   // the next term is c4 μ⁴ + c6 μ⁶: over this range the fitted slope is within 0.1 of 4
-  CHECK(std::abs(loglog_slope(mus, ea_c) - 4) < 0.1);
-  CHECK(std::abs(loglog_slope(mus, eb_c) - 4) < 0.1);
-  CHECK(std::abs(loglog_slope(mus, ea_p) - 2) < 0.1);
-  CHECK(std::abs(loglog_slope(mus, eb_p) - 2) < 0.1);
+  CHECK_THAT(loglog_slope(mus, ea_c), WithinAbs(4, 0.1));
+  CHECK_THAT(loglog_slope(mus, eb_c), WithinAbs(4, 0.1));
+  CHECK_THAT(loglog_slope(mus, ea_p), WithinAbs(2, 0.1));
+  CHECK_THAT(loglog_slope(mus, eb_p), WithinAbs(2, 0.1));
 }
 
 TEST_CASE("the recursion's series sums to the monodromy matrix", "[analysis][series]") {
@@ -123,7 +134,6 @@ TEST_CASE("the recursion's series sums to the monodromy matrix", "[analysis][ser
     pw *= q.mu;
   }
   const auto W = gyro::monodromy(m);
-  const double err = rel_err(sum, W);
-  CHECK(err < 1e-6);
-  CHECK(err > 1e-13);  // a truncated series is not exact: the remainder is visible
+  CHECK_THAT(sum, IsRelApprox(W, 1e-6));
+  CHECK(rel_err(sum, W) > 1e-13);  // a truncated series is not exact: the remainder is visible
 }
