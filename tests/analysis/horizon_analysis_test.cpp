@@ -11,6 +11,8 @@
 #include "gyro/models/horizon_compass.hpp"
 #include "gyro/ode/dop853.hpp"
 
+using Catch::Matchers::WithinAbs;
+using Catch::Matchers::WithinRel;
 using gyro::deg;
 using gyro::EarthParameters;
 using gyro::HorizonCompass;
@@ -77,14 +79,13 @@ gyro::TwoToneFit fit_pulsation(const Record& r, double latitude) {
 TEST_CASE("the constants of (6.6) and (6.7) are 2π/U = 23.934 h, g/(2RU²) = 144.8 and √(g/R)/U = 17.0",
           "[analysis][horizon]") {
   const double U = kEarth.rotation_rate, R = kEarth.radius, g = kEarth.gravity;
-  CHECK(2 * kPi / U / 3600 == Approx(23.934).margin(5e-4));
-  CHECK(g / (2 * R * U * U) == Approx(144.8).margin(0.05));
-  CHECK(std::sqrt(g / R) / U == Approx(17.02).margin(0.005));
+  CHECK_THAT(2 * kPi / U / 3600, WithinAbs(23.934, 5e-4));
+  CHECK_THAT(g / (2 * R * U * U), WithinAbs(144.8, 0.05));
+  CHECK_THAT(std::sqrt(g / R) / U, WithinAbs(17.02, 0.005));
   // (6.6) in hours with the exact constants is the printed formula with 23.934 and 144.8
   const double phi = deg(60), delta = 3e-4;
-  CHECK(gyro::imbalance_pulsation_period(kEarth, phi, delta) / 3600 ==
-        Approx(2 * kPi / U / 3600 / std::abs(std::sin(phi) + g / (2 * R * U * U) * delta / std::cos(phi)))
-            .epsilon(1e-14));
+  const double formula_h = 2 * kPi / U / 3600 / std::abs(std::sin(phi) + g / (2 * R * U * U) * delta / std::cos(phi));
+  CHECK_THAT(gyro::imbalance_pulsation_period(kEarth, phi, delta) / 3600, WithinRel(formula_h, 1e-14));
   CHECK(gyro::pulsation_node_spacing(kEarth, phi, delta) == gyro::imbalance_pulsation_period(kEarth, phi, delta) / 2);
 }
 
@@ -96,7 +97,7 @@ TEST_CASE("inverting (6.6) with the printed 24 h and 144 biases δ by about 1e-5
     const double T_h = gyro::imbalance_pulsation_period(kEarth, phi, delta) / 3600;
     const double delta_printed = (24 / T_h - std::sin(phi)) * std::cos(phi) / 144;
     const double delta_exact = gyro::delta_from_pulsation_period(kEarth, phi, T_h * 3600);
-    CHECK(delta_exact == Approx(delta).epsilon(1e-12));  // the exact inversion is the inverse
+    CHECK_THAT(delta_exact, WithinRel(delta, 1e-12));  // the exact inversion is the inverse
     CHECK(delta_printed - delta > 5e-6);
     CHECK(delta_printed - delta < 2e-5);
   }
@@ -114,9 +115,9 @@ TEST_CASE("on a fixed base at the equator the tilt oscillates at 2π√(R/g) acr
   const double Ts_along = gyro::schuler_period_along_v1(kEarth, kEarth.rotation_rate);
   const Record north = simulate(base, 0, 1e-4, 0, 10 * Ts, 10);
   const Record east = simulate(base, 0, 0, 1e-4, 10 * Ts, 10);
-  CHECK(Ts / 60 == Approx(84.39).margin(0.01));
-  CHECK(period_from_crossings(north.t, north.tilt_n) / Ts == Approx(1).margin(kPeriodTol));
-  CHECK(period_from_crossings(east.t, east.tilt_e) / Ts_along == Approx(1).margin(kPeriodTol));
+  CHECK_THAT(Ts / 60, WithinAbs(84.39, 0.01));
+  CHECK_THAT(period_from_crossings(north.t, north.tilt_n) / Ts, WithinAbs(1, kPeriodTol));
+  CHECK_THAT(period_from_crossings(east.t, east.tilt_e) / Ts_along, WithinAbs(1, kPeriodTol));
   CHECK(period_from_crossings(east.t, east.tilt_e) / Ts - 1 > 1.6e-3);  // the refinement is needed
 }
 
@@ -132,11 +133,11 @@ TEST_CASE("on a fixed base the azimuth pulsates with period 2π/(U sin φ) aroun
     const Record r = simulate(gyro::at_rest<double>(kEarth, {phi, 0}), 0, kArcmin, 0, 3 * kDay);
     const auto f = fit_pulsation(r, phi);
     const double T = 2 * kPi / f.half_difference;
-    CHECK(T / gyro::fixed_base_pulsation_period(kEarth, phi) == Approx(1).margin(1e-3));
-    CHECK(f.half_difference / gyro::refined_pulsation_rate(kEarth, phi, 0) == Approx(1).margin(3e-5));
+    CHECK_THAT(T / gyro::fixed_base_pulsation_period(kEarth, phi), WithinAbs(1, 1e-3));
+    CHECK_THAT(f.half_difference / gyro::refined_pulsation_rate(kEarth, phi, 0), WithinAbs(1, 3e-5));
     const auto modes = gyro::schuler_modes(kEarth, kEarth.rotation_rate * std::cos(phi));
-    CHECK((2 * kPi / f.mean) / gyro::schuler_period(kEarth) == Approx(1).margin(1e-3));
-    CHECK(f.mean / modes.mean() == Approx(1).margin(2e-6));
+    CHECK_THAT((2 * kPi / f.mean) / gyro::schuler_period(kEarth), WithinAbs(1, 1e-3));
+    CHECK_THAT(f.mean / modes.mean(), WithinAbs(1, 2e-6));
   }
 }
 
@@ -153,7 +154,7 @@ TEST_CASE("with imbalance the pulsation period follows (6.6) over 30-75 deg and 
       const Record r = simulate(gyro::at_rest<double>(kEarth, {phi, 0}), delta, kArcmin, 0, 3 * kDay);
       const double T = 2 * kPi / fit_pulsation(r, phi).half_difference;
       const double T66 = gyro::imbalance_pulsation_period(kEarth, phi, delta);
-      CHECK(T / T66 == Approx(1).margin(kFormulaTol));
+      CHECK_THAT(T / T66, WithinAbs(1, kFormulaTol));
       worst = std::max(worst, std::abs(T / T66 - 1));
       if (std::abs(delta) == 1e-3)  // and the imbalance is seen: T moves by > 10 % from the δ = 0 period
         CHECK(std::abs(T / gyro::fixed_base_pulsation_period(kEarth, phi) - 1) > 0.1);
@@ -192,7 +193,7 @@ TEST_CASE("nodes of the azimuth pulsation recur every T/2", "[analysis][horizon]
       nodes.push_back(tn);
     }
   REQUIRE(nodes.size() >= 5);
-  for (std::size_t k = 1; k < nodes.size(); ++k) CHECK((nodes[k] - nodes[k - 1]) / half_T == Approx(1).margin(0.005));
+  for (std::size_t k = 1; k < nodes.size(); ++k) CHECK_THAT((nodes[k] - nodes[k - 1]) / half_T, WithinAbs(1, 0.005));
 }
 
 TEST_CASE("after a speed change on an east-west course the antinode drift follows (6.7) within 10 %",
@@ -223,10 +224,10 @@ TEST_CASE("after a speed change on an east-west course the antinode drift follow
       const double v1_before = kEarth.rotation_rate * std::cos(phi) + sign * V0 / R;
       const double v1_after = kEarth.rotation_rate * std::cos(phi) + sign * V1 / R;
       const double expected = gyro::antinode_drift(kEarth, phi, delta, (V1 - V0) / R / v1_before);
-      CHECK(drift / expected == Approx(1).margin(kDriftTol));
+      CHECK_THAT(drift / expected, WithinAbs(1, kDriftTol));
       const double refined =
           std::sqrt(kEarth.gravity / R) * delta * (V1 - V0) / R / ((v1_before + v1_after) / 2 * v1_after);
-      CHECK(drift / refined == Approx(1).margin(kRefinedTol));
+      CHECK_THAT(drift / refined, WithinAbs(1, kRefinedTol));
     }
 }
 
@@ -340,12 +341,15 @@ TEST_CASE("the linearised models follow the nonlinear compass, and the θv1 term
     CHECK(ideal[0] > 0.01);
     CHECK(ideal[0] < 0.03);
     CHECK(ideal[1] < 1e-5);
-    CHECK(ideal_small[1] == Approx(ideal[1] / 10).epsilon(0.2));  // O(α): a tenth of the tilt, a tenth of it
+    // 20 % of the expected value (WithinRel would take 20 % of the larger of the two)
+    const double tenth = ideal[1] / 10, tenth_tol = 0.2 * tenth;
+    CHECK_THAT(ideal_small[1], WithinAbs(tenth, tenth_tol));  // O(α): a tenth of the tilt, a tenth of it
     const auto imb = compare(base, 1e-4, kArcmin), imb_small = compare(base, 1e-4, kArcmin / 10);
     CAPTURE(imb[0], imb[1], imb_small[1]);
     CHECK(imb[0] < 0.03);
     CHECK(imb[1] < 0.01);
-    CHECK(imb_small[1] == Approx(imb[1]).epsilon(0.1));  // not an amplitude effect
+    const double imb_tol = 0.1 * imb[1];  // 10 % of the expected value, as above
+    CHECK_THAT(imb_small[1], WithinAbs(imb[1], imb_tol));  // not an amplitude effect
   }
 }
 
