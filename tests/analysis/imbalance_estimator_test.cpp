@@ -12,6 +12,7 @@
 #include "gyro/models/horizon_compass.hpp"
 
 using Catch::Matchers::Contains;
+using Catch::Matchers::WithinAbs;
 using gyro::AzimuthRecord;
 using gyro::deg;
 using gyro::EarthParameters;
@@ -72,8 +73,9 @@ TEST_CASE("the estimator recovers δ from a noiseless 2-day record to the first-
     for (double delta : {1e-5, 1e-4, -3e-4}) {
       INFO("latitude " << lat << ", delta " << delta);
       const auto est = gyro::estimate_imbalance(simulated_record(deg(lat), delta, 2 * kDay), deg(lat));
-      CHECK(std::abs(est.delta - delta) < 2e-7 + 3e-3 * std::abs(delta));
-      CHECK(est.pulsation_period / gyro::imbalance_pulsation_period(kEarth, deg(lat), delta) == Approx(1).margin(2e-3));
+      const double model_error = 2e-7 + 3e-3 * std::abs(delta);
+      CHECK_THAT(est.delta, WithinAbs(delta, model_error));
+      CHECK_THAT(est.pulsation_period / gyro::imbalance_pulsation_period(kEarth, deg(lat), delta), WithinAbs(1, 2e-3));
       CHECK(est.node_spacing == est.pulsation_period / 2);
     }
 }
@@ -91,7 +93,8 @@ TEST_CASE("the estimator recovers δ from a noisy 2-day record within its stated
     const auto rec = with_noise(simulated_record(deg(c.lat), c.delta, 2 * kDay), 5e-5, c.seed);
     const auto est = gyro::estimate_imbalance(rec, deg(c.lat));
     CAPTURE(est.delta, est.delta_std_error);
-    CHECK(std::abs(est.delta - c.delta) < 3 * est.delta_std_error);
+    const double three_se = 3 * est.delta_std_error;
+    CHECK_THAT(est.delta, WithinAbs(c.delta, three_se));
     CHECK(est.delta_std_error > 0);
     CHECK(est.delta_std_error < 3e-6);  // the measurement is useful: 1e-5 (the rounded-constant bias) is resolved
     // the residual is the noise plus, in quadrature, the O(α²) misfit of the two-line model (2e-5 at 60°,
@@ -110,7 +113,8 @@ TEST_CASE("the estimator handles long and densely sampled records", "[analysis][
   const auto long_rec = with_noise(simulated_record(lat, delta, 8 * kDay), 5e-5, 7);
   const auto est8 = gyro::estimate_imbalance(long_rec, lat);
   const auto est2 = gyro::estimate_imbalance(with_noise(simulated_record(lat, delta, 2 * kDay), 5e-5, 7), lat);
-  CHECK(std::abs(est8.delta - delta) < 2e-7 + 3e-3 * delta + 3 * est8.delta_std_error);
+  const double model_error = 2e-7 + 3e-3 * delta, tol8 = model_error + 3 * est8.delta_std_error;
+  CHECK_THAT(est8.delta, WithinAbs(delta, tol8));
   CHECK(est8.delta_std_error < est2.delta_std_error / 4);  // (8/2)^1.5 = 8 for a pure frequency
   gyro::HorizonCompassParameters p;
   p.delta = delta;
@@ -126,7 +130,7 @@ TEST_CASE("the estimator handles long and densely sampled records", "[analysis][
       },
       opt);
   const auto estd = gyro::estimate_imbalance(dense, lat);
-  CHECK(std::abs(estd.delta - delta) < 2e-7 + 3e-3 * delta);
+  CHECK_THAT(estd.delta, WithinAbs(delta, model_error));
   CHECK(estd.samples == 172801);
 }
 
