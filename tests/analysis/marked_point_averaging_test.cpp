@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 
+using Catch::Matchers::WithinAbs;
 using gyro::AveragingOptions;
 using gyro::CardanGyro;
 using gyro::CardanInitial;
@@ -59,8 +60,9 @@ TEST_CASE("the adaptive averaged driver ends on the direct run's final first-kin
       CHECK(avg.fallback.empty());
       // the same cycle (times agree to far less than a nutation period: the macro flow carries t with
       // tolerance macro_tol per step, over a few tens of steps) and the same place
-      CHECK(std::abs(avg.final_point.t - ref.first_kind.back().t) < 50 * opt.macro_tol * t_end);
-      CHECK(std::abs(avg.final_point.t - ref.first_kind.back().t) < 0.01 * 2 * M_PI / g.nutation_frequency(0.2));
+      const double carried_tol = 50 * opt.macro_tol * t_end, cycle_tol = 0.01 * 2 * M_PI / g.nutation_frequency(0.2);
+      CHECK_THAT(avg.final_point.t, WithinAbs(ref.first_kind.back().t, carried_tol));
+      CHECK_THAT(avg.final_point.t, WithinAbs(ref.first_kind.back().t, cycle_tol));
       CHECK(distance(avg.final_point, ref.first_kind.back()) < 1e-4);
       if (mu < 1e-3) CHECK(avg.micro_cycles < static_cast<long>(ref.first_kind.size()) / 3);
     }
@@ -149,8 +151,8 @@ TEST_CASE("the marked trajectory returns at t_N = 2pi/(omega Phi0) within the st
     const double resolution = avg.strip_width / speed;
     INFO("a " << a << ": t_N averaged " << *avg.return_time << ", direct " << *tN_direct << ", T " << T
               << ", resolution " << resolution);
-    CHECK(std::abs(*avg.return_time - *tN_direct) < resolution);
-    CHECK(std::abs(*avg.return_time - T) < resolution);
+    CHECK_THAT(*avg.return_time, WithinAbs(*tN_direct, resolution));
+    CHECK_THAT(*avg.return_time, WithinAbs(T, resolution));
   }
 }
 
