@@ -1,8 +1,13 @@
 #include "gyro/analysis/resonance.hpp"
 
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <iterator>
+#include <string_view>
+#include <vector>
 
+using Catch::Matchers::WithinAbs;
 using gyro::GridAxis;
 using gyro::GyrocompassParams;
 using gyro::Stability;
@@ -62,7 +67,7 @@ TEST_CASE("the combination tongue (nu+p)/omega = 1 is a complex quadruplet of wi
   CHECK(t1.lo < c * 1.01);  // around the predicted ω (shift O(μ²))
   CHECK(t1.hi > c * 0.99);
   // width = c1 μ + c3 μ³: the ratio for μ → 2μ is 2 up to O(μ²) ≈ 1 %
-  CHECK(std::abs(t2.width() / t1.width() - 2) < 0.1);
+  CHECK_THAT(t2.width() / t1.width(), WithinAbs(2, 0.1));
 }
 
 TEST_CASE("the parametric tongues p/omega = 1 and nu/omega = 1 (even k of (4.4)-(4.5)) have width O(mu^2)",
@@ -73,7 +78,7 @@ TEST_CASE("the parametric tongues p/omega = 1 and nu/omega = 1 (even k of (4.4)-
     CHECK(t1.kind == Stability::real_pair);
     CHECK(t2.kind == Stability::real_pair);
     // width = c2 μ² + c4 μ⁴: ratio 4 up to O(μ²)
-    CHECK(std::abs(t2.width() / t1.width() - 4) < 0.4);
+    CHECK_THAT(t2.width() / t1.width(), WithinAbs(4, 0.4));
   }
 }
 
@@ -110,17 +115,26 @@ TEST_CASE("a point where (4.1) says stable and the multipliers say unstable", "[
 
 TEST_CASE("the candidate list marks the destabilising resonances", "[analysis][resonance]") {
   const auto c = gyro::resonance_candidates(0.3, 0.8, 0.25, 2, 4);
+  // the destabilising ones: (family, k) and the ω each must have
+  struct Expected {
+    std::string_view family;
+    int k;
+    double omega;
+  };
+  const Expected expected[] = {
+      {"(nu+p)/w=k", 1, 1.1},     {"(4.4) p/w=k/2", 2, 0.8}, {"(4.4) p/w=k/2", 4, 0.4},
+      {"(4.5) nu/w=k/2", 2, 0.3}, {"(nu+p)/w=k", 3, 1.1 / 3},
+  };
   int yes = 0;
   for (const auto& r : c)
     if (r.destabilises) {
       ++yes;
-      const bool ok = (r.family == "(nu+p)/w=k" && r.k == 1 && std::abs(r.omega - 1.1) < 1e-15) ||
-                      (r.family == "(4.4) p/w=k/2" && r.k == 2 && std::abs(r.omega - 0.8) < 1e-15) ||
-                      (r.family == "(4.4) p/w=k/2" && r.k == 4 && std::abs(r.omega - 0.4) < 1e-15) ||
-                      (r.family == "(4.5) nu/w=k/2" && r.k == 2 && std::abs(r.omega - 0.3) < 1e-15) ||
-                      (r.family == "(nu+p)/w=k" && r.k == 3 && std::abs(r.omega - 1.1 / 3) < 1e-15);
       CAPTURE(r.family, r.k, r.omega);
-      CHECK(ok);
+      const auto e = std::find_if(std::begin(expected), std::end(expected),
+                                  [&](const Expected& x) { return x.family == r.family && x.k == r.k; });
+      const bool listed = e != std::end(expected);
+      CHECK(listed);
+      if (listed) CHECK_THAT(r.omega, WithinAbs(e->omega, 1e-15));
     }
   CHECK(yes == 5);
 }
@@ -131,9 +145,9 @@ TEST_CASE("a scan over omega finds exactly the predicted first-order tongues", "
   const auto t = gyro::tongues_in_omega(kBase, GridAxis{0.7, 1.7, 401}, kXtol);
   REQUIRE(t.size() == 2);
   CHECK(t[0].kind == Stability::real_pair);
-  CHECK(std::abs(t[0].center() - 0.8) < 0.02);
+  CHECK_THAT(t[0].center(), WithinAbs(0.8, 0.02));
   CHECK(t[1].kind == Stability::complex_quadruplet);
-  CHECK(std::abs(t[1].center() - 1.1) < 0.02);
+  CHECK_THAT(t[1].center(), WithinAbs(1.1, 0.02));
 }
 
 TEST_CASE("the stability chart agrees with single-point analyses on several threads", "[analysis][resonance][chart]") {
@@ -177,14 +191,15 @@ TEST_CASE("for p >> omega the slow mode obeys a Mathieu equation with stiffness 
   auto q = gyro::Gyrocompass<double>::params_of(gyro::GyrocompassPhysical{});
   const double slow = gyro::floquet(SlowMode{q.nu, q.mu, q.omega}).max_abs_multiplier;
   CHECK(slow > 1.3);  // ≈ exp(2π √(μ²/2 − (ν/ω)²)) = 1.37
-  std::vector<double> err;
+  std::vector<double> multiplier, err;
   for (double r : {10.0, 20.0, 40.0}) {
     q.p = r * q.omega;
     const auto pt = gyro::gyrocompass_stability(q);
     CHECK(pt.stability == Stability::real_pair);
+    multiplier.push_back(pt.max_abs_multiplier);
     err.push_back(std::abs(pt.max_abs_multiplier - slow));
   }
-  CHECK(err[2] < 2e-3);
+  CHECK_THAT(multiplier[2], WithinAbs(slow, 2e-3));
   CHECK(err[0] / err[1] > 3);
   CHECK(err[1] / err[2] > 3);
 }
