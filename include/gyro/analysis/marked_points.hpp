@@ -25,11 +25,12 @@ struct MarkedPoint {
   S F;  ///< F(α, β) at the point [rad/s]
 };
 
-/// The Cardan gyro with one event function, dF/dt, rising at first-kind and falling at second-kind points.
+/// The Cardan gyro with one event function, dF/dt, rising at first-kind and falling at second-kind points
+/// (a copy of `gyro`: the result does not refer to the argument).
 template <class S>
 auto marked_point_events(const CardanGyro<S>& gyro) {
   return with_events<1>(
-      gyro, [&gyro](S, const typename CardanGyro<S>::State& x, Eigen::Matrix<S, 1, 1>& g) { g[0] = gyro.dF_dt(x); },
+      gyro, [gyro](S, const typename CardanGyro<S>::State& x, Eigen::Matrix<S, 1, 1>& g) { g[0] = gyro.dF_dt(x); },
       {0});
 }
 

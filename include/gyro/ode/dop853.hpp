@@ -13,10 +13,15 @@
 
 #include <Eigen/Core>
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <limits>
+#include <memory>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "gyro/errors.hpp"
 #include "gyro/ode/detail/dop853_tableau.hpp"
@@ -72,8 +77,12 @@ class Dop853Stepper {
   using State = typename M::State;
   static constexpr int N = M::kStateSize;
 
-  Dop853Stepper(const M& model, const Dop853Options& opt, SolveStats& stats)
-      : model_(model), opt_(opt), stats_(stats), rtol_(Scalar(opt.tolerances.rtol)) {
+  Dop853Stepper(const M& model, const Dop853Options& opt, SolveStats& stats) { bind(model, opt, stats); }
+  /// Points the kernel at its model, options and counters (after its owner was copied).
+  void bind(const M& model, const Dop853Options& opt, SolveStats& stats) {
+    model_ = &model;
+    stats_ = &stats;
+    rtol_ = Scalar(opt.tolerances.rtol);
     for (int i = 0; i < N; ++i) atol_[i] = Scalar(opt.tolerances.atol_of(i));
   }
 
@@ -82,9 +91,9 @@ class Dop853Stepper {
   /// from the store instead of stalling on it (Cardan gyro: up to 6 ns of a 30 ns RHS).
   void rhs(Scalar t, const State& x, State& dx) {
     State local;
-    model_.rhs(t, x, local);
+    model_->rhs(t, x, local);
     dx = local;
-    ++stats_.rhs_evals;
+    ++stats_->rhs_evals;
   }
 
   /// The 12 stages of one step from (t, x) with f(t, x) = k1; fills the increment dx_.
@@ -206,7 +215,7 @@ class Dop853Stepper {
   Scalar initial_step(Scalar t, const State& x, Scalar hmax, Scalar span) {
     using S = Scalar;
     State sk;
-    for (int i = 0; i < N; ++i) sk[i] = S(opt_.tolerances.atol_of(i)) + S(opt_.tolerances.rtol) * std::abs(x[i]);
+    for (int i = 0; i < N; ++i) sk[i] = atol_[i] + rtol_ * std::abs(x[i]);
     const S dnf = (k1_.array() / sk.array()).square().sum();
     const S dny = (x.array() / sk.array()).square().sum();
     S h = (dnf <= S(1e-10) || dny <= S(1e-10)) ? S(1e-6) : std::sqrt(dny / dnf) * S(0.01);
@@ -223,10 +232,9 @@ class Dop853Stepper {
   State r1_, r2_, r3_, r4_, r5_, r6_, r7_, r8_;
 
  private:
-  const M& model_;
-  const Dop853Options& opt_;
-  SolveStats& stats_;
-  Scalar rtol_;
+  const M* model_ = nullptr;
+  SolveStats* stats_ = nullptr;
+  Scalar rtol_ = 0;
   State atol_;
 };
 
@@ -238,7 +246,401 @@ Scalar step_factor(Scalar q) {
 
 }  // namespace detail
 
-/// Integrates `model` from (t0, x0) to t_end with DOP853, calling `observer` as `options.output` says.
+/// DOP853 as a resumable integrator that owns its state across calls: a simulator steps it on its own clock.
+///
+///   Dop853Integrator<M> in(model, opt);   // the model is copied (or shared: pass a shared_ptr<const M>)
+///   in.reset(t0, x0);
+///   in.set_stop_time(t_end);              // no step goes past it (an input change, the end of the run)
+///   const auto x = in.advance_to(t);      // steps until t lies in the last step; x(t) from the dense output
+///   in.step();                            // or one accepted step at a time: time(), state(), events()
+///   in.set_state(x_new);                  // restart after an input jump at time(): the step size is kept
+///   const auto bytes = in.save();  ...  in.restore(bytes);   // continues bit for bit
+///
+/// Calling advance_to many times gives the same steps, and so the same numbers, as calling it once: the output
+/// times only read the dense output. Only a stop time cuts a step.
+template <OdeModel M>
+class Dop853Integrator {
+ public:
+  using Scalar = typename M::Scalar;
+  using State = typename M::State;
+  static constexpr int N = M::kStateSize;
+  using EventType = Event<Scalar, N>;
+
+  /// @throws InvalidParameter for bad options.
+  explicit Dop853Integrator(M model, const Dop853Options& opt = {})
+      : Dop853Integrator(std::make_shared<const M>(std::move(model)), opt) {}
+  /// Shares `model` (which must not be null) with the caller.
+  Dop853Integrator(std::shared_ptr<const M> model, const Dop853Options& opt)
+      : model_(not_null(std::move(model))), opt_(opt), kernel_(*model_, opt_, stats_) {
+    opt_.validate(N);
+  }
+  Dop853Integrator(const Dop853Integrator& o) : Dop853Integrator(o.model_, o.opt_) { *this = o; }
+  Dop853Integrator& operator=(const Dop853Integrator& o) {
+    model_ = o.model_;
+    opt_ = o.opt_;
+    stats_ = o.stats_;
+    kernel_ = o.kernel_;
+    kernel_.bind(*model_, opt_, stats_);
+    m_ = o.m_;
+    events_ = o.events_;
+    return *this;
+  }
+
+  /// Starts a run at (t0, x0); the stop time becomes +inf, the statistics zero.
+  /// @throws InvalidParameter for a non-finite t0 or x0.
+  void reset(Scalar t0, const State& x0) {
+    detail::validate_span(t0, x0, t0);
+    stats_ = {};
+    events_.clear();
+    m_ = {};
+    m_.t0 = m_.t = t0;
+    m_.x = x0;
+    m_.xc.setZero();
+    m_.stop = std::numeric_limits<Scalar>::infinity();
+    begin_at(t0, x0);
+  }
+
+  /// No step goes past `t` (>= time()); advance_to(t) then lands on it exactly.
+  void set_stop_time(Scalar t) {
+    detail::require_finite("stop time", t);
+    if (!(t >= m_.t))
+      throw InvalidParameter("stop time", "a time >= the current time " + detail::format_value(m_.t),
+                             detail::format_value(t));
+    m_.stop = t;
+  }
+  Scalar stop_time() const { return m_.stop; }
+
+  /// Replaces the state at time() (an input jump): the derivative is re-evaluated, the step size kept.
+  void set_state(const State& x) {
+    detail::validate_span(m_.t, x, m_.t);
+    m_.x = x;
+    m_.xc.setZero();
+    m_.tc = 0;
+    begin_at(m_.t, x);
+    m_.started = m_.h > 0;  // keep the controller's step size if there is one
+  }
+
+  /// One accepted step, never past the stop time. Returns false, doing nothing, at the stop time.
+  /// @throws SolverError when the step size underflows, max_steps is exceeded, or a fixed step meets NaN.
+  bool step() {
+    if (m_.t >= m_.stop) return false;
+    events_.clear();
+    advance_one();
+    return true;
+  }
+
+  /// Steps until t lies inside the last step (t <= the stop time) and returns x(t) from the dense output,
+  /// or the state itself when t is the end of the last step.
+  State advance_to(Scalar t) {
+    detail::require_finite("t", t);
+    if (!(t >= m_.t_prev && t <= m_.stop))
+      throw InvalidParameter("t", "a time in [" + detail::format_value(m_.t_prev) + ", stop time " +
+                                      detail::format_value(m_.stop) + "]",
+                             detail::format_value(t));
+    while (m_.t < t) step();
+    return dense(t);
+  }
+
+  /// The end of the last accepted step, and the state there.
+  Scalar time() const { return m_.t; }
+  const State& state() const { return m_.x; }
+  /// The start of the last accepted step (time() before any step).
+  Scalar previous_time() const { return m_.t_prev; }
+  /// The state at t in [previous_time(), time()] from the 7th-order dense output of the last step.
+  State dense(Scalar t) const {
+    if (t == m_.t) return m_.x;
+    if (!(t >= m_.t_prev && t <= m_.t))
+      throw InvalidParameter("t", "a time in the last step [" + detail::format_value(m_.t_prev) + ", " +
+                                      detail::format_value(m_.t) + "]",
+                             detail::format_value(t));
+    ensure_dense();
+    return kernel_.dense((t - m_.t_prev) / m_.h_prev);
+  }
+  /// The events located in the last step, in time order (none if the model has no events).
+  const std::vector<EventType>& events() const { return events_; }
+  /// The step size the controller proposes next.
+  Scalar step_size() const { return m_.h; }
+  const SolveStats& stats() const { return stats_; }
+  const M& model() const { return *model_; }
+  const Dop853Options& options() const { return opt_; }
+
+  /// The complete state of the run (not the model) as bytes; restore() continues bit for bit.
+  std::vector<unsigned char> save() const {
+    std::vector<unsigned char> out;
+    const auto put = [&](const void* p, std::size_t n) {
+      const auto* c = static_cast<const unsigned char*>(p);
+      out.insert(out.end(), c, c + n);
+    };
+    put(kSaveMagic, sizeof kSaveMagic);
+    const std::uint32_t n = N, scalar = sizeof(Scalar);
+    put(&n, sizeof n);
+    put(&scalar, sizeof scalar);
+    // the fields are only read here
+    const_cast<Dop853Integrator&>(*this).for_each_field([&](auto& v) { put(&v, sizeof v); });
+    const std::uint64_t ne = events_.size();
+    put(&ne, sizeof ne);
+    for (const auto& e : events_) {
+      put(&e.t, sizeof e.t);
+      put(e.x.data(), sizeof(Scalar) * N);
+      put(&e.index, sizeof e.index);
+      put(&e.direction, sizeof e.direction);
+    }
+    return out;
+  }
+  /// @throws InvalidParameter for bytes that save() of this integrator type did not write.
+  void restore(const std::vector<unsigned char>& bytes) {
+    std::size_t at = 0;
+    const auto get = [&](void* p, std::size_t n) {
+      if (at + n > bytes.size()) throw InvalidParameter("saved state", "bytes from save()", "a truncated buffer");
+      std::memcpy(p, bytes.data() + at, n);
+      at += n;
+    };
+    char magic[sizeof kSaveMagic];
+    std::uint32_t n = 0, scalar = 0;
+    get(magic, sizeof magic);
+    get(&n, sizeof n);
+    get(&scalar, sizeof scalar);
+    if (std::memcmp(magic, kSaveMagic, sizeof magic) != 0 || n != N || scalar != sizeof(Scalar))
+      throw InvalidParameter("saved state", "the state of a Dop853Integrator of this model", "other bytes");
+    Dop853Integrator copy(*this);
+    copy.for_each_field([&](auto& v) { get(&v, sizeof v); });
+    std::uint64_t ne = 0;
+    get(&ne, sizeof ne);
+    copy.events_.resize(static_cast<std::size_t>(ne));
+    for (auto& e : copy.events_) {
+      get(&e.t, sizeof e.t);
+      get(e.x.data(), sizeof(Scalar) * N);
+      get(&e.index, sizeof e.index);
+      get(&e.direction, sizeof e.direction);
+    }
+    if (at != bytes.size()) throw InvalidParameter("saved state", "bytes from save()", "trailing bytes");
+    *this = copy;
+  }
+
+ private:
+  static std::shared_ptr<const M> not_null(std::shared_ptr<const M> p) {
+    if (!p) throw InvalidParameter("model", "a model", "a null pointer");
+    return p;
+  }
+  static constexpr char kSaveMagic[8] = {'g', 'y', 'r', 'o', 'D', '8', '5', '3'};
+  static constexpr bool kEvents = HasEvents<M>;
+  using EventVec = Eigen::Matrix<Scalar, kEvents ? event_count<M>() : 1, 1>;
+
+  /// Everything a step changes besides the kernel's stage vectors.
+  struct Memory {
+    Scalar t0 = 0, t = 0, tc = 0, stop = 0;  // start, time and its Kahan compensation, stop time
+    Scalar t_prev = 0, h_prev = 0;           // the last step: its start and size (dense output)
+    Scalar h = 0;                            // the next step size
+    State x = State::Zero(), xc = State::Zero(), x_prev = State::Zero(), k1_prev = State::Zero();
+    EventVec g_old = EventVec::Zero();
+    long attempts = 0, fixed_index = 0;
+    bool started = false, rejected = false;
+    mutable bool dense_ready = false;
+  };
+
+  template <class F>
+  void for_each_field(F&& f) {
+    Memory& m = m_;
+    for (Scalar* v : {&m.t0, &m.t, &m.tc, &m.stop, &m.t_prev, &m.h_prev, &m.h}) f(*v);
+    for (State* v : {&m.x, &m.xc, &m.x_prev, &m.k1_prev}) f(*v);
+    f(m.g_old);
+    f(m.attempts), f(m.fixed_index), f(m.started), f(m.rejected), f(m.dense_ready);
+    auto& k = kernel_;
+    for (State* v : {&k.k1_, &k.k2_, &k.k3_, &k.k4_, &k.k5_, &k.k6_, &k.k7_, &k.k8_, &k.k9_, &k.k10_, &k.k11_, &k.k12_,
+                     &k.knew_, &k.y1_, &k.bsum_, &k.dx_, &k.r1_, &k.r2_, &k.r3_, &k.r4_, &k.r5_, &k.r6_, &k.r7_,
+                     &k.r8_})
+      f(*v);
+    f(stats_);
+  }
+
+  void begin_at(Scalar t, const State& x) {
+    kernel_.rhs(t, x, kernel_.k1_);
+    if constexpr (kEvents) model_->events(t, x, m_.g_old);
+    m_.t_prev = t;
+    m_.h_prev = 0;
+    m_.x_prev = x;
+    m_.dense_ready = false;
+    m_.rejected = false;
+  }
+
+  bool adaptive() const { return opt_.fixed_step == 0; }
+  Scalar hmax() const { return opt_.max_step > 0 ? Scalar(opt_.max_step) : m_.stop - m_.t0; }
+
+  void ensure_dense() const {
+    if (m_.dense_ready) return;
+    // the dense output needs f at the step's start, which the next step's k1 has replaced
+    auto& k = const_cast<detail::Dop853Stepper<M>&>(kernel_);
+    const State k1 = k.k1_;
+    k.k1_ = m_.k1_prev;
+    k.prepare_dense(m_.t_prev, m_.x_prev, m_.x, m_.h_prev);
+    k.k1_ = k1;
+    m_.dense_ready = true;
+  }
+
+  void advance_one() {
+    const Scalar eps = std::numeric_limits<Scalar>::epsilon();
+    Memory& m = m_;
+    auto& st = kernel_;
+    if (!m.started) {
+      const Scalar span = m.stop - m.t;
+      m.h = adaptive() ? (opt_.initial_step > 0 ? std::min(Scalar(opt_.initial_step), hmax())
+                                                : st.initial_step(m.t, m.x, hmax(), span))
+                       : Scalar(opt_.fixed_step);
+      m.started = true;
+    }
+    Scalar h = m.h;
+    while (true) {
+      if (++m.attempts > opt_.max_steps)
+        throw SolverError("integrate_dop853", "too many steps (max_steps = " + std::to_string(opt_.max_steps) + ")",
+                          static_cast<double>(m.t));
+      if (Scalar(0.1) * std::abs(h) <= std::abs(m.t) * eps)
+        throw SolverError("integrate_dop853", "step size too small", static_cast<double>(m.t),
+                          "h = " + detail::format_value(h) + " (the problem may be stiff or singular)");
+      bool last = false;
+      const Scalar h_wanted = h;
+      if ((m.t + Scalar(1.01) * h - m.stop) >= 0 || (!adaptive() && m.t + h >= m.stop)) {
+        h = m.stop - m.t;
+        last = true;
+      }
+      const Scalar q = st.attempt(m.t, m.x, h, adaptive());  // 1 / error^2
+      if (!adaptive() && !(q > 0))
+        throw SolverError("integrate_dop853", "non-finite state", static_cast<double>(m.t),
+                          "the right-hand side returned NaN or Inf with a fixed step");
+      if (!(q >= 1)) {  // reject
+        h *= std::max(Scalar(0.333), detail::step_factor(q));
+        m.rejected = true;
+        ++stats_.error_test_failures;
+        continue;
+      }
+      // accept: x += dx, t += h, both compensated
+      State xnew;
+      Scalar tnew;
+      if (opt_.compensated) {
+        const State y = st.dx_ - m.xc;
+        xnew = m.x + y;
+        m.xc = (xnew - m.x) - y;
+        const Scalar ty = h - m.tc;
+        tnew = m.t + ty;
+        m.tc = (tnew - m.t) - ty;
+      } else {
+        xnew = m.x + st.dx_;
+        tnew = m.t + h;
+      }
+      if (!adaptive()) tnew = last ? m.stop : m.t0 + Scalar(++m.fixed_index) * h;
+      if (last) tnew = m.stop;
+      ++stats_.steps;
+      st.rhs(tnew, xnew, st.knew_);
+      m.t_prev = m.t;
+      m.h_prev = h;
+      m.x_prev = m.x;
+      m.k1_prev = st.k1_;
+      m.x = xnew;
+      m.t = tnew;
+      st.k1_ = st.knew_;
+      m.dense_ready = false;
+      if constexpr (kEvents) locate_events();
+      if (adaptive()) {
+        Scalar hnew = std::min(h * std::clamp(detail::step_factor(q), Scalar(0.333), Scalar(6)), hmax());
+        if (m.rejected) hnew = std::min(hnew, h);
+        m.rejected = false;
+        // a step cut short by the stop time says nothing about the next: resume with the size it wanted
+        m.h = last ? h_wanted : hnew;
+      } else {
+        m.h = h;
+      }
+      return;
+    }
+  }
+
+  /// The crossings of the last step, located on the dense output (g is sampled at the ends and at
+  /// event_subdivisions - 1 interior points, so that several crossings within one step are seen).
+  void locate_events() {
+    const Memory& m = m_;
+    const Scalar t = m.t_prev, h = m.h_prev, tnew = m.t;
+    EventVec g_new;
+    model_->events(tnew, m.x, g_new);
+    struct Found {
+      Scalar s;
+      int i;
+      int dir;
+    };
+    constexpr int kMaxFound = event_count<M>() * Dop853Options::kMaxEventSubdivisions;
+    std::array<Found, (kMaxFound > 1 ? kMaxFound : 2)> found{};  // >= 2: keeps GCC 12 -Warray-bounds quiet
+    int nfound = 0;
+    const int K = opt_.event_subdivisions;
+    std::array<EventVec, Dop853Options::kMaxEventSubdivisions + 1> gs;
+    gs[0] = m.g_old;
+    gs[static_cast<std::size_t>(K)] = g_new;
+    if (K > 1) {
+      ensure_dense();
+      for (int j = 1; j < K; ++j) {
+        const Scalar sj = Scalar(j) / Scalar(K);
+        model_->events(t + sj * h, kernel_.dense(sj), gs[static_cast<std::size_t>(j)]);
+      }
+    }
+    const Scalar eps = std::numeric_limits<Scalar>::epsilon();
+    const Scalar tol_t =
+        opt_.event_tolerance > 0 ? Scalar(opt_.event_tolerance) : Scalar(64) * eps * std::max(std::abs(tnew), Scalar(1));
+    const Scalar tol_s = tol_t / std::abs(h);
+    for (int i = 0; i < event_count<M>(); ++i) {
+      for (int j = 0; j < K; ++j) {
+        const Scalar a = gs[static_cast<std::size_t>(j)][i], b = gs[static_cast<std::size_t>(j + 1)][i];
+        if (a == 0 || !((a < 0 && b >= 0) || (a > 0 && b <= 0))) continue;
+        const int dir = a < 0 ? +1 : -1;
+        const int want = model_->event_direction(i);
+        if (want != 0 && want != dir) continue;
+        ensure_dense();
+        // Illinois (modified regula falsi) on s in [j/K, (j+1)/K]
+        Scalar s_lo = Scalar(j) / Scalar(K), s_hi = Scalar(j + 1) / Scalar(K), g_lo = a, g_hi = b;
+        int side = 0;
+        for (int it = 0; it < 200 && (s_hi - s_lo) > tol_s && g_hi != 0; ++it) {
+          Scalar s = (s_lo * g_hi - s_hi * g_lo) / (g_hi - g_lo);
+          if (!(s > s_lo && s < s_hi)) s = Scalar(0.5) * (s_lo + s_hi);
+          EventVec gv;
+          model_->events(t + s * h, kernel_.dense(s), gv);
+          const Scalar gsv = gv[i];
+          if (gsv == 0) {
+            s_hi = s;
+            g_hi = 0;
+            break;
+          }
+          if ((gsv < 0) == (g_lo < 0)) {
+            s_lo = s;
+            g_lo = gsv;
+            if (side == -1) g_hi *= Scalar(0.5);
+            side = -1;
+          } else {
+            s_hi = s;
+            g_hi = gsv;
+            if (side == +1) g_lo *= Scalar(0.5);
+            side = +1;
+          }
+        }
+        found[static_cast<std::size_t>(nfound++)] = Found{s_hi, i, dir};  // first point at/past the crossing
+      }
+    }
+    for (int a = 1; a < nfound; ++a)  // insertion sort by time
+      for (int b = a; b > 0 && found[static_cast<std::size_t>(b)].s < found[static_cast<std::size_t>(b - 1)].s; --b)
+        std::swap(found[static_cast<std::size_t>(b)], found[static_cast<std::size_t>(b - 1)]);
+    for (int k = 0; k < nfound; ++k) {
+      const Found& f = found[static_cast<std::size_t>(k)];
+      const Scalar te = f.s >= 1 ? tnew : t + f.s * h;
+      events_.push_back(EventType{te, f.s >= 1 ? m.x : kernel_.dense(f.s), f.i, f.dir});
+    }
+    stats_.events += nfound;
+    m_.g_old = g_new;
+  }
+
+  std::shared_ptr<const M> model_;
+  Dop853Options opt_;
+  SolveStats stats_;
+  detail::Dop853Stepper<M> kernel_;
+  Memory m_;
+  std::vector<EventType> events_;
+};
+
+/// Integrates `model` from (t0, x0) to t_end with DOP853, calling `observer` as `options.output` says: a loop
+/// over Dop853Integrator (the model is used in place, not copied).
 /// @throws InvalidParameter for bad options or initial values.
 /// @throws SolverError when the step size underflows or max_steps is exceeded.
 template <OdeModel M, class Observer = NoObserver>
@@ -253,214 +655,56 @@ SolveResult<typename M::Scalar, M::kStateSize> integrate_dop853(const M& model, 
   detail::validate_span(t0, x0, t_end);
 
   detail::Stopwatch clock;
+  // non-owning: the model outlives this call
+  Dop853Integrator<M> in(std::shared_ptr<const M>(std::shared_ptr<const M>(), &model), opt);
+  in.reset(t0, x0);
+  in.set_stop_time(t_end);
   SolveResult<Scalar, N> result{t0, x0, {}, Termination::reached_end};
-  SolveStats& stats = result.stats;
-  detail::Dop853Stepper<M> st(model, opt, stats);
-  const bool adaptive = opt.fixed_step == 0;
   const auto finish = [&](Scalar t, const State& x, Termination why) {
     result.t = t;
     result.x = x;
     result.termination = why;
-    stats.wall_seconds = clock.seconds();
+    result.stats = in.stats();
+    result.stats.wall_seconds = clock.seconds();
     return result;
   };
 
   if (!detail::notify_sample(observer, t0, x0)) return finish(t0, x0, Termination::observer_stop);
   if (t_end == t0) return finish(t0, x0, Termination::reached_end);
-
-  Scalar t = t0, tc = 0;  // time and its Kahan compensation
-  State x = x0, xc = State::Zero();
-  st.rhs(t, x, st.k1_);
-
-  constexpr bool kEvents = HasEvents<M>;
-  using EventVec = Eigen::Matrix<Scalar, kEvents ? event_count<M>() : 1, 1>;
-  EventVec g_old, g_new;
-  if constexpr (kEvents) model.events(t, x, g_old);
-
-  const Scalar span = t_end - t0;
-  const Scalar hmax = opt.max_step > 0 ? Scalar(opt.max_step) : span;
-  Scalar h = adaptive
-                 ? (opt.initial_step > 0 ? std::min(Scalar(opt.initial_step), hmax) : st.initial_step(t, x, hmax, span))
-                 : Scalar(opt.fixed_step);
-  long fixed_index = 0;  // fixed-step mode: t = t0 + n h, exactly
-  long uniform_k = 1;    // next uniform output index
-  bool rejected = false, last = false;
-  long attempts = 0;
-  const Scalar eps = std::numeric_limits<Scalar>::epsilon();
-
-  while (true) {
-    if (++attempts > opt.max_steps)
-      throw SolverError("integrate_dop853", "too many steps (max_steps = " + std::to_string(opt.max_steps) + ")",
-                        static_cast<double>(t));
-    if (Scalar(0.1) * std::abs(h) <= std::abs(t) * eps)
-      throw SolverError("integrate_dop853", "step size too small", static_cast<double>(t),
-                        "h = " + detail::format_value(h) + " (the problem may be stiff or singular)");
-    if ((t + Scalar(1.01) * h - t_end) >= 0 || (!adaptive && t + h >= t_end)) {
-      h = t_end - t;
-      last = true;
-    }
-    const Scalar q = st.attempt(t, x, h, adaptive);  // 1 / error^2
-    if (!adaptive && !(q > 0))
-      throw SolverError("integrate_dop853", "non-finite state", static_cast<double>(t),
-                        "the right-hand side returned NaN or Inf with a fixed step");
-    if (!(q >= 1)) {  // reject
-      h *= std::max(Scalar(0.333), detail::step_factor(q));
-      rejected = true;
-      last = false;
-      ++stats.error_test_failures;
-      continue;
-    }
-    // accept: x += dx, t += h, both compensated
-    State xnew;
-    Scalar tnew;
-    if (opt.compensated) {
-      const State y = st.dx_ - xc;
-      xnew = x + y;
-      xc = (xnew - x) - y;
-      const Scalar ty = h - tc;
-      tnew = t + ty;
-      tc = (tnew - t) - ty;
-    } else {
-      xnew = x + st.dx_;
-      tnew = t + h;
-    }
-    if (!adaptive) tnew = last ? t_end : t0 + Scalar(++fixed_index) * h;
-    if (last) tnew = t_end;
-    ++stats.steps;
-    st.rhs(tnew, xnew, st.knew_);
-
-    bool dense_ready = false;
-    const auto ensure_dense = [&] {
-      if (!dense_ready) st.prepare_dense(t, x, xnew, h);
-      dense_ready = true;
-    };
-
-    // events in (t, tnew]: locate each crossing on the dense output, report in time order
-    Scalar t_stop = tnew;
-    bool stop_at_event = false;
-    State x_stop = xnew;
-    if constexpr (kEvents) {
-      model.events(tnew, xnew, g_new);
-      // g is sampled at the step ends and at event_subdivisions - 1 interior points of the dense
-      // output, so that several crossings within one step (a step can span a whole oscillation) are seen.
-      struct Found {
-        Scalar s;
-        int i;
-        int dir;
-      };
-      constexpr int kMaxFound = M::kEventCount * Dop853Options::kMaxEventSubdivisions;
-      std::array<Found, (kMaxFound > 1 ? kMaxFound : 2)> found{};  // >= 2: keeps GCC 12 -Warray-bounds quiet
-      int nfound = 0;
-      const int K = opt.event_subdivisions;
-      std::array<EventVec, Dop853Options::kMaxEventSubdivisions + 1> gs;
-      gs[0] = g_old;
-      gs[static_cast<std::size_t>(K)] = g_new;
-      if (K > 1) {
-        ensure_dense();
-        for (int j = 1; j < K; ++j) {
-          const Scalar sj = Scalar(j) / Scalar(K);
-          model.events(t + sj * h, st.dense(sj), gs[static_cast<std::size_t>(j)]);
-        }
+  const OutputSchedule& out = opt.output;
+  long uniform_k = 1;  // next uniform output index: times t0 + k dt, never accumulated
+  // the uniform outputs before `until` (and not past t_end) in the last step; false when the observer stops
+  const auto uniform_before = [&](Scalar until, Scalar& t_stop, State& x_stop) {
+    for (;; ++uniform_k) {
+      const Scalar to = t0 + Scalar(uniform_k) * Scalar(out.dt);
+      if (to >= until || to > t_end) return true;
+      const State xo = in.dense(to);
+      if (!detail::notify_sample(observer, to, xo)) {
+        t_stop = to;
+        x_stop = xo;
+        return false;
       }
-      const Scalar tol_t = opt.event_tolerance > 0 ? Scalar(opt.event_tolerance)
-                                                   : Scalar(64) * eps * std::max(std::abs(tnew), Scalar(1));
-      const Scalar tol_s = tol_t / std::abs(h);
-      for (int i = 0; i < M::kEventCount; ++i) {
-        for (int j = 0; j < K; ++j) {
-          const Scalar a = gs[static_cast<std::size_t>(j)][i], b = gs[static_cast<std::size_t>(j + 1)][i];
-          if (a == 0 || !((a < 0 && b >= 0) || (a > 0 && b <= 0))) continue;
-          const int dir = a < 0 ? +1 : -1;
-          const int want = model.event_direction(i);
-          if (want != 0 && want != dir) continue;
-          ensure_dense();
-          // Illinois (modified regula falsi) on s in [j/K, (j+1)/K]
-          Scalar s_lo = Scalar(j) / Scalar(K), s_hi = Scalar(j + 1) / Scalar(K), g_lo = a, g_hi = b;
-          int side = 0;
-          for (int it = 0; it < 200 && (s_hi - s_lo) > tol_s && g_hi != 0; ++it) {
-            Scalar s = (s_lo * g_hi - s_hi * g_lo) / (g_hi - g_lo);
-            if (!(s > s_lo && s < s_hi)) s = Scalar(0.5) * (s_lo + s_hi);
-            EventVec gv;
-            model.events(t + s * h, st.dense(s), gv);
-            const Scalar gsv = gv[i];
-            if (gsv == 0) {
-              s_hi = s;
-              g_hi = 0;
-              break;
-            }
-            if ((gsv < 0) == (g_lo < 0)) {
-              s_lo = s;
-              g_lo = gsv;
-              if (side == -1) g_hi *= Scalar(0.5);
-              side = -1;
-            } else {
-              s_hi = s;
-              g_hi = gsv;
-              if (side == +1) g_lo *= Scalar(0.5);
-              side = +1;
-            }
-          }
-          found[static_cast<std::size_t>(nfound++)] = Found{s_hi, i, dir};  // first point at/past the crossing
-        }
-      }
-      for (int a = 1; a < nfound; ++a)  // insertion sort by time
-        for (int b = a; b > 0 && found[static_cast<std::size_t>(b)].s < found[static_cast<std::size_t>(b - 1)].s; --b)
-          std::swap(found[static_cast<std::size_t>(b)], found[static_cast<std::size_t>(b - 1)]);
-      for (int k = 0; k < nfound; ++k) {
-        const Scalar te = (found[k].s >= 1) ? tnew : t + found[k].s * h;
-        const State xe = (found[k].s >= 1) ? xnew : st.dense(found[k].s);
-        ++stats.events;
-        // uniform outputs before the event come first
-        if (opt.output.kind == OutputSchedule::Kind::uniform) {
-          ensure_dense();
-          for (;; ++uniform_k) {
-            const Scalar to = t0 + Scalar(uniform_k) * Scalar(opt.output.dt);
-            if (to >= te || to > t_end) break;
-            if (!detail::notify_sample(observer, to, st.dense((to - t) / h)))
-              return finish(to, st.dense((to - t) / h), Termination::observer_stop);
-          }
-        }
-        if (!detail::notify_event(observer, Event<Scalar, N>{te, xe, found[k].i, found[k].dir})) {
-          stop_at_event = true;
-          t_stop = te;
-          x_stop = xe;
-          break;
-        }
-      }
-      g_old = g_new;
     }
-    if (stop_at_event) return finish(t_stop, x_stop, Termination::event_stop);
-
-    // output
-    if (opt.output.kind == OutputSchedule::Kind::uniform) {
-      for (;; ++uniform_k) {
-        const Scalar to = t0 + Scalar(uniform_k) * Scalar(opt.output.dt);
-        if (to >= tnew || to > t_end) break;
-        ensure_dense();
-        const State xo = st.dense((to - t) / h);
-        if (!detail::notify_sample(observer, to, xo)) return finish(to, xo, Termination::observer_stop);
-      }
-      if (last) {
-        if (!detail::notify_sample(observer, tnew, xnew)) return finish(tnew, xnew, Termination::observer_stop);
-      }
-    } else if (opt.output.kind == OutputSchedule::Kind::every_step) {
-      if (last || stats.steps % opt.output.every == 0)
-        if (!detail::notify_sample(observer, tnew, xnew)) return finish(tnew, xnew, Termination::observer_stop);
-    } else if (last) {
-      if (!detail::notify_sample(observer, tnew, xnew)) return finish(tnew, xnew, Termination::observer_stop);
+  };
+  Scalar t_stop = t0;
+  State x_stop = x0;
+  while (in.step()) {
+    const bool last = in.time() >= t_end;
+    for (const auto& e : in.events()) {
+      if (out.kind == OutputSchedule::Kind::uniform && !uniform_before(e.t, t_stop, x_stop))
+        return finish(t_stop, x_stop, Termination::observer_stop);
+      if (!detail::notify_event(observer, e)) return finish(e.t, e.x, Termination::event_stop);
     }
-
-    x = xnew;
-    t = tnew;
-    st.k1_ = st.knew_;
-    if (last) break;
-    if (adaptive) {
-      Scalar hnew = std::min(h * std::clamp(detail::step_factor(q), Scalar(0.333), Scalar(6)), hmax);
-      if (rejected) hnew = std::min(hnew, h);
-      rejected = false;
-      h = hnew;
+    bool sample = last;
+    if (out.kind == OutputSchedule::Kind::uniform) {
+      if (!uniform_before(in.time(), t_stop, x_stop)) return finish(t_stop, x_stop, Termination::observer_stop);
+    } else if (out.kind == OutputSchedule::Kind::every_step) {
+      sample = sample || in.stats().steps % out.every == 0;
     }
+    if (sample && !detail::notify_sample(observer, in.time(), in.state()))
+      return finish(in.time(), in.state(), Termination::observer_stop);
   }
-  return finish(t, x, Termination::reached_end);
+  return finish(in.time(), in.state(), Termination::reached_end);
 }
 
 /// DOP853 as the common `integrate(model, t0, x0, t_end, observer, options)`: code that is generic over the

@@ -124,7 +124,8 @@ CombinedObserver<std::decay_t<Sample>, std::decay_t<OnEvent>> observe(Sample&& s
   return {std::forward<Sample>(s), std::forward<OnEvent>(e)};
 }
 
-/// Adds event functions to a model: `g(t, x, gvec)` with `directions[i]` in {-1, 0, +1}.
+/// Adds event functions to a model: `g(t, x, gvec)` with `directions[i]` in {-1, 0, +1}. The model and g are
+/// held by value, so a temporary argument cannot leave them dangling.
 template <OdeModel M, int NumEvents, class G>
 class WithEvents {
  public:
@@ -133,15 +134,15 @@ class WithEvents {
   static constexpr int kStateSize = M::kStateSize;
   static constexpr int kEventCount = NumEvents;
 
-  WithEvents(const M& model, G g, std::array<int, NumEvents> directions)
-      : model_(model), g_(std::move(g)), directions_(directions) {}
+  WithEvents(M model, G g, std::array<int, NumEvents> directions)
+      : model_(std::move(model)), g_(std::move(g)), directions_(directions) {}
   void rhs(Scalar t, const State& x, State& dxdt) const { model_.rhs(t, x, dxdt); }
   void events(Scalar t, const State& x, Eigen::Matrix<Scalar, NumEvents, 1>& g) const { g_(t, x, g); }
   int event_direction(int i) const { return directions_[static_cast<std::size_t>(i)]; }
   const M& model() const { return model_; }
 
  private:
-  const M& model_;
+  M model_;
   G g_;
   std::array<int, NumEvents> directions_;
 };
