@@ -5,7 +5,9 @@
 #include <arkode/arkode_erkstep.h>
 
 #include <algorithm>
+#include <limits>
 #include <memory>
+#include <vector>
 
 #include "sundials_internal.hpp"
 
@@ -44,97 +46,96 @@ bool needs_fsal_workaround(ArkodeOptions::Table t) {
   return false;
 }
 
-/// With exact_output the stop time is each output time, so outputs are stepped to, not interpolated.
-struct ArkodeBackend final : SundialsBackend {
-  void* mem = nullptr;
-  N_Vector y = nullptr;
-  Callbacks* cb = nullptr;
-  bool exact_output = true;
+class ArkodeSession final : public SessionBase {
+ public:
+  ArkodeSession(const SundialsModel& model, const ArkodeOptions& opt)
+      : SessionBase(model, opt.max_steps, "ERKStepEvolve", "ARK_", arkode_flag_name), opt_(opt) {
+    too_much_work_ = ARK_TOO_MUCH_WORK;
+    root_return_ = ARK_ROOT_RETURN;
+  }
 
-  long steps() override {
-    long n = 0;
-    ERKStepGetNumSteps(mem, &n);
-    return n;
+  void reset(double t0, const double* x0) override {
+    std::copy(x0, x0 + cb_.model->n, N_VGetArrayPointer(y_.get()));
+    t_ = t0;
+    if (!mem_) {
+      create(t0);
+    } else {
+      check(ERKStepReInit(mem_.get(), rhs_callback, t0, y_.get()), "ERKStepReInit");
+      if (has_stop_)
+        check(ERKStepSetStopTime(mem_.get(), std::numeric_limits<double>::infinity()), "ERKStepSetStopTime");
+    }
+    started(t0);
   }
-  void set_step_budget(long n) override { ERKStepSetMaxNumSteps(mem, n); }
-  int solve(double tout, bool one_step, double* t) override {
-    if (exact_output && !one_step)
-      if (int f = ERKStepSetStopTime(mem, tout); f < 0)
-        throw sundials_error("ERKStepSetStopTime", f, arkode_flag_name, *t, cb->capture);
-    return ERKStepEvolve(mem, tout, y, t, one_step ? ARK_ONE_STEP : ARK_NORMAL);
+
+  /// ERKStepReset keeps the step size and the counters.
+  void restart(const double* x) override {
+    std::copy(x, x + cb_.model->n, N_VGetArrayPointer(y_.get()));
+    check(ERKStepReset(mem_.get(), t_, y_.get()), "ERKStepReset");
+    restarted();
   }
-  int root_info(int* found) override { return ERKStepGetRootInfo(mem, found); }
+
+ protected:
+  SolveStats raw_stats() const override {
+    SolveStats s;
+    check(ERKStepGetNumSteps(mem_.get(), &s.steps), "ERKStepGetNumSteps");
+    check(ERKStepGetNumRhsEvals(mem_.get(), &s.rhs_evals), "ERKStepGetNumRhsEvals");
+    check(ERKStepGetNumErrTestFails(mem_.get(), &s.error_test_failures), "ERKStepGetNumErrTestFails");
+    return s;
+  }
+  int solve_one_step(double* t) override {
+    return ERKStepEvolve(mem_.get(), has_stop_ ? stop_ : t_ + 1, y_.get(), t, ARK_ONE_STEP);
+  }
+  int root_info(int* found) override { return ERKStepGetRootInfo(mem_.get(), found); }
+  int steps_taken(long* n) const override { return ERKStepGetNumSteps(mem_.get(), n); }
+  int last_step(double* h) const override { return ERKStepGetLastStep(mem_.get(), h); }
+  int interpolate(double t, N_Vector out) const override { return ERKStepGetDky(mem_.get(), t, 0, out); }
+  int apply_stop_time(double t) override { return ERKStepSetStopTime(mem_.get(), t); }
+
+ private:
+  void create(double t0) {
+    const int N = cb_.model->n;
+    mem_.reset(ERKStepCreate(rhs_callback, t0, y_.get(), ctx_));
+    if (!mem_) throw SolverError("ERKStepCreate", "NULL", t0);
+    ++creations_;
+    void* ark = mem_.get();
+    check(ERKStepSetErrHandlerFn(ark, capture_sundials_error, &cb_.capture), "ERKStepSetErrHandlerFn");
+    check(ERKStepSetUserData(ark, &cb_), "ERKStepSetUserData");
+    // every "t + h = t" warning reaches the stall check
+    check(ERKStepSetMaxHnilWarns(ark, 1000000), "ERKStepSetMaxHnilWarns");
+    check(ERKStepSetMaxNumSteps(ark, -1), "ERKStepSetMaxNumSteps");  // the budget is gyro's max_steps
+    check(ERKStepSetTableNum(ark, arkode_table_id(opt_.table)), "ERKStepSetTableNum");
+    if (opt_.fixed_step > 0) {
+      check(ERKStepSetFixedStep(ark, opt_.fixed_step), "ERKStepSetFixedStep");
+    } else if (opt_.tolerances.atol_vector.empty()) {
+      check(ERKStepSStolerances(ark, opt_.tolerances.rtol, opt_.tolerances.atol), "ERKStepSStolerances");
+    } else {
+      atol_ = make_vector(N, opt_.tolerances.atol_vector.data(), ctx_);
+      check(ERKStepSVtolerances(ark, opt_.tolerances.rtol, atol_.get()), "ERKStepSVtolerances");
+    }
+    if (opt_.fsal_workaround && needs_fsal_workaround(opt_.table))
+      check(ERKStepSetPostprocessStepFn(ark, no_postprocess), "ERKStepSetPostprocessStepFn");
+    if (opt_.hold_step_lb >= 0 || opt_.hold_step_ub >= 0)
+      check(ERKStepSetFixedStepBounds(ark, opt_.hold_step_lb >= 0 ? opt_.hold_step_lb : 1.0,
+                                      opt_.hold_step_ub >= 0 ? opt_.hold_step_ub : 1.5),
+            "ERKStepSetFixedStepBounds");
+    if (opt_.initial_step > 0) check(ERKStepSetInitStep(ark, opt_.initial_step), "ERKStepSetInitStep");
+    if (opt_.max_step > 0) check(ERKStepSetMaxStep(ark, opt_.max_step), "ERKStepSetMaxStep");
+    if (cb_.model->n_events > 0) {
+      directions_ = cb_.model->directions;
+      check(ERKStepRootInit(ark, cb_.model->n_events, events_callback), "ERKStepRootInit");
+      check(ERKStepSetRootDirection(ark, directions_.data()), "ERKStepSetRootDirection");
+    }
+  }
+
+  ArkodeOptions opt_;
+  std::unique_ptr<void, ArkodeDeleter> mem_;
+  std::vector<int> directions_;
 };
 
 }  // namespace
 
-SundialsRun run_arkode(const SundialsModel& model, double t0, double* x, double t_end,
-                       const SundialsObserver& observer, const ArkodeOptions& opt, SolveStats& stats) {
-  const int N = model.n;
-  Stopwatch clock;
-  SunContext ctx;
-  Callbacks cb;
-  cb.model = &model;
-  const auto check = [&](int flag, const char* call) {
-    if (cb.error) std::rethrow_exception(cb.error);
-    if (flag < 0) throw sundials_error(call, flag, arkode_flag_name, t0, cb.capture);
-  };
-
-  NVectorPtr y = make_vector(N, x, ctx);
-  std::unique_ptr<void, ArkodeDeleter> mem(ERKStepCreate(rhs_callback, t0, y.get(), ctx));
-  if (!mem) throw SolverError("ERKStepCreate", "NULL", t0);
-  void* ark = mem.get();
-  check(ERKStepSetErrHandlerFn(ark, capture_sundials_error, &cb.capture), "ERKStepSetErrHandlerFn");
-  check(ERKStepSetUserData(ark, &cb), "ERKStepSetUserData");
-  // every "t + h = t" warning reaches the stall check
-  check(ERKStepSetMaxHnilWarns(ark, 1000000), "ERKStepSetMaxHnilWarns");
-  check(ERKStepSetTableNum(ark, arkode_table_id(opt.table)), "ERKStepSetTableNum");
-
-  NVectorPtr atolv;
-  if (opt.fixed_step > 0) {
-    check(ERKStepSetFixedStep(ark, opt.fixed_step), "ERKStepSetFixedStep");
-  } else if (opt.tolerances.atol_vector.empty()) {
-    check(ERKStepSStolerances(ark, opt.tolerances.rtol, opt.tolerances.atol), "ERKStepSStolerances");
-  } else {
-    atolv = make_vector(N, opt.tolerances.atol_vector.data(), ctx);
-    check(ERKStepSVtolerances(ark, opt.tolerances.rtol, atolv.get()), "ERKStepSVtolerances");
-  }
-  if (opt.fsal_workaround && needs_fsal_workaround(opt.table))
-    check(ERKStepSetPostprocessStepFn(ark, no_postprocess), "ERKStepSetPostprocessStepFn");
-  if (opt.hold_step_lb >= 0 || opt.hold_step_ub >= 0)
-    check(ERKStepSetFixedStepBounds(ark, opt.hold_step_lb >= 0 ? opt.hold_step_lb : 1.0,
-                                    opt.hold_step_ub >= 0 ? opt.hold_step_ub : 1.5),
-          "ERKStepSetFixedStepBounds");
-  if (opt.initial_step > 0) check(ERKStepSetInitStep(ark, opt.initial_step), "ERKStepSetInitStep");
-  if (opt.max_step > 0) check(ERKStepSetMaxStep(ark, opt.max_step), "ERKStepSetMaxStep");
-  check(ERKStepSetStopTime(ark, t_end), "ERKStepSetStopTime");
-  std::vector<int> directions = model.directions;
-  if (model.n_events > 0) {
-    check(ERKStepRootInit(ark, model.n_events, events_callback), "ERKStepRootInit");
-    check(ERKStepSetRootDirection(ark, directions.data()), "ERKStepSetRootDirection");
-  }
-
-  ArkodeBackend backend;
-  backend.mem = ark;
-  backend.y = y.get();
-  backend.cb = &cb;
-  backend.max_steps = opt.max_steps;
-  backend.exact_output = opt.exact_output;
-  backend.too_much_work = ARK_TOO_MUCH_WORK;
-  backend.root_return = ARK_ROOT_RETURN;
-  backend.call = "ERKStepEvolve";
-  backend.prefix = "ARK_";
-  backend.flag_name = arkode_flag_name;
-
-  SundialsRun run;
-  run.termination = sundials_loop(backend, opt.output, t0, t_end, y.get(), observer, cb, stats, run.t);
-  const double* yd = N_VGetArrayPointer(y.get());
-  std::copy(yd, yd + N, x);
-  ERKStepGetNumSteps(ark, &stats.steps);
-  ERKStepGetNumRhsEvals(ark, &stats.rhs_evals);
-  ERKStepGetNumErrTestFails(ark, &stats.error_test_failures);
-  stats.wall_seconds = clock.seconds();
-  return run;
+std::unique_ptr<SundialsSession> make_session(const SundialsModel& model, const ArkodeOptions& opt) {
+  return std::make_unique<ArkodeSession>(model, opt);
 }
 
 }  // namespace gyro::detail

@@ -10,6 +10,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <memory>
 
 #include "sundials_internal.hpp"
 
@@ -52,111 +54,118 @@ struct CvodeDeleter {
   void operator()(void* mem) const { CVodeFree(&mem); }
 };
 
-struct CvodeBackend final : SundialsBackend {
-  void* mem = nullptr;
-  N_Vector y = nullptr;
+class CvodeSession final : public SessionBase {
+ public:
+  CvodeSession(const SundialsModel& model, const CvodeOptions& opt)
+      : SessionBase(model, opt.max_steps, "CVode", "CV_", cvode_flag_name), opt_(opt) {
+    too_much_work_ = CV_TOO_MUCH_WORK;
+    root_return_ = CV_ROOT_RETURN;
+  }
 
-  long steps() override {
-    long n = 0;
-    CVodeGetNumSteps(mem, &n);
-    return n;
+  void reset(double t0, const double* x0) override {
+    double* y = N_VGetArrayPointer(y_.get());
+    std::copy(x0, x0 + cb_.model->n, y);
+    t_ = t0;
+    if (!mem_) {
+      create(t0);
+    } else {
+      check(CVodeReInit(mem_.get(), t0, y_.get()), "CVodeReInit");
+      // 6.4.1 has no CVodeClearStopTime: an earlier stop time must not stay behind the new start
+      if (has_stop_) check(CVodeSetStopTime(mem_.get(), std::numeric_limits<double>::infinity()), "CVodeSetStopTime");
+    }
+    started(t0);
   }
-  void set_step_budget(long n) override { CVodeSetMaxNumSteps(mem, n); }
-  int solve(double tout, bool one_step, double* t) override {
-    return CVode(mem, tout, y, t, one_step ? CV_ONE_STEP : CV_NORMAL);
+
+  void restart(const double* x) override {
+    carry_counters();
+    std::copy(x, x + cb_.model->n, N_VGetArrayPointer(y_.get()));
+    check(CVodeReInit(mem_.get(), t_, y_.get()), "CVodeReInit");
+    restarted();
   }
-  int root_info(int* found) override { return CVodeGetRootInfo(mem, found); }
+
+ protected:
+  SolveStats raw_stats() const override {
+    SolveStats s;
+    void* cv = mem_.get();
+    check(CVodeGetNumSteps(cv, &s.steps), "CVodeGetNumSteps");
+    check(CVodeGetNumRhsEvals(cv, &s.rhs_evals), "CVodeGetNumRhsEvals");
+    check(CVodeGetNumErrTestFails(cv, &s.error_test_failures), "CVodeGetNumErrTestFails");
+    check(CVodeGetNumNonlinSolvIters(cv, &s.nonlinear_iterations), "CVodeGetNumNonlinSolvIters");
+    check(CVodeGetNumNonlinSolvConvFails(cv, &s.nonlinear_failures), "CVodeGetNumNonlinSolvConvFails");
+    if (opt_.iteration == CvodeOptions::Iteration::newton) {
+      long lin_rhs = 0;
+      check(CVodeGetNumJacEvals(cv, &s.jacobian_evals), "CVodeGetNumJacEvals");
+      check(CVodeGetNumLinRhsEvals(cv, &lin_rhs), "CVodeGetNumLinRhsEvals");
+      s.rhs_evals += lin_rhs;
+    }
+    return s;
+  }
+  int solve_one_step(double* t) override {
+    return CVode(mem_.get(), has_stop_ ? stop_ : t_ + 1, y_.get(), t, CV_ONE_STEP);
+  }
+  int root_info(int* found) override { return CVodeGetRootInfo(mem_.get(), found); }
+  int steps_taken(long* n) const override { return CVodeGetNumSteps(mem_.get(), n); }
+  int last_step(double* h) const override { return CVodeGetLastStep(mem_.get(), h); }
+  int interpolate(double t, N_Vector out) const override { return CVodeGetDky(mem_.get(), t, 0, out); }
+  int apply_stop_time(double t) override { return CVodeSetStopTime(mem_.get(), t); }
+
+ private:
+  void create(double t0) {
+    const int N = cb_.model->n;
+    mem_.reset(CVodeCreate(opt_.method == CvodeOptions::Method::adams ? CV_ADAMS : CV_BDF, ctx_));
+    if (!mem_) throw SolverError("CVodeCreate", "NULL", t0);
+    ++creations_;
+    void* cv = mem_.get();
+    check(CVodeSetErrHandlerFn(cv, capture_sundials_error, &cb_.capture), "CVodeSetErrHandlerFn");
+    check(CVodeInit(cv, rhs_callback, t0, y_.get()), "CVodeInit");
+    check(CVodeSetUserData(cv, &cb_), "CVodeSetUserData");
+    // every "t + h = t" warning reaches the stall check
+    check(CVodeSetMaxHnilWarns(cv, 1000000), "CVodeSetMaxHnilWarns");
+    // one step per call: the step budget is gyro's (max_steps over the whole run), not CVODE's per-call limit
+    check(CVodeSetMaxNumSteps(cv, -1), "CVodeSetMaxNumSteps");
+    if (opt_.tolerances.atol_vector.empty()) {
+      check(CVodeSStolerances(cv, opt_.tolerances.rtol, opt_.tolerances.atol), "CVodeSStolerances");
+    } else {
+      atol_ = make_vector(N, opt_.tolerances.atol_vector.data(), ctx_);
+      check(CVodeSVtolerances(cv, opt_.tolerances.rtol, atol_.get()), "CVodeSVtolerances");
+    }
+    if (opt_.iteration == CvodeOptions::Iteration::newton) {
+      A_.reset(SUNDenseMatrix(N, N, ctx_));
+      LS_.reset(SUNLinSol_Dense(y_.get(), A_.get(), ctx_));
+      check(CVodeSetLinearSolver(cv, LS_.get(), A_.get()), "CVodeSetLinearSolver");
+      if (cb_.model->jacobian) check(CVodeSetJacFn(cv, jacobian_callback), "CVodeSetJacFn");
+    } else {
+      NLS_.reset(SUNNonlinSol_FixedPoint(y_.get(), 0, ctx_));
+      check(CVodeSetNonlinearSolver(cv, NLS_.get()), "CVodeSetNonlinearSolver");
+    }
+    if (opt_.max_order > 0) check(CVodeSetMaxOrd(cv, opt_.max_order), "CVodeSetMaxOrd");
+    if (opt_.initial_step > 0) check(CVodeSetInitStep(cv, opt_.initial_step), "CVodeSetInitStep");
+    if (opt_.max_step > 0) check(CVodeSetMaxStep(cv, opt_.max_step), "CVodeSetMaxStep");
+    if (opt_.hold_step_eta_min >= 0 || opt_.hold_step_eta_max >= 0)
+      check(CVodeSetEtaFixedStepBounds(cv, opt_.hold_step_eta_min >= 0 ? opt_.hold_step_eta_min : 0.0,
+                                       opt_.hold_step_eta_max >= 0 ? opt_.hold_step_eta_max : 1.5),
+            "CVodeSetEtaFixedStepBounds");
+    if (cb_.model->n_events > 0) {
+      directions_ = cb_.model->directions;
+      check(CVodeRootInit(cv, cb_.model->n_events, events_callback), "CVodeRootInit");
+      check(CVodeSetRootDirection(cv, directions_.data()), "CVodeSetRootDirection");
+    }
+    if (cb_.model->project && opt_.project && opt_.method == CvodeOptions::Method::bdf)
+      check(CVodeSetProjFn(cv, projection_callback), "CVodeSetProjFn");
+  }
+
+  CvodeOptions opt_;
+  std::unique_ptr<void, CvodeDeleter> mem_;
+  MatrixPtr A_;
+  LinearSolverPtr LS_;
+  NonlinearSolverPtr NLS_;
+  std::vector<int> directions_;
 };
 
 }  // namespace
 
-SundialsRun run_cvode(const SundialsModel& model, double t0, double* x, double t_end, const SundialsObserver& observer,
-                      const CvodeOptions& opt, SolveStats& stats) {
-  const int N = model.n;
-  Stopwatch clock;
-  SunContext ctx;
-  Callbacks cb;
-  cb.model = &model;
-  const auto check = [&](int flag, const char* call) {
-    if (cb.error) std::rethrow_exception(cb.error);
-    if (flag < 0) throw sundials_error(call, flag, cvode_flag_name, t0, cb.capture);
-  };
-
-  NVectorPtr y = make_vector(N, x, ctx);
-  std::unique_ptr<void, CvodeDeleter> mem(CVodeCreate(opt.method == CvodeOptions::Method::adams ? CV_ADAMS : CV_BDF, ctx));
-  if (!mem) throw SolverError("CVodeCreate", "NULL", t0);
-  void* cv = mem.get();
-  check(CVodeSetErrHandlerFn(cv, capture_sundials_error, &cb.capture), "CVodeSetErrHandlerFn");
-  check(CVodeInit(cv, rhs_callback, t0, y.get()), "CVodeInit");
-  check(CVodeSetUserData(cv, &cb), "CVodeSetUserData");
-  // every "t + h = t" warning reaches the stall check
-  check(CVodeSetMaxHnilWarns(cv, 1000000), "CVodeSetMaxHnilWarns");
-
-  NVectorPtr atolv;
-  if (opt.tolerances.atol_vector.empty()) {
-    check(CVodeSStolerances(cv, opt.tolerances.rtol, opt.tolerances.atol), "CVodeSStolerances");
-  } else {
-    atolv = make_vector(N, opt.tolerances.atol_vector.data(), ctx);
-    check(CVodeSVtolerances(cv, opt.tolerances.rtol, atolv.get()), "CVodeSVtolerances");
-  }
-
-  MatrixPtr A;
-  LinearSolverPtr LS;
-  NonlinearSolverPtr NLS;
-  if (opt.iteration == CvodeOptions::Iteration::newton) {
-    A.reset(SUNDenseMatrix(N, N, ctx));
-    LS.reset(SUNLinSol_Dense(y.get(), A.get(), ctx));
-    check(CVodeSetLinearSolver(cv, LS.get(), A.get()), "CVodeSetLinearSolver");
-    if (model.jacobian) check(CVodeSetJacFn(cv, jacobian_callback), "CVodeSetJacFn");
-  } else {
-    NLS.reset(SUNNonlinSol_FixedPoint(y.get(), 0, ctx));
-    check(CVodeSetNonlinearSolver(cv, NLS.get()), "CVodeSetNonlinearSolver");
-  }
-  if (opt.max_order > 0) check(CVodeSetMaxOrd(cv, opt.max_order), "CVodeSetMaxOrd");
-  if (opt.initial_step > 0) check(CVodeSetInitStep(cv, opt.initial_step), "CVodeSetInitStep");
-  if (opt.max_step > 0) check(CVodeSetMaxStep(cv, opt.max_step), "CVodeSetMaxStep");
-  check(CVodeSetStopTime(cv, t_end), "CVodeSetStopTime");
-  if (opt.hold_step_eta_min >= 0 || opt.hold_step_eta_max >= 0)
-    check(CVodeSetEtaFixedStepBounds(cv, opt.hold_step_eta_min >= 0 ? opt.hold_step_eta_min : 0.0,
-                                     opt.hold_step_eta_max >= 0 ? opt.hold_step_eta_max : 1.5),
-          "CVodeSetEtaFixedStepBounds");
-  std::vector<int> directions = model.directions;
-  if (model.n_events > 0) {
-    check(CVodeRootInit(cv, model.n_events, events_callback), "CVodeRootInit");
-    check(CVodeSetRootDirection(cv, directions.data()), "CVodeSetRootDirection");
-  }
-  if (model.project && opt.project && opt.method == CvodeOptions::Method::bdf)
-    check(CVodeSetProjFn(cv, projection_callback), "CVodeSetProjFn");
-
-  CvodeBackend backend;
-  backend.mem = cv;
-  backend.y = y.get();
-  backend.max_steps = opt.max_steps;
-  backend.too_much_work = CV_TOO_MUCH_WORK;
-  backend.root_return = CV_ROOT_RETURN;
-  backend.call = "CVode";
-  backend.prefix = "CV_";
-  backend.flag_name = cvode_flag_name;
-
-  SundialsRun run;
-  run.termination = sundials_loop(backend, opt.output, t0, t_end, y.get(), observer, cb, stats, run.t);
-  const double* yd = N_VGetArrayPointer(y.get());
-  std::copy(yd, yd + N, x);
-  const long events = stats.events;
-  CVodeGetNumSteps(cv, &stats.steps);
-  CVodeGetNumRhsEvals(cv, &stats.rhs_evals);
-  CVodeGetNumErrTestFails(cv, &stats.error_test_failures);
-  CVodeGetNumNonlinSolvIters(cv, &stats.nonlinear_iterations);
-  CVodeGetNumNonlinSolvConvFails(cv, &stats.nonlinear_failures);
-  if (opt.iteration == CvodeOptions::Iteration::newton) {
-    long lin_rhs = 0;
-    CVodeGetNumJacEvals(cv, &stats.jacobian_evals);
-    CVodeGetNumLinRhsEvals(cv, &lin_rhs);
-    stats.rhs_evals += lin_rhs;
-  }
-  stats.events = events;
-  stats.wall_seconds = clock.seconds();
-  return run;
+std::unique_ptr<SundialsSession> make_session(const SundialsModel& model, const CvodeOptions& opt) {
+  return std::make_unique<CvodeSession>(model, opt);
 }
 
 }  // namespace gyro::detail

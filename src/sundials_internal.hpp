@@ -89,28 +89,54 @@ inline constexpr long kStepChunk = 2000;
 int rhs_callback(double t, N_Vector y, N_Vector ydot, void* user_data) noexcept;
 int events_callback(double t, N_Vector y, double* gout, void* user_data) noexcept;
 
-/// A backend of the output loop: the few calls in which CVODE and ARKODE differ, and their flag constants.
-struct SundialsBackend {
-  virtual ~SundialsBackend() = default;
-  virtual long steps() = 0;                          ///< steps taken so far
-  virtual void set_step_budget(long n) = 0;          ///< most steps the next solve() may take
-  virtual int solve(double tout, bool one_step, double* t) = 0;  ///< CVode / ERKStepEvolve
+/// What the CVODE and ARKODE sessions share: the context, the state vector and per-component tolerances, the
+/// callbacks' user data, the step budget and the stall check, the stop time and root bookkeeping. A session
+/// supplies only its solver's calls.
+class SessionBase : public SundialsSession {
+ public:
+  SessionBase(const SundialsModel& model, long max_steps, std::string call, std::string prefix,
+              std::string (*flag_name)(int));
+
+  void set_stop_time(double t) override;
+  void step(std::vector<SundialsEvent>& events) override;
+  double time() const override { return t_; }
+  double previous_time() const override { return t_prev_; }
+  const double* state() const override { return N_VGetArrayPointer(y_.get()); }
+  void dense(double t, double* out) const override;
+  long memory_creations() const override { return creations_; }
+  /// The solver's counters plus those carried over re-initialisations, and the events located.
+  SolveStats stats() const override;
+
+ protected:
+  /// One CV_ONE_STEP / ARK_ONE_STEP call: its flag, the time returned in *t and the state in y_.
+  virtual int solve_one_step(double* t) = 0;
   virtual int root_info(int* found) = 0;
-  long max_steps = 0;                                ///< over the whole run
-  int too_much_work = 0, root_return = 0;
-  std::string call;                                  ///< "CVode" or "ERKStepEvolve"
-  std::string prefix;                                ///< "CV_" or "ARK_"
-  std::string (*flag_name)(int) = nullptr;
+  virtual int steps_taken(long* n) const = 0;
+  virtual int last_step(double* h) const = 0;
+  virtual int interpolate(double t, N_Vector out) const = 0;
+  virtual int apply_stop_time(double t) = 0;
+  /// The solver's own counters since its last (re)initialisation.
+  virtual SolveStats raw_stats() const = 0;
+  /// Checks a set-up or query call: rethrows a parked exception, turns a negative flag into a SolverError.
+  void check(int flag, const char* call) const;
+  /// After initialisation at (t0, x0): the bookkeeping of a fresh run.
+  void started(double t0);
+  /// Before re-initialising at time() for a state jump: keeps the counters, then restores the stop time.
+  void carry_counters();
+  void restarted();
+
+  SunContext ctx_;
+  Callbacks cb_;
+  NVectorPtr y_, atol_, work_;
+  long max_steps_;
+  std::string call_, prefix_;
+  std::string (*flag_name_)(int);
+  int too_much_work_ = 0, root_return_ = 0;
+  double t_ = 0, t_prev_ = 0, stop_ = 0;
+  bool has_stop_ = false;
+  long creations_ = 0, chunk_steps_ = 0, chunk_warnings_ = 0, located_ = 0;
+  SolveStats carried_;
+  std::vector<int> found_;
 };
-
-/// Advances towards tout (one internal step when one_step) in chunks of kStepChunk steps: between chunks, a
-/// parked exception is rethrown by the loop and a solver whose step fell below round-off (it only warns, then
-/// crawls on) is stopped with a SolverError.
-int evolve(SundialsBackend& backend, Callbacks& cb, double tout, bool one_step, double* t);
-
-/// The output / event loop shared by CVODE and ARKODE: calls the observer as `output` says, reports
-/// events, and returns why it stopped; t is the time reached and y the state there.
-Termination sundials_loop(SundialsBackend& backend, const OutputSchedule& output, double t0, double t_end,
-                          N_Vector y, const SundialsObserver& observer, Callbacks& cb, SolveStats& stats, double& t);
 
 }  // namespace gyro::detail

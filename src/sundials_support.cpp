@@ -97,62 +97,105 @@ int events_callback(double t, N_Vector y, double* gout, void* user_data) noexcep
   }
 }
 
-int evolve(SundialsBackend& backend, Callbacks& cb, double tout, bool one_step, double* t) {
+SessionBase::SessionBase(const SundialsModel& model, long max_steps, std::string call, std::string prefix,
+                         std::string (*flag_name)(int))
+    : max_steps_(max_steps), call_(std::move(call)), prefix_(std::move(prefix)), flag_name_(flag_name) {
+  cb_.model = &model;
+  std::vector<double> zero(static_cast<std::size_t>(model.n), 0.0);
+  y_ = make_vector(model.n, zero.data(), ctx_);
+  work_ = make_vector(model.n, zero.data(), ctx_);
+  found_.resize(static_cast<std::size_t>(model.n_events));
+}
+
+void SessionBase::check(int flag, const char* call) const {
+  if (cb_.error) std::rethrow_exception(cb_.error);
+  if (flag < 0) throw sundials_error(call, flag, flag_name_, t_, cb_.capture);
+}
+
+void SessionBase::started(double t0) {
+  t_ = t_prev_ = t0;
+  has_stop_ = false;
+  chunk_steps_ = 0;
+  chunk_warnings_ = cb_.capture.round_off_warnings;
+  cb_.error = nullptr;
+  carried_ = {};
+  located_ = 0;
+}
+
+void SessionBase::carry_counters() {
+  const SolveStats s = raw_stats();
+  carried_.steps += s.steps;
+  carried_.rhs_evals += s.rhs_evals;
+  carried_.error_test_failures += s.error_test_failures;
+  carried_.nonlinear_iterations += s.nonlinear_iterations;
+  carried_.nonlinear_failures += s.nonlinear_failures;
+  carried_.jacobian_evals += s.jacobian_evals;
+}
+
+void SessionBase::restarted() {
+  t_prev_ = t_;
+  chunk_steps_ = 0;
+  chunk_warnings_ = cb_.capture.round_off_warnings;
+  if (has_stop_) set_stop_time(stop_);  // re-initialisation clears SUNDIALS' stop time
+}
+
+SolveStats SessionBase::stats() const {
+  SolveStats s = raw_stats();
+  s.steps += carried_.steps;
+  s.rhs_evals += carried_.rhs_evals;
+  s.error_test_failures += carried_.error_test_failures;
+  s.nonlinear_iterations += carried_.nonlinear_iterations;
+  s.nonlinear_failures += carried_.nonlinear_failures;
+  s.jacobian_evals += carried_.jacobian_evals;
+  s.events = located_;
+  return s;
+}
+
+void SessionBase::set_stop_time(double t) {
+  check(apply_stop_time(t), (call_ + " stop time").c_str());
+  stop_ = t;
+  has_stop_ = true;
+}
+
+void SessionBase::step(std::vector<SundialsEvent>& events) {
+  long n = 0;
+  check(steps_taken(&n), (call_ + " step count").c_str());
+  if (n + carried_.steps >= max_steps_) throw sundials_error(call_, too_much_work_, flag_name_, t_, cb_.capture);
+  const double t_start = t_;
   while (true) {
-    const long left = backend.max_steps - backend.steps();
-    if (left <= 0) return backend.too_much_work;
-    backend.set_step_budget(std::min(left, kStepChunk));
-    const long warnings_before = cb.capture.round_off_warnings;
-    const int flag = backend.solve(tout, one_step, t);
-    if (flag != backend.too_much_work || cb.error || left <= kStepChunk) return flag;
-    if (cb.capture.round_off_warnings - warnings_before >= 10)
-      throw stalled_error(backend.call, backend.prefix, *t, cb.recoverable_failures, cb.capture);
+    double t = t_;
+    const int flag = solve_one_step(&t);
+    if (cb_.error) std::rethrow_exception(cb_.error);
+    if (flag < 0) throw sundials_error(call_, flag, flag_name_, t, cb_.capture);
+    if (flag == root_return_) {  // a root inside the step: report it and finish the step
+      check(root_info(found_.data()), (call_ + " (root info)").c_str());
+      const double* x = N_VGetArrayPointer(y_.get());
+      for (std::size_t i = 0; i < found_.size(); ++i)
+        if (found_[i] != 0) {
+          events.push_back({t, std::vector<double>(x, x + cb_.model->n), static_cast<int>(i), found_[i]});
+          ++located_;
+        }
+      continue;
+    }
+    t_ = t;
+    break;
+  }
+  double h = 0;
+  check(last_step(&h), (call_ + " last step").c_str());
+  t_prev_ = std::max(t_start, t_ - h);
+  // the step size fell below round-off while the solver kept going (SUNDIALS 6.4.1 only warns)
+  if (++chunk_steps_ >= kStepChunk) {
+    chunk_steps_ = 0;
+    chunk_warnings_ = cb_.capture.round_off_warnings;
+  } else if (cb_.capture.round_off_warnings - chunk_warnings_ >= 10) {
+    throw stalled_error(call_, prefix_, t_, cb_.recoverable_failures, cb_.capture);
   }
 }
 
-Termination sundials_loop(SundialsBackend& backend, const OutputSchedule& output, double t0, double t_end,
-                          N_Vector y, const SundialsObserver& observer, Callbacks& cb, SolveStats& stats, double& t) {
-  const double* x = N_VGetArrayPointer(y);
-  const auto sample = [&](double ts) { return observer.sample(observer.observer, ts, x); };
-  t = t0;
-  if (!sample(t0)) return Termination::observer_stop;
-  long k = 1, steps_taken = 0;
-  std::vector<int> found(static_cast<std::size_t>(cb.model->n_events));
-  while (t < t_end) {
-    const bool one_step = output.kind == OutputSchedule::Kind::every_step;
-    double tout = t_end;
-    if (output.kind == OutputSchedule::Kind::uniform) {
-      tout = t0 + static_cast<double>(k) * output.dt;
-      if (tout > t_end) tout = t_end;
-    }
-    const int flag = evolve(backend, cb, tout, one_step, &t);
-    if (cb.error) std::rethrow_exception(cb.error);
-    if (flag < 0) throw sundials_error(backend.call, flag, backend.flag_name, t, cb.capture);
-    if (flag == backend.root_return) {
-      if (int f = backend.root_info(found.data()); f < 0)
-        throw sundials_error(backend.call + " (root info)", f, backend.flag_name, t, cb.capture);
-      for (int i = 0; i < cb.model->n_events; ++i) {
-        const int dir = found[static_cast<std::size_t>(i)];
-        if (dir == 0) continue;
-        ++stats.events;
-        if (!observer.event(observer.observer, t, x, i, dir)) return Termination::event_stop;
-      }
-      continue;
-    }
-    const bool at_end = t >= t_end;
-    if (output.kind == OutputSchedule::Kind::uniform) {
-      // report the exact grid time t0 + k dt, not an accumulated one
-      if (!sample(at_end ? t_end : tout)) return Termination::observer_stop;
-      ++k;
-    } else if (one_step) {
-      ++steps_taken;
-      if (at_end || steps_taken % output.every == 0)
-        if (!sample(t)) return Termination::observer_stop;
-    } else if (at_end) {
-      if (!sample(t)) return Termination::observer_stop;
-    }
-  }
-  return Termination::reached_end;
+void SessionBase::dense(double t, double* out) const {
+  check(interpolate(t, work_.get()), (call_ + " dense output").c_str());
+  const double* w = N_VGetArrayPointer(work_.get());
+  std::copy(w, w + cb_.model->n, out);
 }
 
 }  // namespace gyro::detail

@@ -94,11 +94,14 @@ struct ArkodeOptions {
 };
 
 namespace detail {
-/// The compiled ARKODE driver (src/arkode.cpp): integrates `model` from (t0, x) to t_end, leaving the final
-/// state in x. Options and span are validated by the caller.
-SundialsRun run_arkode(const SundialsModel& model, double t0, double* x, double t_end,
-                       const SundialsObserver& observer, const ArkodeOptions& opt, SolveStats& stats);
+/// ERKStep's memory for one integrator (src/arkode.cpp); `model` must outlive it. Options validated by the caller.
+std::unique_ptr<SundialsSession> make_session(const SundialsModel& model, const ArkodeOptions& opt);
 }  // namespace detail
+
+/// ARKODE ERKStep as a resumable integrator (the interface of Dop853Integrator); the memory is created once,
+/// set_state resets the state keeping the step size (ERKStepReset).
+template <OdeModel M>
+using ArkodeIntegrator = detail::SundialsIntegrator<M, ArkodeOptions>;
 
 /// Integrates `model` from (t0, x0) to t_end with ARKODE ERKStep.
 /// @throws InvalidParameter for bad options or initial values.
@@ -107,10 +110,7 @@ template <OdeModel M, class Observer = NoObserver>
 SolveResult<double, M::kStateSize> integrate_arkode(const M& model, double t0, const typename M::State& x0,
                                                     double t_end, Observer&& observer = {},
                                                     const ArkodeOptions& opt = {}) {
-  static_assert(std::is_same_v<typename M::Scalar, double>,
-                "integrate_arkode needs a double model (SUNDIALS is built in double); use integrate_dop853 "
-                "for long double");
-  return detail::integrate_sundials(detail::run_arkode, model, t0, x0, t_end, observer, opt);
+  return detail::integrate_sundials(model, t0, x0, t_end, observer, opt, opt.exact_output);
 }
 
 /// ARKODE as the common `integrate(model, t0, x0, t_end, observer, options)`.

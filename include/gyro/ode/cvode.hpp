@@ -75,11 +75,15 @@ struct CvodeOptions {
 };
 
 namespace detail {
-/// The compiled CVODE driver (src/cvode.cpp): integrates `model` from (t0, x) to t_end, leaving the final
-/// state in x. Options and span are validated by the caller.
-SundialsRun run_cvode(const SundialsModel& model, double t0, double* x, double t_end, const SundialsObserver& observer,
-                      const CvodeOptions& opt, SolveStats& stats);
+/// CVODE's memory for one integrator (src/cvode.cpp); `model` must outlive it. Options validated by the caller.
+std::unique_ptr<SundialsSession> make_session(const SundialsModel& model, const CvodeOptions& opt);
 }  // namespace detail
+
+/// CVODE as a resumable integrator (the interface of Dop853Integrator: reset, set_stop_time, step, advance_to,
+/// dense, set_state, events, stats); the CVODE memory is created once and kept across calls, set_state
+/// re-initialises it (CVodeReInit: order 1 and a new first step).
+template <OdeModel M>
+using CvodeIntegrator = detail::SundialsIntegrator<M, CvodeOptions>;
 
 /// Integrates `model` from (t0, x0) to t_end with CVODE, calling `observer` as `options.output` says.
 /// @throws InvalidParameter for bad options or initial values.
@@ -87,10 +91,7 @@ SundialsRun run_cvode(const SundialsModel& model, double t0, double* x, double t
 template <OdeModel M, class Observer = NoObserver>
 SolveResult<double, M::kStateSize> integrate_cvode(const M& model, double t0, const typename M::State& x0, double t_end,
                                                    Observer&& observer = {}, const CvodeOptions& opt = {}) {
-  static_assert(std::is_same_v<typename M::Scalar, double>,
-                "integrate_cvode needs a double model (SUNDIALS is built in double); use integrate_dop853 "
-                "for long double");
-  return detail::integrate_sundials(detail::run_cvode, model, t0, x0, t_end, observer, opt);
+  return detail::integrate_sundials(model, t0, x0, t_end, observer, opt, false);
 }
 
 /// CVODE as the common `integrate(model, t0, x0, t_end, observer, options)` (driver-generic code picks it

@@ -26,6 +26,7 @@
 #include "gyro/errors.hpp"
 #include "gyro/ode/detail/dop853_tableau.hpp"
 #include "gyro/ode/model.hpp"
+#include "gyro/ode/schedule.hpp"
 #include "gyro/ode/solve.hpp"
 
 // Inlining the model's right-hand side into the stages is a throughput optimisation; under the
@@ -648,63 +649,14 @@ SolveResult<typename M::Scalar, M::kStateSize> integrate_dop853(const M& model, 
                                                                 const typename M::State& x0, typename M::Scalar t_end,
                                                                 Observer&& observer = {},
                                                                 const Dop853Options& opt = {}) {
-  using Scalar = typename M::Scalar;
-  using State = typename M::State;
-  constexpr int N = M::kStateSize;
-  opt.validate(N);
+  opt.validate(M::kStateSize);
   detail::validate_span(t0, x0, t_end);
-
   detail::Stopwatch clock;
   // non-owning: the model outlives this call
   Dop853Integrator<M> in(std::shared_ptr<const M>(std::shared_ptr<const M>(), &model), opt);
   in.reset(t0, x0);
   in.set_stop_time(t_end);
-  SolveResult<Scalar, N> result{t0, x0, {}, Termination::reached_end};
-  const auto finish = [&](Scalar t, const State& x, Termination why) {
-    result.t = t;
-    result.x = x;
-    result.termination = why;
-    result.stats = in.stats();
-    result.stats.wall_seconds = clock.seconds();
-    return result;
-  };
-
-  if (!detail::notify_sample(observer, t0, x0)) return finish(t0, x0, Termination::observer_stop);
-  if (t_end == t0) return finish(t0, x0, Termination::reached_end);
-  const OutputSchedule& out = opt.output;
-  long uniform_k = 1;  // next uniform output index: times t0 + k dt, never accumulated
-  // the uniform outputs before `until` (and not past t_end) in the last step; false when the observer stops
-  const auto uniform_before = [&](Scalar until, Scalar& t_stop, State& x_stop) {
-    for (;; ++uniform_k) {
-      const Scalar to = t0 + Scalar(uniform_k) * Scalar(out.dt);
-      if (to >= until || to > t_end) return true;
-      const State xo = in.dense(to);
-      if (!detail::notify_sample(observer, to, xo)) {
-        t_stop = to;
-        x_stop = xo;
-        return false;
-      }
-    }
-  };
-  Scalar t_stop = t0;
-  State x_stop = x0;
-  while (in.step()) {
-    const bool last = in.time() >= t_end;
-    for (const auto& e : in.events()) {
-      if (out.kind == OutputSchedule::Kind::uniform && !uniform_before(e.t, t_stop, x_stop))
-        return finish(t_stop, x_stop, Termination::observer_stop);
-      if (!detail::notify_event(observer, e)) return finish(e.t, e.x, Termination::event_stop);
-    }
-    bool sample = last;
-    if (out.kind == OutputSchedule::Kind::uniform) {
-      if (!uniform_before(in.time(), t_stop, x_stop)) return finish(t_stop, x_stop, Termination::observer_stop);
-    } else if (out.kind == OutputSchedule::Kind::every_step) {
-      sample = sample || in.stats().steps % out.every == 0;
-    }
-    if (sample && !detail::notify_sample(observer, in.time(), in.state()))
-      return finish(in.time(), in.state(), Termination::observer_stop);
-  }
-  return finish(in.time(), in.state(), Termination::reached_end);
+  return detail::run_schedule(in, t0, x0, t_end, observer, opt.output, false, clock);
 }
 
 /// DOP853 as the common `integrate(model, t0, x0, t_end, observer, options)`: code that is generic over the

@@ -1,14 +1,18 @@
 #pragma once
-// The C boundary of gyro's SUNDIALS drivers. The drivers' bodies (CVODE and ARKODE set-up, the output and
-// event loop, error reporting) are compiled once in src/; a model reaches them as a SundialsModel, a table
-// of function pointers over raw double arrays, and an observer as a SundialsObserver. Only these small
-// adapters are instantiated per model type, so this header needs no SUNDIALS header.
+// The C boundary of gyro's SUNDIALS drivers. The solvers' set-up, stepping and error reporting are compiled
+// once in src/ behind SundialsSession; a model reaches them as a SundialsModel, a table of function pointers
+// over raw double arrays. Only this table and SundialsIntegrator (the resumable integrator of the common
+// interface) are instantiated per model type, so this header needs no SUNDIALS header.
 
 #include <Eigen/Core>
+#include <limits>
+#include <memory>
 #include <type_traits>
 #include <vector>
 
 #include "gyro/ode/model.hpp"
+#include "gyro/errors.hpp"
+#include "gyro/ode/schedule.hpp"
 #include "gyro/ode/solve.hpp"
 
 namespace gyro::detail {
@@ -26,17 +30,34 @@ struct SundialsModel {
   std::vector<int> directions;  ///< per event: +1 rising, -1 falling, 0 both
 };
 
-/// An observer as the compiled drivers see it: `false` from either call stops the run.
-struct SundialsObserver {
-  void* observer = nullptr;
-  bool (*sample)(void* observer, double t, const double* x) = nullptr;
-  bool (*event)(void* observer, double t, const double* x, int index, int direction) = nullptr;
+
+/// A located root as the compiled drivers report it.
+struct SundialsEvent {
+  double t = 0;
+  std::vector<double> x;
+  int index = 0;
+  int direction = 0;  ///< +1 rising, -1 falling
 };
 
-/// What a compiled driver returns besides the state it leaves in its `x` argument.
-struct SundialsRun {
-  double t = 0;
-  Termination termination = Termination::reached_end;
+/// A SUNDIALS solver's memory for one integrator, created once (make_session in src/) and kept across calls:
+/// context, vectors, tolerances, linear solver and root functions. Every SUNDIALS flag is checked; a failure is
+/// a SolverError naming the call, its flag and the time.
+class SundialsSession {
+ public:
+  virtual ~SundialsSession() = default;
+  /// A new run from (t0, x0) (CVodeReInit / ERKStepReInit): statistics and step history start afresh.
+  virtual void reset(double t0, const double* x0) = 0;
+  /// The state jumps at time() (an input change): CVODE restarts at order 1, ERKStep keeps its step size.
+  virtual void restart(const double* x) = 0;
+  virtual void set_stop_time(double t) = 0;
+  /// One internal step, never past the stop time; roots located in it are appended to `events`.
+  virtual void step(std::vector<SundialsEvent>& events) = 0;
+  virtual double time() const = 0;           ///< the end of the last step
+  virtual double previous_time() const = 0;  ///< its start
+  virtual const double* state() const = 0;   ///< at time()
+  virtual void dense(double t, double* out) const = 0;  ///< SUNDIALS' interpolant in the last step
+  virtual SolveStats stats() const = 0;
+  virtual long memory_creations() const = 0;  ///< how often solver memory was created (once per session)
 };
 
 template <class M>
@@ -83,40 +104,120 @@ SundialsModel sundials_model(const M& model) {
   return s;
 }
 
-template <int N, class Observer>
-SundialsObserver sundials_observer(Observer& observer) {
-  using State = Eigen::Matrix<double, N, 1>;
-  SundialsObserver s;
-  s.observer = const_cast<std::remove_const_t<Observer>*>(&observer);
-  s.sample = [](void* o, double t, const double* x) {
-    return notify_sample(*static_cast<Observer*>(o), t, State(Eigen::Map<const State>(x)));
-  };
-  s.event = [](void* o, double t, const double* x, int index, int direction) {
-    const Event<double, N> e{t, State(Eigen::Map<const State>(x)), index, direction};
-    return notify_event(*static_cast<Observer*>(o), e);
-  };
-  return s;
-}
 
-/// A compiled SUNDIALS driver: `run_cvode` or `run_arkode`.
-template <class Options>
-using SundialsDriver = SundialsRun (*)(const SundialsModel&, double t0, double* x, double t_end,
-                                       const SundialsObserver&, const Options&, SolveStats&);
 
-/// What integrate_cvode and integrate_arkode share: validation, the model and observer through the C
-/// boundary, the result.
+/// CVODE or ARKODE (by the options type) as a resumable integrator of the common interface; the solver memory
+/// is created once and kept across calls (CvodeIntegrator, ArkodeIntegrator).
+template <OdeModel M, class Options>
+class SundialsIntegrator {
+ public:
+  static_assert(std::is_same_v<typename M::Scalar, double>,
+                "the SUNDIALS drivers need a double model (SUNDIALS is built in double); use DOP853 for long double");
+  using Scalar = double;
+  using State = typename M::State;
+  static constexpr int N = M::kStateSize;
+  using EventType = Event<double, N>;
+
+  /// @throws InvalidParameter for bad options.
+  explicit SundialsIntegrator(M model, const Options& opt = {})
+      : SundialsIntegrator(std::make_shared<const M>(std::move(model)), opt) {}
+  /// Shares `model` (not null) with the caller.
+  SundialsIntegrator(std::shared_ptr<const M> model, const Options& opt) : model_(std::move(model)), opt_(opt) {
+    if (!model_) throw InvalidParameter("model", "a model", "a null pointer");
+    opt_.validate(N);
+    table_ = std::make_unique<SundialsModel>(sundials_model(*model_));
+    session_ = make_session(*table_, opt_);
+  }
+
+  /// Starts a run at (t0, x0); the stop time becomes +inf. @throws InvalidParameter for non-finite values.
+  void reset(double t0, const State& x0) {
+    validate_span(t0, x0, t0);
+    session_->reset(t0, x0.data());
+    stop_ = std::numeric_limits<double>::infinity();
+    events_.clear();
+    sync();
+  }
+  /// No step goes past `t` (>= time()).
+  void set_stop_time(double t) {
+    require_finite("stop time", t);
+    if (!(t >= time()))
+      throw InvalidParameter("stop time", "a time >= the current time " + format_value(time()), format_value(t));
+    stop_ = t;
+    session_->set_stop_time(t);
+  }
+  double stop_time() const { return stop_; }
+  /// Replaces the state at time() (an input jump).
+  void set_state(const State& x) {
+    validate_span(time(), x, time());
+    session_->restart(x.data());
+    events_.clear();
+    sync();
+  }
+  /// One internal step, never past the stop time; false, doing nothing, at the stop time.
+  bool step() {
+    if (time() >= stop_) return false;
+    raw_.clear();
+    session_->step(raw_);
+    events_.clear();
+    for (const auto& e : raw_) events_.push_back(EventType{e.t, Eigen::Map<const State>(e.x.data()), e.index, e.direction});
+    sync();
+    return true;
+  }
+  /// Steps until t lies in the last step (t <= the stop time); x(t) from SUNDIALS' interpolant.
+  State advance_to(double t) {
+    require_finite("t", t);
+    if (!(t >= previous_time() && t <= stop_))
+      throw InvalidParameter("t", "a time in [" + format_value(previous_time()) + ", stop time " + format_value(stop_) + "]",
+                             format_value(t));
+    while (time() < t) step();
+    return dense(t);
+  }
+  double time() const { return session_->time(); }
+  double previous_time() const { return session_->previous_time(); }
+  const State& state() const { return x_; }
+  State dense(double t) const {
+    if (t == time()) return x_;
+    if (!(t >= previous_time() && t <= time()))
+      throw InvalidParameter("t", "a time in the last step [" + format_value(previous_time()) + ", " +
+                                      format_value(time()) + "]",
+                             format_value(t));
+    State out;
+    session_->dense(t, out.data());
+    return out;
+  }
+  const std::vector<EventType>& events() const { return events_; }
+  SolveStats stats() const { return session_->stats(); }
+  /// How often the solver memory was created: once, whatever the number of calls.
+  long memory_creations() const { return session_->memory_creations(); }
+  const M& model() const { return *model_; }
+  const Options& options() const { return opt_; }
+
+ private:
+  void sync() { x_ = Eigen::Map<const State>(session_->state()); }
+
+  std::shared_ptr<const M> model_;
+  Options opt_;
+  std::unique_ptr<SundialsModel> table_;  // stable address: the session points at it
+  std::unique_ptr<SundialsSession> session_;
+  double stop_ = std::numeric_limits<double>::infinity();
+  State x_;
+  std::vector<SundialsEvent> raw_;
+  std::vector<EventType> events_;
+};
+
+/// integrate_cvode and integrate_arkode: the scheduler over a SundialsIntegrator of a model used in place.
 template <OdeModel M, class Observer, class Options>
-SolveResult<double, M::kStateSize> integrate_sundials(SundialsDriver<Options> run, const M& model, double t0,
-                                                      const typename M::State& x0, double t_end, Observer& observer,
-                                                      const Options& opt) {
-  constexpr int N = M::kStateSize;
-  opt.validate(N);
+SolveResult<double, M::kStateSize> integrate_sundials(const M& model, double t0, const typename M::State& x0,
+                                                      double t_end, Observer& observer, const Options& opt,
+                                                      bool exact_outputs) {
+  opt.validate(M::kStateSize);
   validate_span(t0, x0, t_end);
-  SolveResult<double, N> r{t0, x0, {}, Termination::reached_end};
-  const SundialsRun out = run(sundials_model(model), t0, r.x.data(), t_end, sundials_observer<N>(observer), opt, r.stats);
-  r.t = out.t;
-  r.termination = out.termination;
-  return r;
+  Stopwatch clock;
+  // non-owning: the model outlives this call
+  SundialsIntegrator<M, Options> in(std::shared_ptr<const M>(std::shared_ptr<const M>(), &model), opt);
+  in.reset(t0, x0);
+  in.set_stop_time(t_end);
+  return run_schedule(in, t0, x0, t_end, observer, opt.output, exact_outputs, clock);
 }
 
 }  // namespace gyro::detail

@@ -4,6 +4,8 @@
 // the driver. What only one driver does is tested in its own file (dop853_test, cvode_test, arkode_test);
 // the run-time choice by name is tested in driver_test.
 
+#pragma once
+
 #include <array>
 #include <catch2/catch.hpp>
 #include <cmath>
@@ -176,9 +178,12 @@ struct ArkodeDp745 : Arkode<gyro::ArkodeOptions::Table::dormand_prince_7_4_5> {
   }
 };
 
-// the type list of every TEMPLATE_TEST_CASE below (a macro, so that Catch names each case by its type)
-#define GYRO_ALL_DRIVERS \
-  Dop853, CvodeAdams, CvodeAdamsFixedPoint, CvodeBdf, ArkodeFehlberg78, ArkodeVerner65, ArkodeDp745
+// the type list of every TEMPLATE_TEST_CASE below (a macro, so that Catch names each case by its type): one
+// family of drivers per executable, set by the including file, so the three compile in parallel (each is
+// minutes under the sanitizers)
+#ifndef GYRO_ALL_DRIVERS
+#error "define GYRO_ALL_DRIVERS (the driver traits to test) before including driver_conformance.hpp"
+#endif
 
 /// Root finding brackets a zero to ~100 ulp of t (CVODE and ARKODE: 100 uround max(|t|, |h|); DOP853:
 /// 64 ulp), so g at the reported state is < 1e-11 for |g'| = 1 and t <= 20.
@@ -226,12 +231,14 @@ struct FastAndSlowDecay {
 
 }  // namespace
 
+#ifdef GYRO_CONFORMANCE_NAMES
 TEST_CASE("the conformance suite covers every driver the CLI can name", "[ode][conformance]") {
   const std::array<std::string_view, 7> suite = {
       Dop853::kName,           CvodeAdams::kName,     CvodeAdamsFixedPoint::kName, CvodeBdf::kName,
       ArkodeFehlberg78::kName, ArkodeVerner65::kName, ArkodeDp745::kName};
   CHECK(suite == gyro::cli::kDriverNames);
 }
+#endif
 
 TEMPLATE_TEST_CASE("a driver's end error is within its bound and proportional to the tolerance",
                    "[ode][conformance][accuracy]", GYRO_ALL_DRIVERS) {
