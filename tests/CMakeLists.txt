@@ -13,6 +13,12 @@ include(Catch)
 add_library(gyro_catch_main OBJECT catch_main.cpp)
 target_link_libraries(gyro_catch_main PUBLIC Catch2::Catch2)
 add_custom_target(gyro_tests)
+# The umbrella header compiles on its own (nothing else includes all of it).
+if(NOT GYRO_SANITIZE)
+  add_library(gyro_umbrella_check OBJECT ${CMAKE_CURRENT_SOURCE_DIR}/support/umbrella.cpp)
+  target_link_libraries(gyro_umbrella_check PRIVATE gyro::gyro gyro_warnings)
+  add_dependencies(gyro_tests gyro_umbrella_check)
+endif()
 
 if(GYRO_SANITIZE)
   set(GYRO_TEST_LABELS sanitize)  # one label: catch_discover_tests cannot pass a list
@@ -22,6 +28,13 @@ else()
   set(GYRO_TEST_LABELS unit)
   file(GLOB_RECURSE GYRO_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 endif()
+# Ninja starts jobs in the order the targets are defined: the slowest translation units (the conformance
+# suites) first, so that no core idles at the end of a two-core build while one of them compiles alone.
+set(GYRO_SLOW_FIRST ${GYRO_TEST_SOURCES})
+list(FILTER GYRO_SLOW_FIRST INCLUDE REGEX "conformance")
+list(FILTER GYRO_TEST_SOURCES EXCLUDE REGEX "conformance")
+list(SORT GYRO_SLOW_FIRST ORDER DESCENDING)  # dop853 (the slowest) first
+set(GYRO_TEST_SOURCES ${GYRO_SLOW_FIRST} ${GYRO_TEST_SOURCES})
 foreach(src IN LISTS GYRO_TEST_SOURCES)
   get_filename_component(name ${src} NAME_WE)
   string(REGEX REPLACE "_test$" "" name ${name})
@@ -55,9 +68,3 @@ if(GYRO_SANITIZE)
   endforeach()
 endif()
 
-# The umbrella header compiles on its own (nothing else includes all of it).
-if(NOT GYRO_SANITIZE)
-  add_library(gyro_umbrella_check OBJECT ${CMAKE_CURRENT_SOURCE_DIR}/support/umbrella.cpp)
-  target_link_libraries(gyro_umbrella_check PRIVATE gyro::gyro gyro_warnings)
-  add_dependencies(gyro_tests gyro_umbrella_check)
-endif()

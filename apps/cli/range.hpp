@@ -5,7 +5,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "gyro/analysis/resonance.hpp"
+#include "gyro/analysis/grid_axis.hpp"
 #include "gyro/errors.hpp"
 
 namespace gyro::cli {

@@ -25,6 +25,7 @@
 // the papers' analyses
 #include "gyro/analysis/cardan_analysis.hpp"
 #include "gyro/analysis/floquet.hpp"
+#include "gyro/analysis/grid_axis.hpp"
 #include "gyro/analysis/gyrocompass_series.hpp"
 #include "gyro/analysis/horizon_analysis.hpp"
 #include "gyro/analysis/imbalance_estimator.hpp"

@@ -25,6 +25,7 @@
 #include <limits>
 #include <numbers>
 #include <string_view>
+#include <utility>
 
 #include "gyro/errors.hpp"
 #include "gyro/ode/dop853.hpp"
@@ -44,7 +45,7 @@ class MatrixOdeModel {
   using State = Eigen::Matrix<Scalar, kStateSize, 1>;
   using Matrix = MatrixOf<M>;
 
-  explicit MatrixOdeModel(const M& model) : model_(model) {}
+  explicit MatrixOdeModel(M model) : model_(std::move(model)) {}  // a copy: no dangling reference
   void rhs(Scalar t, const State& x, State& dx) const {
     Eigen::Map<const Matrix> X(x.data());
     Eigen::Map<Matrix> dX(dx.data());
@@ -52,7 +53,7 @@ class MatrixOdeModel {
   }
 
  private:
-  const M& model_;
+  M model_;
 };
 
 }  // namespace detail

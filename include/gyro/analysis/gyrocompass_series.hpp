@@ -20,6 +20,7 @@
 #include <cmath>
 #include <complex>
 #include <numbers>
+#include <utility>
 
 #include "gyro/analysis/floquet.hpp"
 #include "gyro/models/gyrocompass.hpp"
@@ -82,7 +83,7 @@ class GyrocompassSeriesOde {
   static constexpr int kStateSize = 16 * (K + 1);
   using State = Eigen::Matrix<S, kStateSize, 1>;
   using Matrix = Eigen::Matrix<S, 4, 4>;
-  explicit GyrocompassSeriesOde(const Gyrocompass<S>& m) : m_(m) {}
+  explicit GyrocompassSeriesOde(Gyrocompass<S> m) : m_(std::move(m)) {}  // a copy: no dangling reference
   void rhs(S t, const State& x, State& dx) const {
     const S f = m_.params().omega * std::sin(m_.params().omega * t);
     for (int k = 0; k <= K; ++k) {
@@ -94,7 +95,7 @@ class GyrocompassSeriesOde {
   }
 
  private:
-  const Gyrocompass<S>& m_;
+  Gyrocompass<S> m_;
 };
 
 /// φ(α, β; T) = ∫₀ᵀ e^{α(T−s)} e^{βs} ds = e^{αT} T (e^z − 1)/z, z = (β − α)T (Taylor near z = 0).

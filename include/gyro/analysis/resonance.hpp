@@ -25,6 +25,7 @@
 #include <vector>
 
 #include "gyro/analysis/floquet.hpp"
+#include "gyro/analysis/grid_axis.hpp"
 #include "gyro/errors.hpp"
 #include "gyro/models/gyrocompass.hpp"
 
@@ -55,21 +56,6 @@ struct UnstableInterval {
   double at = 0;                          ///< where that was
   double width() const { return hi - lo; }
   double center() const { return (lo + hi) / 2; }
-};
-
-/// A uniform grid lo + i (hi − lo)/(n − 1), i = 0 … n − 1 (n = 1: lo). Computed, never accumulated.
-struct GridAxis {
-  double lo = 0, hi = 0;
-  int n = 1;
-  double operator[](int i) const { return n == 1 ? lo : lo + (hi - lo) * double(i) / double(n - 1); }
-  void validate(const char* name) const {
-    detail::require_finite(std::string(name) + " lo", lo);
-    detail::require_finite(std::string(name) + " hi", hi);
-    if (n < 1) throw InvalidParameter(std::string(name) + " n", "an integer >= 1", std::to_string(n));
-    if (n > 1 && !(hi > lo))
-      throw InvalidParameter(std::string(name) + " hi", "hi > lo = " + detail::format_value(lo),
-                             detail::format_value(hi));
-  }
 };
 
 /// Scans x over `axis`, evaluating `at(x) -> StabilityPoint`, and bisects each stable/unstable edge to `xtol`.
