@@ -122,15 +122,19 @@ void SessionBase::started(double t0) {
   located_ = 0;
 }
 
-void SessionBase::carry_counters() {
-  const SolveStats s = raw_stats();
-  carried_.steps += s.steps;
-  carried_.rhs_evals += s.rhs_evals;
-  carried_.error_test_failures += s.error_test_failures;
-  carried_.nonlinear_iterations += s.nonlinear_iterations;
-  carried_.nonlinear_failures += s.nonlinear_failures;
-  carried_.jacobian_evals += s.jacobian_evals;
+namespace {
+/// Adds the solver's counters of `from` to `to` (not events or wall time, which the session keeps itself).
+void add_counters(SolveStats& to, const SolveStats& from) {
+  to.steps += from.steps;
+  to.rhs_evals += from.rhs_evals;
+  to.error_test_failures += from.error_test_failures;
+  to.nonlinear_iterations += from.nonlinear_iterations;
+  to.nonlinear_failures += from.nonlinear_failures;
+  to.jacobian_evals += from.jacobian_evals;
 }
+}  // namespace
+
+void SessionBase::carry_counters() { add_counters(carried_, raw_stats()); }
 
 void SessionBase::restarted() {
   t_prev_ = t_;
@@ -141,12 +145,7 @@ void SessionBase::restarted() {
 
 SolveStats SessionBase::stats() const {
   SolveStats s = raw_stats();
-  s.steps += carried_.steps;
-  s.rhs_evals += carried_.rhs_evals;
-  s.error_test_failures += carried_.error_test_failures;
-  s.nonlinear_iterations += carried_.nonlinear_iterations;
-  s.nonlinear_failures += carried_.nonlinear_failures;
-  s.jacobian_evals += carried_.jacobian_evals;
+  add_counters(s, carried_);
   s.events = located_;
   return s;
 }
