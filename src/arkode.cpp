@@ -5,7 +5,6 @@
 #include <arkode/arkode_erkstep.h>
 
 #include <algorithm>
-#include <limits>
 #include <memory>
 #include <vector>
 
@@ -49,32 +48,15 @@ bool needs_fsal_workaround(ArkodeOptions::Table t) {
 class ArkodeSession final : public SessionBase {
  public:
   ArkodeSession(const SundialsModel& model, const ArkodeOptions& opt)
-      : SessionBase(model, opt.max_steps, "ERKStepEvolve", "ARK_", arkode_flag_name), opt_(opt) {
-    too_much_work_ = ARK_TOO_MUCH_WORK;
-    root_return_ = ARK_ROOT_RETURN;
-  }
-
-  void reset(double t0, const double* x0) override {
-    std::copy(x0, x0 + cb_.model->n, N_VGetArrayPointer(y_.get()));
-    t_ = t0;
-    if (!mem_) {
-      create(t0);
-    } else {
-      check(ERKStepReInit(mem_.get(), rhs_callback, t0, y_.get()), "ERKStepReInit");
-      if (has_stop_)
-        check(ERKStepSetStopTime(mem_.get(), std::numeric_limits<double>::infinity()), "ERKStepSetStopTime");
-    }
-    started(t0);
-  }
-
-  /// ERKStepReset keeps the step size and the counters.
-  void restart(const double* x) override {
-    std::copy(x, x + cb_.model->n, N_VGetArrayPointer(y_.get()));
-    check(ERKStepReset(mem_.get(), t_, y_.get()), "ERKStepReset");
-    restarted();
-  }
+      : SessionBase(model, opt.max_steps, "ERKStepEvolve", "ARK_", arkode_flag_name, ARK_TOO_MUCH_WORK,
+                    ARK_ROOT_RETURN),
+        opt_(opt) {}
 
  protected:
+  int reinit(double t0) override { return ERKStepReInit(mem_.get(), rhs_callback, t0, y_.get()); }
+  /// ERKStepReset keeps the step size and the counters
+  int jump() override { return ERKStepReset(mem_.get(), t_, y_.get()); }
+  bool jump_resets_counters() const override { return false; }
   SolveStats raw_stats() const override {
     SolveStats s;
     check(ERKStepGetNumSteps(mem_.get(), &s.steps), "ERKStepGetNumSteps");
@@ -91,12 +73,10 @@ class ArkodeSession final : public SessionBase {
   int interpolate(double t, N_Vector out) const override { return ERKStepGetDky(mem_.get(), t, 0, out); }
   int apply_stop_time(double t) override { return ERKStepSetStopTime(mem_.get(), t); }
 
- private:
-  void create(double t0) {
+  void create(double t0) override {
     const int N = cb_.model->n;
     mem_.reset(ERKStepCreate(rhs_callback, t0, y_.get(), ctx_));
     if (!mem_) throw SolverError("ERKStepCreate", "NULL", t0);
-    ++creations_;
     void* ark = mem_.get();
     check(ERKStepSetErrHandlerFn(ark, capture_sundials_error, &cb_.capture), "ERKStepSetErrHandlerFn");
     check(ERKStepSetUserData(ark, &cb_), "ERKStepSetUserData");
@@ -127,6 +107,7 @@ class ArkodeSession final : public SessionBase {
     }
   }
 
+ private:
   ArkodeOptions opt_;
   std::unique_ptr<void, ArkodeDeleter> mem_;
   std::vector<int> directions_;

@@ -10,7 +10,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 #include <memory>
 
 #include "sundials_internal.hpp"
@@ -57,33 +56,14 @@ struct CvodeDeleter {
 class CvodeSession final : public SessionBase {
  public:
   CvodeSession(const SundialsModel& model, const CvodeOptions& opt)
-      : SessionBase(model, opt.max_steps, "CVode", "CV_", cvode_flag_name), opt_(opt) {
-    too_much_work_ = CV_TOO_MUCH_WORK;
-    root_return_ = CV_ROOT_RETURN;
-  }
-
-  void reset(double t0, const double* x0) override {
-    double* y = N_VGetArrayPointer(y_.get());
-    std::copy(x0, x0 + cb_.model->n, y);
-    t_ = t0;
-    if (!mem_) {
-      create(t0);
-    } else {
-      check(CVodeReInit(mem_.get(), t0, y_.get()), "CVodeReInit");
-      // 6.4.1 has no CVodeClearStopTime: an earlier stop time must not stay behind the new start
-      if (has_stop_) check(CVodeSetStopTime(mem_.get(), std::numeric_limits<double>::infinity()), "CVodeSetStopTime");
-    }
-    started(t0);
-  }
-
-  void restart(const double* x) override {
-    carry_counters();
-    std::copy(x, x + cb_.model->n, N_VGetArrayPointer(y_.get()));
-    check(CVodeReInit(mem_.get(), t_, y_.get()), "CVodeReInit");
-    restarted();
-  }
+      : SessionBase(model, opt.max_steps, "CVode", "CV_", cvode_flag_name, CV_TOO_MUCH_WORK, CV_ROOT_RETURN),
+        opt_(opt) {}
 
  protected:
+  int reinit(double t0) override { return CVodeReInit(mem_.get(), t0, y_.get()); }
+  /// CVodeReInit: order 1, a new first step, the counters from zero
+  int jump() override { return CVodeReInit(mem_.get(), t_, y_.get()); }
+  bool jump_resets_counters() const override { return true; }
   SolveStats raw_stats() const override {
     SolveStats s;
     void* cv = mem_.get();
@@ -109,12 +89,10 @@ class CvodeSession final : public SessionBase {
   int interpolate(double t, N_Vector out) const override { return CVodeGetDky(mem_.get(), t, 0, out); }
   int apply_stop_time(double t) override { return CVodeSetStopTime(mem_.get(), t); }
 
- private:
-  void create(double t0) {
+  void create(double t0) override {
     const int N = cb_.model->n;
     mem_.reset(CVodeCreate(opt_.method == CvodeOptions::Method::adams ? CV_ADAMS : CV_BDF, ctx_));
     if (!mem_) throw SolverError("CVodeCreate", "NULL", t0);
-    ++creations_;
     void* cv = mem_.get();
     check(CVodeSetErrHandlerFn(cv, capture_sundials_error, &cb_.capture), "CVodeSetErrHandlerFn");
     check(CVodeInit(cv, rhs_callback, t0, y_.get()), "CVodeInit");
@@ -154,6 +132,7 @@ class CvodeSession final : public SessionBase {
       check(CVodeSetProjFn(cv, projection_callback), "CVodeSetProjFn");
   }
 
+ private:
   CvodeOptions opt_;
   std::unique_ptr<void, CvodeDeleter> mem_;
   MatrixPtr A_;

@@ -9,6 +9,7 @@
 #include <sundials/sundials_nonlinearsolver.h>
 
 #include <exception>
+#include <limits>
 #include <memory>
 #include <string>
 
@@ -80,8 +81,8 @@ struct Callbacks {
   long recoverable_failures = 0;  ///< RHS calls that returned a non-finite derivative
 };
 
-/// A SUNDIALS solver called with a step budget: at most this many steps per call, so that the driver can
-/// check between calls for a parked exception or a stalled solver.
+/// The window of the stall check: a solver that warned "t + h = t" 10 times within this many steps has stopped
+/// advancing (SUNDIALS 6.4.1 only warns and would crawl on until max_steps).
 inline constexpr long kStepChunk = 2000;
 
 /// RHS callback: 0 ok, +1 (recoverable: the solver retries with a smaller step) for a non-finite
@@ -95,9 +96,14 @@ int events_callback(double t, N_Vector y, double* gout, void* user_data) noexcep
 class SessionBase : public SundialsSession {
  public:
   SessionBase(const SundialsModel& model, long max_steps, std::string call, std::string prefix,
-              std::string (*flag_name)(int));
+              std::string (*flag_name)(int), int too_much_work, int root_return);
 
+  /// Creates the solver memory on the first call, re-initialises it on later ones.
+  void reset(double t0, const double* x0) final;
+  /// Re-initialises at time() with the state x; the counters go on.
+  void restart(const double* x) final;
   void set_stop_time(double t) override;
+  double stop_time() const override { return has_stop_ ? stop_ : std::numeric_limits<double>::infinity(); }
   void step(std::vector<SundialsEvent>& events) override;
   double time() const override { return t_; }
   double previous_time() const override { return t_prev_; }
@@ -117,13 +123,14 @@ class SessionBase : public SundialsSession {
   virtual int apply_stop_time(double t) = 0;
   /// The solver's own counters since its last (re)initialisation.
   virtual SolveStats raw_stats() const = 0;
+  /// Creates and configures the solver memory at (t0, y_); re-initialises it at (t0, y_) for a new run; and for
+  /// a state jump at (t_, y_), saying whether that resets the solver's counters.
+  virtual void create(double t0) = 0;
+  virtual int reinit(double t0) = 0;
+  virtual int jump() = 0;
+  virtual bool jump_resets_counters() const = 0;
   /// Checks a set-up or query call: rethrows a parked exception, turns a negative flag into a SolverError.
   void check(int flag, const char* call) const;
-  /// After initialisation at (t0, x0): the bookkeeping of a fresh run.
-  void started(double t0);
-  /// Before re-initialising at time() for a state jump: keeps the counters, then restores the stop time.
-  void carry_counters();
-  void restarted();
 
   SunContext ctx_;
   Callbacks cb_;
@@ -131,7 +138,7 @@ class SessionBase : public SundialsSession {
   long max_steps_;
   std::string call_, prefix_;
   std::string (*flag_name_)(int);
-  int too_much_work_ = 0, root_return_ = 0;
+  int too_much_work_, root_return_;
   double t_ = 0, t_prev_ = 0, stop_ = 0;
   bool has_stop_ = false;
   long creations_ = 0, chunk_steps_ = 0, chunk_warnings_ = 0, located_ = 0;

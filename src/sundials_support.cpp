@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <cstdlib>
 #include <string_view>
 #include <vector>
@@ -98,8 +99,13 @@ int events_callback(double t, N_Vector y, double* gout, void* user_data) noexcep
 }
 
 SessionBase::SessionBase(const SundialsModel& model, long max_steps, std::string call, std::string prefix,
-                         std::string (*flag_name)(int))
-    : max_steps_(max_steps), call_(std::move(call)), prefix_(std::move(prefix)), flag_name_(flag_name) {
+                         std::string (*flag_name)(int), int too_much_work, int root_return)
+    : max_steps_(max_steps),
+      call_(std::move(call)),
+      prefix_(std::move(prefix)),
+      flag_name_(flag_name),
+      too_much_work_(too_much_work),
+      root_return_(root_return) {
   cb_.model = &model;
   std::vector<double> zero(static_cast<std::size_t>(model.n), 0.0);
   y_ = make_vector(model.n, zero.data(), ctx_);
@@ -110,16 +116,6 @@ SessionBase::SessionBase(const SundialsModel& model, long max_steps, std::string
 void SessionBase::check(int flag, const char* call) const {
   if (cb_.error) std::rethrow_exception(cb_.error);
   if (flag < 0) throw sundials_error(call, flag, flag_name_, t_, cb_.capture);
-}
-
-void SessionBase::started(double t0) {
-  t_ = t_prev_ = t0;
-  has_stop_ = false;
-  chunk_steps_ = 0;
-  chunk_warnings_ = cb_.capture.round_off_warnings;
-  cb_.error = nullptr;
-  carried_ = {};
-  located_ = 0;
 }
 
 namespace {
@@ -134,9 +130,29 @@ void add_counters(SolveStats& to, const SolveStats& from) {
 }
 }  // namespace
 
-void SessionBase::carry_counters() { add_counters(carried_, raw_stats()); }
+void SessionBase::reset(double t0, const double* x0) {
+  std::copy(x0, x0 + cb_.model->n, N_VGetArrayPointer(y_.get()));
+  t_ = t_prev_ = t0;
+  cb_.error = nullptr;
+  if (creations_ == 0) {
+    create(t0);
+    ++creations_;
+  } else {
+    check(reinit(t0), (call_ + " re-initialisation").c_str());
+    // 6.4.1 has no ClearStopTime: an earlier stop time must not stay behind the new start
+    if (has_stop_) check(apply_stop_time(std::numeric_limits<double>::infinity()), (call_ + " stop time").c_str());
+  }
+  has_stop_ = false;
+  chunk_steps_ = 0;
+  chunk_warnings_ = cb_.capture.round_off_warnings;
+  carried_ = {};
+  located_ = 0;
+}
 
-void SessionBase::restarted() {
+void SessionBase::restart(const double* x) {
+  if (jump_resets_counters()) add_counters(carried_, raw_stats());
+  std::copy(x, x + cb_.model->n, N_VGetArrayPointer(y_.get()));
+  check(jump(), (call_ + " restart").c_str());
   t_prev_ = t_;
   chunk_steps_ = 0;
   chunk_warnings_ = cb_.capture.round_off_warnings;

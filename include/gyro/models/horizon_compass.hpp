@@ -202,11 +202,7 @@ template <class Model, class Observer>
 long integrate_horizon(const Model& model, double t0, const typename Model::State& x0, double t_end,
                        Observer&& observer, const HorizonIntegrationOptions& opt = {}) {
   using Base = std::decay_t<decltype(model.base())>;
-  detail::require_finite("t0", t0);
-  detail::require_finite("t_end", t_end);
-  if (!(t_end >= t0))
-    throw InvalidParameter("t_end", "t_end >= t0 = " + detail::format_value(t0), detail::format_value(t_end));
-  detail::require_positive("dt_out", opt.dt_out);
+  detail::validate_span(t0, x0, t_end);  // before the trajectory is asked about t_end
   if constexpr (HasSpanCheck<Base>) model.base().check_span(t_end);
   std::vector<double> bps;
   if constexpr (HasBreakpoints<Base>) bps = model.base().breakpoints();

@@ -272,7 +272,7 @@ class Dop853Integrator {
       : Dop853Integrator(std::make_shared<const M>(std::move(model)), opt) {}
   /// Shares `model` (which must not be null) with the caller.
   Dop853Integrator(std::shared_ptr<const M> model, const Dop853Options& opt)
-      : model_(not_null(std::move(model))), opt_(opt), kernel_(*model_, opt_, stats_) {
+      : model_(detail::require_model(std::move(model))), opt_(opt), kernel_(*model_, opt_, stats_) {
     opt_.validate(N);
   }
   Dop853Integrator(const Dop853Integrator& o) : Dop853Integrator(o.model_, o.opt_) { *this = o; }
@@ -303,10 +303,7 @@ class Dop853Integrator {
 
   /// No step goes past `t` (>= time()); advance_to(t) then lands on it exactly.
   void set_stop_time(Scalar t) {
-    detail::require_finite("stop time", t);
-    if (!(t >= m_.t))
-      throw InvalidParameter("stop time", "a time >= the current time " + detail::format_value(m_.t),
-                             detail::format_value(t));
+    detail::require_stop_time(t, m_.t);
     m_.stop = t;
   }
   Scalar stop_time() const { return m_.stop; }
@@ -333,11 +330,7 @@ class Dop853Integrator {
   /// Steps until t lies inside the last step (t <= the stop time) and returns x(t) from the dense output,
   /// or the state itself when t is the end of the last step.
   State advance_to(Scalar t) {
-    detail::require_finite("t", t);
-    if (!(t >= m_.t_prev && t <= m_.stop))
-      throw InvalidParameter("t", "a time in [" + detail::format_value(m_.t_prev) + ", stop time " +
-                                      detail::format_value(m_.stop) + "]",
-                             detail::format_value(t));
+    detail::require_advance_target(t, m_.t_prev, m_.stop);
     while (m_.t < t) step();
     return dense(t);
   }
@@ -350,10 +343,7 @@ class Dop853Integrator {
   /// The state at t in [previous_time(), time()] from the 7th-order dense output of the last step.
   State dense(Scalar t) const {
     if (t == m_.t) return m_.x;
-    if (!(t >= m_.t_prev && t <= m_.t))
-      throw InvalidParameter("t", "a time in the last step [" + detail::format_value(m_.t_prev) + ", " +
-                                      detail::format_value(m_.t) + "]",
-                             detail::format_value(t));
+    detail::require_in_last_step(t, m_.t_prev, m_.t);
     ensure_dense();
     return kernel_.dense((t - m_.t_prev) / m_.h_prev);
   }
@@ -419,10 +409,6 @@ class Dop853Integrator {
   }
 
  private:
-  static std::shared_ptr<const M> not_null(std::shared_ptr<const M> p) {
-    if (!p) throw InvalidParameter("model", "a model", "a null pointer");
-    return p;
-  }
   static constexpr char kSaveMagic[8] = {'g', 'y', 'r', 'o', 'D', '8', '5', '3'};
   static constexpr bool kEvents = HasEvents<M>;
   using EventVec = Eigen::Matrix<Scalar, kEvents ? event_count<M>() : 1, 1>;

@@ -199,5 +199,35 @@ class Stopwatch {
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
 };
 
+/// The checks every resumable integrator (Dop853Integrator, CvodeIntegrator, ArkodeIntegrator) makes of its calls.
+template <class Pointer>
+Pointer require_model(Pointer p) {
+  if (!p) throw InvalidParameter("model", "a model", "a null pointer");
+  return p;
+}
+/// A stop time must be finite and not behind the current time.
+template <class Scalar>
+void require_stop_time(Scalar t, Scalar now) {
+  require_finite("stop time", t);
+  if (!(t >= now))
+    throw InvalidParameter("stop time", "a time >= the current time " + format_value(now), format_value(t));
+}
+/// advance_to(t): t from the start of the last step up to the stop time.
+template <class Scalar>
+void require_advance_target(Scalar t, Scalar step_start, Scalar stop) {
+  require_finite("t", t);
+  if (!(t >= step_start && t <= stop))
+    throw InvalidParameter("t", "a time in [" + format_value(step_start) + ", stop time " + format_value(stop) + "]",
+                           format_value(t));
+}
+/// dense(t): t inside the last step.
+template <class Scalar>
+void require_in_last_step(Scalar t, Scalar step_start, Scalar step_end) {
+  if (!(t >= step_start && t <= step_end))
+    throw InvalidParameter("t", "a time in the last step [" + format_value(step_start) + ", " + format_value(step_end) +
+                                    "]",
+                           format_value(t));
+}
+
 }  // namespace detail
 }  // namespace gyro

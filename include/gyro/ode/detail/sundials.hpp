@@ -5,7 +5,6 @@
 // interface) are instantiated per model type, so this header needs no SUNDIALS header.
 
 #include <Eigen/Core>
-#include <limits>
 #include <memory>
 #include <type_traits>
 #include <vector>
@@ -17,8 +16,8 @@
 
 namespace gyro::detail {
 
-/// A model as the compiled drivers see it. Each function returns 0 on success and writes its result; a
-/// thrown exception is caught on the compiled side and rethrown from the driver once SUNDIALS returns.
+/// A model as the compiled drivers see it. Each function writes its result; a thrown exception is caught on the
+/// compiled side (no exception crosses into C) and rethrown from the driver once SUNDIALS returns.
 struct SundialsModel {
   int n = 0;                   ///< state size
   int n_events = 0;            ///< event functions (0: none)
@@ -50,6 +49,7 @@ class SundialsSession {
   /// The state jumps at time() (an input change): CVODE restarts at order 1, ERKStep keeps its step size.
   virtual void restart(const double* x) = 0;
   virtual void set_stop_time(double t) = 0;
+  virtual double stop_time() const = 0;  ///< +inf when none is set
   /// One internal step, never past the stop time; roots located in it are appended to `events`.
   virtual void step(std::vector<SundialsEvent>& events) = 0;
   virtual double time() const = 0;           ///< the end of the last step
@@ -122,8 +122,8 @@ class SundialsIntegrator {
   explicit SundialsIntegrator(M model, const Options& opt = {})
       : SundialsIntegrator(std::make_shared<const M>(std::move(model)), opt) {}
   /// Shares `model` (not null) with the caller.
-  SundialsIntegrator(std::shared_ptr<const M> model, const Options& opt) : model_(std::move(model)), opt_(opt) {
-    if (!model_) throw InvalidParameter("model", "a model", "a null pointer");
+  SundialsIntegrator(std::shared_ptr<const M> model, const Options& opt)
+      : model_(require_model(std::move(model))), opt_(opt) {
     opt_.validate(N);
     table_ = std::make_unique<SundialsModel>(sundials_model(*model_));
     session_ = make_session(*table_, opt_);
@@ -133,19 +133,15 @@ class SundialsIntegrator {
   void reset(double t0, const State& x0) {
     validate_span(t0, x0, t0);
     session_->reset(t0, x0.data());
-    stop_ = std::numeric_limits<double>::infinity();
     events_.clear();
     sync();
   }
   /// No step goes past `t` (>= time()).
   void set_stop_time(double t) {
-    require_finite("stop time", t);
-    if (!(t >= time()))
-      throw InvalidParameter("stop time", "a time >= the current time " + format_value(time()), format_value(t));
-    stop_ = t;
+    require_stop_time(t, time());
     session_->set_stop_time(t);
   }
-  double stop_time() const { return stop_; }
+  double stop_time() const { return session_->stop_time(); }
   /// Replaces the state at time() (an input jump).
   void set_state(const State& x) {
     validate_span(time(), x, time());
@@ -155,7 +151,7 @@ class SundialsIntegrator {
   }
   /// One internal step, never past the stop time; false, doing nothing, at the stop time.
   bool step() {
-    if (time() >= stop_) return false;
+    if (time() >= stop_time()) return false;
     raw_.clear();
     session_->step(raw_);
     events_.clear();
@@ -165,10 +161,7 @@ class SundialsIntegrator {
   }
   /// Steps until t lies in the last step (t <= the stop time); x(t) from SUNDIALS' interpolant.
   State advance_to(double t) {
-    require_finite("t", t);
-    if (!(t >= previous_time() && t <= stop_))
-      throw InvalidParameter("t", "a time in [" + format_value(previous_time()) + ", stop time " + format_value(stop_) + "]",
-                             format_value(t));
+    require_advance_target(t, previous_time(), stop_time());
     while (time() < t) step();
     return dense(t);
   }
@@ -177,10 +170,7 @@ class SundialsIntegrator {
   const State& state() const { return x_; }
   State dense(double t) const {
     if (t == time()) return x_;
-    if (!(t >= previous_time() && t <= time()))
-      throw InvalidParameter("t", "a time in the last step [" + format_value(previous_time()) + ", " +
-                                      format_value(time()) + "]",
-                             format_value(t));
+    require_in_last_step(t, previous_time(), time());
     State out;
     session_->dense(t, out.data());
     return out;
@@ -199,7 +189,6 @@ class SundialsIntegrator {
   Options opt_;
   std::unique_ptr<SundialsModel> table_;  // stable address: the session points at it
   std::unique_ptr<SundialsSession> session_;
-  double stop_ = std::numeric_limits<double>::infinity();
   State x_;
   std::vector<SundialsEvent> raw_;
   std::vector<EventType> events_;
