@@ -18,9 +18,11 @@
 #include "gyro/models/cardan_gyro.hpp"
 #include "gyro/models/fluid_top.hpp"
 #include "gyro/models/gyrocompass.hpp"
+#include "gyro/models/helm.hpp"
 #include "gyro/models/horizon_compass.hpp"
 #include "gyro/models/horizon_observables.hpp"
 #include "gyro/models/linear_horizon_compass.hpp"
+#include "gyro/models/steered_horizon_compass.hpp"
 
 // the papers' analyses
 #include "gyro/analysis/cardan_analysis.hpp"

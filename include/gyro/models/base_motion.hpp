@@ -98,6 +98,18 @@ std::pair<Vector3<S>, Vector3<S>> local_east_north(const Vector3<S>& r1) {
 
 namespace detail {
 
+/// The base sample of an Earth-fixed motion q(t), q̇, q̈ (unit vector and its derivatives, Earth-fixed axes)
+/// at t: r1 = Rz(Ut) q, ṙ1 = Rz(Ut) (q̇ + U ẑ×q), r̈1 = Rz(Ut) (q̈ + 2U ẑ×q̇ + U² ẑ×(ẑ×q)).
+template <class S>
+BaseSample<S> inertial_sample(S U, S t, const Vector3<S>& q, const Vector3<S>& qd, const Vector3<S>& qdd) {
+  const auto zx = [](const Vector3<S>& v) { return Vector3<S>(-v.y(), v.x(), S(0)); };  // ẑ × v
+  const Vector3<S> v_rel = qd + U * zx(q);
+  const Vector3<S> a_rel = qdd + S(2) * U * zx(qd) + U * U * zx(zx(q));
+  const S ang = U * t, c = std::cos(ang), sn = std::sin(ang);
+  const auto rot = [&](const Vector3<S>& v) { return Vector3<S>(c * v.x() - sn * v.y(), sn * v.x() + c * v.y(), v.z()); };
+  return {rot(q), rot(v_rel), rot(a_rel)};
+}
+
 inline void validate_geo(const GeoPoint& p) {
   require_finite("latitude", p.latitude);
   if (!(std::abs(p.latitude) < std::numbers::pi / 2))
@@ -295,16 +307,7 @@ class ShipTrajectory {
     std::size_t k = 0;
     while (s >= starts_[k + 1]) ++k;
     const auto pp = segments_[k].eval(s - starts_[k]);
-    const Vector3<S> q = pp.p, qd = pp.dp * ds, qdd = pp.ddp * (ds * ds) + pp.dp * dds;
-    const S U = S(earth_.rotation_rate);
-    const auto zx = [](const Vector3<S>& v) { return Vector3<S>(-v.y(), v.x(), S(0)); };  // ẑ × v
-    const Vector3<S> v_rel = qd + U * zx(q);
-    const Vector3<S> a_rel = qdd + S(2) * U * zx(qd) + U * U * zx(zx(q));
-    const S ang = U * t, c = std::cos(ang), sn = std::sin(ang);
-    const auto rot = [&](const Vector3<S>& v) {
-      return Vector3<S>(c * v.x() - sn * v.y(), sn * v.x() + c * v.y(), v.z());
-    };
-    return {rot(q), rot(v_rel), rot(a_rel)};
+    return detail::inertial_sample<S>(S(earth_.rotation_rate), t, pp.p, pp.dp * ds, pp.ddp * (ds * ds) + pp.dp * dds);
   }
 
   /// The Earth-fixed position (latitude, longitude) at t [rad].

@@ -79,6 +79,62 @@ struct NoPerturbation {
   }
 };
 
+namespace detail {
+
+/// a(t)/a and ȧ/a(t) of the variable metacentric height a(t) = a (1 + η sin(2π t/T_a)).
+template <class S>
+void height_ratio(const HorizonCompassParameters& p, S t, S& a_rel, S& a_rate) {
+  if (p.height_variation == 0) {
+    a_rel = 1, a_rate = 0;
+    return;
+  }
+  const S w = S(2) * std::numbers::pi_v<S> / S(p.height_variation_period), eta = S(p.height_variation);
+  a_rel = S(1) + eta * std::sin(w * t);
+  a_rate = eta * w * std::cos(w * t) / a_rel;
+}
+
+/// The compass's equations (4.1)/(6.1) over one base sample b = (r1, ṙ1, r̈1) at t: Ḣ and ṙ. Shared by the
+/// compass on a given trajectory (HorizonCompass) and the one whose base is steered by inputs.
+template <class S, class Perturbation>
+void horizon_compass_rate(const HorizonCompassParameters& p, const Perturbation& perturbation, S t, const Vector3<S>& H,
+                          const Vector3<S>& r, const BaseSample<S>& b, Vector3<S>& Hdot, Vector3<S>& rdot) {
+  const S g_over_R = S(p.earth.gravity / p.earth.radius);
+  const Vector3<S> f = b.a1 + g_over_R * b.r1;
+  S a_rel, a_rate;
+  height_ratio(p, t, a_rel, a_rate);
+  const S amR = S(p.amR()) * a_rel;
+  const S H2 = H.squaredNorm(), Hn = std::sqrt(H2);
+
+  PerturbationTerms<S> pt = perturbation(t, H, r, b);
+  if (p.delta != 0) {  // (6.1)
+    const S d = S(p.delta);
+    pt.Delta += -d * amR * f.dot(H) / H2;
+    pt.Mz += -d * f.dot(H.cross(r)) / Hn;
+  }
+  Hdot = amR * r.cross(f + pt.F) + r * (amR * pt.Mz);
+  if (p.compensate_height_rate) Hdot += a_rate * H;
+  const Vector3<S> omega = H.cross(Hdot) / H2 + (S(1) + S(p.detuning)) * H / amR + pt.Delta * H / Hn;
+  rdot = omega.cross(r);
+}
+
+/// The compass state (H, r) with r tilted by (tilt_n, tilt_e) [rad] from r1 (rotated by the angle
+/// √(tilt_n² + tilt_e²) towards north/east) and H = a(t0) m R r × ṙ1; (0, 0) is the ideal start (1.5).
+template <class S, class State>
+State tilted_compass_start(const HorizonCompassParameters& p, S t0, const BaseSample<S>& b, S tilt_n, S tilt_e) {
+  const auto [e, n] = local_east_north<S>(b.r1);
+  const S ang = std::hypot(tilt_n, tilt_e);
+  Vector3<S> r = b.r1;
+  if (ang > 0) r = std::cos(ang) * b.r1 + std::sin(ang) * (tilt_n * n + tilt_e * e) / ang;
+  S a_rel, a_rate;
+  height_ratio(p, t0, a_rel, a_rate);
+  State x = State::Zero();
+  x.template head<3>() = S(p.amR()) * a_rel * r.cross(b.v1);
+  x.template segment<3>(3) = r;
+  return x;
+}
+
+}  // namespace detail
+
 /// The gyrohorizoncompass model (an OdeModel with a first integral |r|²).
 /// @tparam Base a BaseTrajectory; @tparam Perturbation callable (t, H, r, base) -> PerturbationTerms.
 template <class S = double, BaseTrajectory Base = AnyBaseTrajectory<S>, class Perturbation = NoPerturbation>
@@ -96,26 +152,11 @@ class HorizonCompass {
   }
 
   void rhs(S t, const State& x, State& dxdt) const {
-    const Vector3<S> H = x.template head<3>(), r = x.template tail<3>();
-    const BaseSample<S> b = base_.sample(t);
-    const S g_over_R = S(p_.earth.gravity / p_.earth.radius);
-    const Vector3<S> f = b.a1 + g_over_R * b.r1;
-    S a_rel, a_rate;  // a(t)/a and ȧ/a(t)
-    height(t, a_rel, a_rate);
-    const S amR = S(p_.amR()) * a_rel;
-    const S H2 = H.squaredNorm(), Hn = std::sqrt(H2);
-
-    PerturbationTerms<S> pt = perturbation_(t, H, r, b);
-    if (p_.delta != 0) {  // (6.1)
-      const S d = S(p_.delta);
-      pt.Delta += -d * amR * f.dot(H) / H2;
-      pt.Mz += -d * f.dot(H.cross(r)) / Hn;
-    }
-    Vector3<S> Hdot = amR * r.cross(f + pt.F) + r * (amR * pt.Mz);
-    if (p_.compensate_height_rate) Hdot += a_rate * H;
-    const Vector3<S> omega = H.cross(Hdot) / H2 + (S(1) + S(p_.detuning)) * H / amR + pt.Delta * H / Hn;
+    Vector3<S> Hdot, rdot;
+    detail::horizon_compass_rate(p_, perturbation_, t, Vector3<S>(x.template head<3>()), Vector3<S>(x.template tail<3>()),
+                                 base_.sample(t), Hdot, rdot);
     dxdt.template head<3>() = Hdot;
-    dxdt.template tail<3>() = omega.cross(r);
+    dxdt.template tail<3>() = rdot;
   }
 
   /// |r|², a first integral (equal to 1).
@@ -144,7 +185,7 @@ class HorizonCompass {
     const Vector3<S> rho = -S(p_.earth.radius / p_.earth.gravity) * omega_v * b.r1.cross(w);
     const Vector3<S> r = (b.r1 + rho).normalized();
     S a_rel, a_rate;
-    height(t0, a_rel, a_rate);
+    detail::height_ratio(p_, t0, a_rel, a_rate);
     State x;
     x.template head<3>() = S(p_.amR()) * a_rel * r.cross(b.v1 + w);
     x.template tail<3>() = r;
@@ -154,33 +195,13 @@ class HorizonCompass {
   /// A start with the compass vertical tilted by (tilt_n, tilt_e) [rad] from r1 (rotated by the angle
   /// √(tilt_n² + tilt_e²) towards north/east), ṙ = ṙ1 projected: H = a m R r × ṙ1.
   State tilted_start(S t0, S tilt_n, S tilt_e) const {
-    const BaseSample<S> b = base_.sample(t0);
-    const auto [e, n] = local_east_north<S>(b.r1);
-    const S ang = std::hypot(tilt_n, tilt_e);
-    Vector3<S> r = b.r1;
-    if (ang > 0) r = std::cos(ang) * b.r1 + std::sin(ang) * (tilt_n * n + tilt_e * e) / ang;
-    S a_rel, a_rate;
-    height(t0, a_rel, a_rate);
-    State x;
-    x.template head<3>() = S(p_.amR()) * a_rel * r.cross(b.v1);
-    x.template tail<3>() = r;
-    return x;
+    return detail::tilted_compass_start<S, State>(p_, t0, base_.sample(t0), tilt_n, tilt_e);
   }
 
   const HorizonCompassParameters& parameters() const { return p_; }
   const Base& base() const { return base_; }
 
  private:
-  void height(S t, S& a_rel, S& a_rate) const {
-    if (p_.height_variation == 0) {
-      a_rel = 1, a_rate = 0;
-      return;
-    }
-    const S w = S(2) * std::numbers::pi_v<S> / S(p_.height_variation_period), eta = S(p_.height_variation);
-    a_rel = S(1) + eta * std::sin(w * t);
-    a_rate = eta * w * std::cos(w * t) / a_rel;
-  }
-
   HorizonCompassParameters p_;
   Base base_;
   Perturbation perturbation_;

@@ -318,6 +318,18 @@ class Dop853Integrator {
     m_.started = m_.h > 0;  // keep the controller's step size if there is one
   }
 
+  /// Models with inputs: replaces the inputs at time() and restarts there as set_state does (the inputs are
+  /// a jump of the right-hand side). The integrator then holds its own copy of the model, so a model shared
+  /// with the caller is never changed under the caller's feet.
+  template <HasInputs U = M>
+  void set_inputs(const typename U::Inputs& u) {
+    auto model = std::make_shared<M>(*model_);
+    model->set_inputs(u);
+    model_ = std::move(model);
+    kernel_.bind(*model_, opt_, stats_);
+    set_state(m_.x);
+  }
+
   /// One accepted step, never past the stop time. Returns false, doing nothing, at the stop time.
   /// @throws SolverError when the step size underflows, max_steps is exceeded, or a fixed step meets NaN.
   bool step() {
@@ -355,7 +367,8 @@ class Dop853Integrator {
   const M& model() const { return *model_; }
   const Dop853Options& options() const { return opt_; }
 
-  /// The complete state of the run (not the model) as bytes; restore() continues bit for bit.
+  /// The complete state of the run as bytes, the model's inputs included (not its parameters); restore()
+  /// continues bit for bit.
   std::vector<unsigned char> save() const {
     std::vector<unsigned char> out;
     const auto put = [&](const void* p, std::size_t n) {
@@ -375,6 +388,10 @@ class Dop853Integrator {
       put(e.x.data(), sizeof(Scalar) * N);
       put(&e.index, sizeof e.index);
       put(&e.direction, sizeof e.direction);
+    }
+    if constexpr (HasInputs<M>) {
+      const typename M::Inputs u = model_->inputs();
+      put(&u, sizeof u);
     }
     return out;
   }
@@ -403,6 +420,14 @@ class Dop853Integrator {
       get(e.x.data(), sizeof(Scalar) * N);
       get(&e.index, sizeof e.index);
       get(&e.direction, sizeof e.direction);
+    }
+    if constexpr (HasInputs<M>) {
+      typename M::Inputs u;
+      get(&u, sizeof u);
+      auto model = std::make_shared<M>(*model_);
+      model->set_inputs(u);
+      copy.model_ = std::move(model);
+      copy.kernel_.bind(*copy.model_, copy.opt_, copy.stats_);
     }
     if (at != bytes.size()) throw InvalidParameter("saved state", "bytes from save()", "trailing bytes");
     *this = copy;

@@ -12,7 +12,10 @@
 ///   - HasEvents:         `kEventCount`, `events(t, x, g)`, `event_direction(i)` (root finding);
 ///   - LinearPeriodicModel: `A(t)` and `period()` for x' = A(t) x with A(t + T) = A(t) (Floquet);
 ///   - HasHalfPeriodSymmetry: `half_period_symmetry()`, S with S A(t + T/2) S = A(t) (Floquet at half cost);
-///   - HasSymplecticForm: `symplectic_form()`, J with Aᵀ J + J A = 0 (the monodromy is then symplectic).
+///   - HasSymplecticForm: `symplectic_form()`, J with Aᵀ J + J A = 0 (the monodromy is then symplectic);
+///   - HasInputs:         `Inputs` (trivially copyable), `inputs()`, `set_inputs(u)`: values a simulator sets
+///                        between steps (a ship's commanded speed and course); the right-hand side is smooth
+///                        in t for fixed inputs, and an integrator restarts when they change.
 
 #include <Eigen/Core>
 #include <concepts>
@@ -92,6 +95,15 @@ concept HasHalfPeriodSymmetry = LinearPeriodicModel<M> && requires(const M& m) {
 template <class M>
 concept HasSymplecticForm = LinearPeriodicModel<M> && requires(const M& m) {
   { m.symplectic_form() } -> std::convertible_to<MatrixOf<M>>;
+};
+
+/// A model with inputs a simulator sets between steps (see the file comment). The integrators change them
+/// through their own set_inputs, which restarts the step sequence at the current time.
+template <class M>
+concept HasInputs = OdeModel<M> && std::is_trivially_copyable_v<typename M::Inputs> &&
+    requires(M& m, const M& cm, const typename M::Inputs& u) {
+  { cm.inputs() } -> std::convertible_to<typename M::Inputs>;
+  m.set_inputs(u);
 };
 
 }  // namespace gyro
