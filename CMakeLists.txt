@@ -8,6 +8,7 @@ option(GYRO_BUILD_APPS "Build the gyro command-line tool" ${GYRO_TOP_LEVEL})
 option(GYRO_BUILD_BENCH "Build the benchmarks (ctest -L bench)" ${GYRO_TOP_LEVEL})
 option(GYRO_WERROR "Treat warnings as errors" OFF)
 option(GYRO_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(GYRO_BUILD_FMUS "Build the FMI 2.0 Co-Simulation FMUs (target fmus; needs scripts/setup.sh's .venv)" OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -78,6 +79,9 @@ install(FILES ${PROJECT_BINARY_DIR}/gyroConfig.cmake ${PROJECT_BINARY_DIR}/gyroC
 
 if(GYRO_BUILD_APPS)
   add_subdirectory(apps)
+endif()
+if(GYRO_BUILD_FMUS)
+  add_subdirectory(fmu)
 endif()
 if(GYRO_BUILD_TESTS)
   enable_testing()
