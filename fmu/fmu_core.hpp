@@ -9,10 +9,15 @@
 ///   static constexpr std::string_view kModelIdentifier, kModelName, kDescription;
 ///   static constexpr DefaultExperiment kDefaultExperiment;
 ///   static Setup<Model> setup(Data& d);          // model, x0 and options from the parameters; throws InvalidParameter
+///                                                 // (or setup(Data& d, double t0): t0 is the start time)
 ///   static void outputs(const Model& m, double t, const State& x, Data& d);   // the outputs at (t, x)
-///   static void on_step(Data& d, double t, double h, bool inputs_changed);     // optional: the input hook
-/// `d` is always the instance's own Data, whose address never changes while the instance lives: a model may keep
-/// a pointer to it and read its inputs there.
+/// and, when the table has input variables (the model then has gyro::HasInputs inputs), the input hook
+///   static void on_step(Data& d, Integrator& in, double t, double h, bool inputs_changed);
+/// called by every fmi2DoStep at the communication point t = in.time() before the step to t + h, with the input
+/// variables as the master set them; inputs_changed: one differs from the previous step. It turns them into the
+/// model's inputs (in.set_inputs(...), which restarts the integrator at t) and may throw InvalidParameter.
+/// Optionally F also provides the advance over a step (the default: stop time t + h, advance_to(t + h)):
+///   static typename Model::State advance(Integrator& in, double t_next);
 ///
 /// No C++ exception leaves an entry point: each one catches everything, logs "fmi2Xxx: <what>" through the
 /// environment's logger (for bad parameters gyro's own InvalidParameter text, which names the parameter and the
@@ -101,7 +106,7 @@ constexpr bool has_inputs() {
   return false;
 }
 
-/// One FMU instance. Created by fmi2Instantiate, never copied or moved (a model may point at data_).
+/// One FMU instance, created by fmi2Instantiate.
 template <class F>
 class Instance {
  public:
@@ -174,7 +179,7 @@ class Instance {
   }
   void exit_initialization() {
     require("fmi2ExitInitializationMode", {Phase::initialization_mode});
-    auto s = F::setup(data_);
+    auto s = setup(data_, t_start_);  // the model starts with the inputs' start values
     integrator_.emplace(std::move(s.model), s.options);
     integrator_->reset(t_start_, s.x0);
     if (stop_defined_ && !kHasInputs) integrator_->set_stop_time(stop_);  // with inputs: per step (do_step)
@@ -210,18 +215,24 @@ class Instance {
       target = stop_;
     }
     target = std::max(target, time_);
+    typename Model::State x;
     if constexpr (kHasInputs) {
+      static_assert(HasInputs<Model>, "an FMU with input variables needs a model with inputs (gyro::HasInputs)");
       bool changed = false;
       for (const auto& v : F::kVariables)
         if (v.causality == Causality::input)
           changed = changed || (v.type == Type::real ? !(data_.*v.real == last_inputs_.*v.real)
                                                       : data_.*v.integer != last_inputs_.*v.integer);
-      F::on_step(data_, time_, target - time_, changed);
-      if (changed) integrator_->set_state(integrator_->state());  // f at the new inputs; the step size is kept
+      F::on_step(data_, *integrator_, time_, target - time_, changed);
       last_inputs_ = data_;
-      if (target > integrator_->time()) integrator_->set_stop_time(target);
     }
-    const auto x = integrator_->advance_to(target);
+    if constexpr (requires { F::advance(*integrator_, target); }) {
+      x = F::advance(*integrator_, target);
+    } else {
+      // with inputs no step may cross t + h: the master may change them there
+      if (kHasInputs && target > integrator_->time()) integrator_->set_stop_time(target);
+      x = integrator_->advance_to(target);
+    }
     time_ = target;
     F::outputs(integrator_->model(), time_, x, data_);
   }
@@ -281,11 +292,12 @@ class Instance {
             integrator_ ? integrator_->save() : std::vector<unsigned char>{}};
   }
   void restore(const State& s) {
-    // the model is rebuilt from the saved parameters, then the integrator continues from its bytes
+    // the model is rebuilt from the saved parameters, then the integrator continues from its bytes (which
+    // carry the model's inputs)
     std::optional<Integrator> in;
-    Data d = s.data;
     if (!s.integrator.empty()) {
-      auto st = F::setup(data_ = d);  // data_ first: a model may point at it
+      Data d = s.data;
+      auto st = setup(d, s.t_start);
       in.emplace(std::move(st.model), st.options);
       in->restore(s.integrator);
     }
@@ -388,9 +400,15 @@ class Instance {
     }
   }
 
+  static Setup<Model> setup(Data& d, double t0) {
+    if constexpr (requires { F::setup(d, t0); })
+      return F::setup(d, t0);
+    else
+      return F::setup(d);
+  }
   /// In initialization mode the outputs are those the current parameters give at the start time.
   void refresh_initial_outputs() {
-    auto s = F::setup(data_);
+    auto s = setup(data_, t_start_);
     F::outputs(s.model, t_start_, s.x0, data_);
   }
 

@@ -1,6 +1,11 @@
-// `gyro gyrocompass`: Floquet stability of the double-rotor gyrocompass in a circulation (seed 001).
+// `gyro gyrocompass`: Floquet stability of the double-rotor gyrocompass in a circulation (seed 001), or with
+// --t-end one trajectory of (2.1).
 //
-// One CSV row per parameter point:
+// Trajectory (--t-end T [--dt-out dt] [--x1-0 .. --x4-0]): x(0) = (x1-0, .., x4-0) integrated by DOP853 at
+// --rtol/--atol, one CSV row t,x1,x2,x3,x4 at t = k dt (never accumulated) and at T; x = (V alpha, beta, gamma,
+// 2 B sin(eps0) g delta/(P l)) of (1.3). gyro_gyrocompass.fmu (fmu/gyrocompass.cpp) takes the same parameters.
+//
+// Stability: one CSV row per parameter point:
 //   omega,mu,a,b,abs_lambda_max,stable,lambda1_re,lambda1_im,...,lambda4_im,p,kind,criterion_41
 //   [,a_paper,b_paper,a_corrected,b_corrected]      (--series: the O(mu^2) invariants, paper (3.3)-(3.4) vs corrected)
 // kind: 0 stable, 1 real pair (parametric), 2 complex quadruplet (combination); criterion_41: the paper's
@@ -16,9 +21,11 @@
 #include "cli/command.hpp"
 #include "cli/csv.hpp"
 #include "cli/range.hpp"
+#include "cli/run_control.hpp"
 #include "cli/summary.hpp"
 #include "gyro/analysis/gyrocompass_series.hpp"
 #include "gyro/analysis/resonance.hpp"
+#include "gyro/ode/dop853.hpp"
 
 namespace {
 
@@ -30,9 +37,84 @@ struct Options {
   std::string omega_range, mu_range, p_range;
   bool series = false, resonances = false;
   double rtol = 1e-12;
+  // --t-end: one trajectory
+  std::optional<double> t_end, dt_out, atol;
+  std::optional<double> x0[4];
   unsigned threads = 0;
   std::string out = "-", summary;
 };
+
+/// --t-end: one trajectory of (2.1) at the base point `prm`.
+int run_trajectory(const Options& o, const gyro::GyrocompassParams<double>& prm) {
+  // a trajectory is one parameter point: the grid options (named as typed) belong to the stability mode
+  std::string grid;
+  if (!o.omega_range.empty()) grid = "--omega-range " + o.omega_range;
+  else if (!o.mu_range.empty()) grid = "--mu-range " + o.mu_range;
+  else if (!o.p_range.empty()) grid = "--p-range " + o.p_range;
+  else if (o.series) grid = "--series";
+  else if (o.resonances) grid = "--resonances";
+  if (!grid.empty())
+    throw gyro::InvalidParameter(
+        "t-end", "no grid option with a trajectory (--omega-range, --mu-range, --p-range, --series, --resonances)",
+        grid);
+  const double t_end = *o.t_end;
+  gyro::detail::require_positive("t-end", t_end);
+  const double dt_out = o.dt_out.value_or(t_end / 1000);
+  gyro::detail::require_positive("dt-out", dt_out);
+  const gyro::Gyrocompass<double> model(prm);
+  constexpr double kDefaultX0[4] = {0, 0.01, 0.01, 0};  // both modes excited: beta(0) = gamma(0) = 0.01 rad
+  gyro::Gyrocompass<double>::State x0;
+  for (int i = 0; i < 4; ++i) {
+    x0[i] = o.x0[i].value_or(kDefaultX0[i]);
+    gyro::detail::require_finite("x" + std::to_string(i + 1) + "-0", x0[i]);
+  }
+  gyro::Dop853Options d;
+  d.tolerances.rtol = o.rtol;
+  d.tolerances.atol = o.atol.value_or(1e-14);
+  d.tolerances.validate(4);
+  d.output = gyro::OutputSchedule::uniform(dt_out);
+
+  gyro::cli::CsvWriter csv(o.out, {"t", "x1", "x2", "x3", "x4"});
+  gyro::cli::Progress progress(0, t_end);
+  double t_last = 0;
+  gyro::SolveResult<double, 4> res{};
+  try {
+    res = gyro::integrate_dop853(
+        model, 0.0, x0, t_end,
+        [&](double t, const gyro::Gyrocompass<double>::State& x) {
+          csv.row({t, x[0], x[1], x[2], x[3]});
+          t_last = t;
+          progress.update(t);
+          return !gyro::cli::interrupted();
+        },
+        d);
+  } catch (const gyro::SolverError&) {
+    progress.finish();
+    std::cerr << "gyro gyrocompass: run stopped at t = " << t_last << " s; " << csv.rows() << " complete rows written\n";
+    throw;
+  }
+  progress.finish();
+  csv.flush();
+  gyro::cli::Summary s;
+  s.add("model", "double-rotor gyrocompass in a circulation (seed 001, eq. 2.1), trajectory");
+  s.add("g", prm.g);
+  s.add("nu [rad/s]", prm.nu);
+  s.add("p [rad/s]", prm.p);
+  s.add("mu", prm.mu);
+  s.add("omega [rad/s]", prm.omega);
+  s.add("t_end [s]", res.t);
+  for (int i = 0; i < 4; ++i) s.add("final x" + std::to_string(i + 1), res.x[i]);
+  s.add("steps", res.stats.steps);
+  s.add("rejected steps", res.stats.error_test_failures);
+  s.add("rows written", csv.rows());
+  const bool stopped = res.termination != gyro::Termination::reached_end;
+  s.add("status", stopped ? "interrupted" : "completed");
+  std::cerr << (stopped ? "gyro gyrocompass: interrupted at t = " + std::to_string(res.t) + " s\n" : "");
+  std::cerr << "gyro gyrocompass summary:\n";
+  s.print(std::cerr);
+  if (!o.summary.empty()) s.write_json(o.summary);
+  return stopped ? gyro::cli::kExitInterrupted : gyro::cli::kExitOk;
+}
 
 int run_gyrocompass(const Options& o) {
   // the base point: nondimensional/SI (g, nu, p, mu, omega) or physical (speed, circulation, latitude)
@@ -55,6 +137,15 @@ int run_gyrocompass(const Options& o) {
   }
   (void)gyro::Gyrocompass<double>(base);  // validates before anything is written
   gyro::detail::require_positive("rtol", o.rtol);
+  if (o.t_end) return run_trajectory(o, base);
+  // the trajectory's own options, named as typed, mean nothing to the stability analysis
+  const auto trajectory_only = [](const char* name, bool given) {
+    if (given) throw gyro::InvalidParameter(name, "--t-end with it (it belongs to a trajectory)", "no --t-end");
+  };
+  trajectory_only("dt-out", o.dt_out.has_value());
+  trajectory_only("atol", o.atol.has_value());
+  for (int i = 0; i < 4; ++i)
+    trajectory_only(i == 0 ? "x1-0" : i == 1 ? "x2-0" : i == 2 ? "x3-0" : "x4-0", o.x0[i].has_value());
 
   std::vector<double> omegas{base.omega}, mus{base.mu}, ps{base.p};
   const auto axis_values = [](const gyro::GridAxis& a) {
@@ -160,7 +251,7 @@ int run_gyrocompass(const Options& o) {
 }
 
 const bool registered_gyrocompass = gyro::cli::register_command(
-    {"gyrocompass", "Floquet stability of the double-rotor gyrocompass in a circulation (seed 001)",
+    {"gyrocompass", "Floquet stability of the double-rotor gyrocompass in a circulation (seed 001), or a trajectory",
      [](CLI::App& sub) -> gyro::cli::RunFn {
        auto o = std::make_shared<Options>();
        sub.add_option("--g", o->g, "g [m/s^2] (g = nu^2 R), or 1 for nondimensional")->capture_default_str();
@@ -178,7 +269,16 @@ const bool registered_gyrocompass = gyro::cli::register_command(
        sub.add_option("--p-range", o->p_range, "grid in p: LO:HI:N");
        sub.add_flag("--series", o->series, "add the O(mu^2) invariants: paper (3.3)-(3.4) and corrected");
        sub.add_flag("--resonances", o->resonances, "list the instability tongues found (stderr)");
-       sub.add_option("--rtol", o->rtol, "DOP853 relative tolerance of the fundamental matrix")->capture_default_str();
+       sub.add_option("--rtol", o->rtol, "DOP853 relative tolerance (of the fundamental matrix, or the trajectory)")
+           ->capture_default_str();
+       sub.add_option("--t-end", o->t_end, "trajectory mode: integrate x' = A(t) x from t = 0 to t-end [s] "
+                      "(CSV t,x1,x2,x3,x4; no grid options)");
+       sub.add_option("--dt-out", o->dt_out, "trajectory: output interval [s] (default: t-end/1000)");
+       sub.add_option("--x1-0", o->x0[0], "trajectory: x1(0) = V alpha(0) [m/s] (default 0)");
+       sub.add_option("--x2-0", o->x0[1], "trajectory: x2(0) = beta(0) [rad] (default 0.01)");
+       sub.add_option("--x3-0", o->x0[2], "trajectory: x3(0) = gamma(0) [rad] (default 0.01)");
+       sub.add_option("--x4-0", o->x0[3], "trajectory: x4(0) = 2 B sin(eps0) g delta(0)/(P l) [m/s] (default 0)");
+       sub.add_option("--atol", o->atol, "trajectory: DOP853 absolute tolerance (default 1e-14; --rtol is shared)");
        sub.add_option("--threads", o->threads, "threads for grids (0: all cores)")->capture_default_str();
        sub.add_option("--out", o->out, "CSV output (- = stdout)")->capture_default_str();
        sub.add_option("--summary", o->summary, "write the summary as JSON");
