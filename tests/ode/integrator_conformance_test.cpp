@@ -1,7 +1,8 @@
 // The resumable integrators' shared promises, over Dop853Integrator, CvodeIntegrator and ArkodeIntegrator:
 // many advance_to calls take the steps of one, the stop time is never passed and can be moved on, set_state
-// restarts after an input jump, events come per step in time order, bad calls are refused by name. What only
-// one of them does is in dop853_integrator_test (save/restore, agreement with integrate_dop853) and
+// restarts after an input jump, a model's inputs change through set_inputs, save/restore mid-run continues bit
+// for bit, events come per step in time order, bad calls are refused by name. What only one of them does is in
+// dop853_integrator_test (save/restore byte layout, agreement with integrate_dop853) and
 // sundials_integrator_test (the solver memory created once).
 #include <catch2/catch.hpp>
 #include <cmath>
@@ -43,6 +44,25 @@ using Arkode = Traits<gyro::ArkodeIntegrator, gyro::ArkodeOptions, 1e-6>;
 // global error of these methods on the non-damping oscillator ~ K rtol t with K of order 1..10 (the driver
 // conformance suite's bounds): 2e-8 covers t <= 20 at rtol 1e-10
 constexpr double kGlobal = 2e-8;
+
+/// x'' = -x + u with a constant force u set by the simulator: an OdeModel with inputs. From (x, v) at t_u with
+/// u constant the solution is u + (x - u) cos(t - t_u) + v sin(t - t_u).
+struct ForcedOscillator {
+  using Scalar = double;
+  static constexpr int kStateSize = 2;
+  using State = Eigen::Vector2d;
+  struct Inputs {
+    double u = 0;
+  };
+  Inputs in;
+  void rhs(double, const State& x, State& dx) const { dx << x[1], in.u - x[0]; }
+  const Inputs& inputs() const { return in; }
+  void set_inputs(const Inputs& v) { in = v; }
+  static State exact(double dt, const State& x, double u) {
+    return State(u + (x[0] - u) * std::cos(dt) + x[1] * std::sin(dt), -(x[0] - u) * std::sin(dt) + x[1] * std::cos(dt));
+  }
+};
+static_assert(gyro::HasInputs<ForcedOscillator>);
 
 }  // namespace
 
@@ -93,6 +113,54 @@ TEMPLATE_TEST_CASE("set_state after an input jump restarts at the new state", "[
   exact_1[1] += 0.5;
   CHECK_THAT(after, IsApprox(Osc{}.exact(5.0, exact_1), kGlobal));
   CHECK(in.stats().steps > steps_before);
+}
+
+TEMPLATE_TEST_CASE("set_inputs changes a model's inputs at time() and restarts there", "[ode][integrator]", Dop853,
+                   Cvode, Arkode) {
+  const auto model = std::make_shared<const ForcedOscillator>();
+  typename TestType::template Integrator<ForcedOscillator> in(model, TestType::options());
+  in.reset(0.0, ForcedOscillator::State(1, 0));
+  in.set_stop_time(2.0);
+  const auto x2 = in.advance_to(2.0);
+  in.set_inputs({0.7});
+  CHECK(in.model().inputs().u == 0.7);
+  CHECK(model->inputs().u == 0);  // the caller's shared model is not changed under its feet
+  in.set_stop_time(7.0);
+  CHECK_THAT(in.advance_to(7.0), IsApprox(ForcedOscillator::exact(5.0, x2, 0.7), kGlobal));
+  CHECK_THAT(x2, IsApprox(ForcedOscillator::exact(2.0, ForcedOscillator::State(1, 0), 0), kGlobal));
+}
+
+TEMPLATE_TEST_CASE("save and restore mid-run continue bit for bit, inputs included", "[ode][integrator]", Dop853,
+                   Cvode, Arkode) {
+  // a run with stop times, a state jump and an input change before the save; the copy is restored into an
+  // integrator that has run something else, and both go on with the same calls
+  using In = typename TestType::template Integrator<ForcedOscillator>;
+  In a(ForcedOscillator{}, TestType::options());
+  a.reset(0.0, ForcedOscillator::State(1, 0));
+  a.set_stop_time(1.5);
+  (void)a.advance_to(1.5);
+  ForcedOscillator::State x = a.state();
+  x[1] += 0.25;
+  a.set_state(x);
+  a.set_inputs({-0.4});
+  a.set_stop_time(50.0);
+  for (int k = 1; k <= 40; ++k) (void)a.advance_to(1.5 + 0.1 * k);
+  const auto bytes = a.save();
+  In b(ForcedOscillator{{3.0}}, TestType::options());
+  b.reset(0.0, ForcedOscillator::State(0, 1));
+  b.set_stop_time(9.0);
+  (void)b.advance_to(9.0);
+  b.restore(bytes);
+  CHECK(b.time() == a.time());
+  CHECK(b.state() == a.state());
+  CHECK(b.model().inputs().u == -0.4);
+  for (double t : {8.0, 20.0, 50.0}) CHECK(b.advance_to(t) == a.advance_to(t));
+  CHECK(b.stats().steps == a.stats().steps);
+  CHECK(b.stats().rhs_evals == a.stats().rhs_evals);
+  auto cut = bytes;
+  cut.resize(cut.size() / 2);
+  CHECK_THROWS_WITH(b.restore(cut), Contains("saved state"));
+  CHECK(b.state() == a.state());  // a failed restore changes nothing
 }
 
 TEMPLATE_TEST_CASE("an integrator owns its model and reports each step's events in time order", "[ode][integrator]",

@@ -5,6 +5,8 @@
 // interface) are instantiated per model type, so this header needs no SUNDIALS header.
 
 #include <Eigen/Core>
+#include <cstdint>
+#include <cstring>
 #include <memory>
 #include <type_traits>
 #include <vector>
@@ -106,6 +108,104 @@ SundialsModel sundials_model(const M& model) {
 
 
 
+/// What a SUNDIALS integrator was told since its last reset, for save/restore. SUNDIALS keeps a run's history
+/// (CVODE's Nordsieck array, order and step-size history, ERKStep's controller memory) where its public API can
+/// neither read nor write it, so a saved state is the start and the calls since; restoring re-runs them on the
+/// same solver memory. SUNDIALS is deterministic, so the continuation is the same bit for bit, counters
+/// included; the price is the time of the run since the last reset. The interpolations are calls too: ARKODE's
+/// evaluates the right-hand side at the step's end (counted, and kept for the next step).
+struct SundialsJournal {
+  enum class Op : std::uint8_t { steps, stop_time, restart, inputs, dense };
+  struct Entry {
+    Op op;
+    std::uint64_t count = 0;            ///< steps: how many in a row
+    std::vector<double> values;         ///< stop_time, dense: the time; restart: the state
+    std::vector<unsigned char> inputs;  ///< inputs: the model's inputs as bytes
+  };
+  double t0 = 0;
+  std::vector<double> x0;
+  std::vector<unsigned char> inputs0;  ///< the model's inputs at the reset (none without inputs)
+  std::vector<Entry> entries;
+
+  void add_step() {
+    if (!entries.empty() && entries.back().op == Op::steps)
+      ++entries.back().count;
+    else
+      entries.push_back({Op::steps, 1, {}, {}});
+  }
+
+  std::vector<unsigned char> to_bytes(std::uint32_t n) const {
+    std::vector<unsigned char> out;
+    const auto put = [&](const void* p, std::size_t k) {
+      const auto* c = static_cast<const unsigned char*>(p);
+      out.insert(out.end(), c, c + k);
+    };
+    const auto put_vec = [&](const auto& v) {
+      const std::uint64_t k = v.size();
+      put(&k, sizeof k);
+      put(v.data(), k * sizeof(v[0]));
+    };
+    put(kMagic, sizeof kMagic);
+    put(&n, sizeof n);
+    put(&t0, sizeof t0);
+    put_vec(x0);
+    put_vec(inputs0);
+    const std::uint64_t k = entries.size();
+    put(&k, sizeof k);
+    for (const auto& e : entries) {
+      put(&e.op, sizeof e.op);
+      put(&e.count, sizeof e.count);
+      put_vec(e.values);
+      put_vec(e.inputs);
+    }
+    return out;
+  }
+  /// @throws InvalidParameter for bytes that to_bytes(n) did not write.
+  static SundialsJournal from_bytes(const std::vector<unsigned char>& bytes, std::uint32_t n) {
+    std::size_t at = 0;
+    const auto get = [&](void* p, std::size_t k) {
+      if (k > bytes.size() - at) throw InvalidParameter("saved state", "bytes from save()", "a truncated buffer");
+      std::memcpy(p, bytes.data() + at, k);
+      at += k;
+    };
+    const auto get_vec = [&](auto& v) {
+      std::uint64_t k = 0;
+      get(&k, sizeof k);
+      if (k > bytes.size()) throw InvalidParameter("saved state", "bytes from save()", "a corrupt length");
+      v.resize(static_cast<std::size_t>(k));
+      get(v.data(), v.size() * sizeof(v[0]));
+    };
+    char magic[sizeof kMagic];
+    std::uint32_t saved_n = 0;
+    get(magic, sizeof magic);
+    get(&saved_n, sizeof saved_n);
+    if (std::memcmp(magic, kMagic, sizeof magic) != 0 || saved_n != n)
+      throw InvalidParameter("saved state", "the state of a SUNDIALS integrator of this model", "other bytes");
+    SundialsJournal j;
+    get(&j.t0, sizeof j.t0);
+    get_vec(j.x0);
+    get_vec(j.inputs0);
+    std::uint64_t k = 0;
+    get(&k, sizeof k);
+    if (k > bytes.size()) throw InvalidParameter("saved state", "bytes from save()", "a corrupt length");
+    j.entries.resize(static_cast<std::size_t>(k));
+    for (auto& e : j.entries) {
+      get(&e.op, sizeof e.op);
+      if (static_cast<int>(e.op) > static_cast<int>(Op::dense))
+        throw InvalidParameter("saved state", "bytes from save()", "an unknown entry");
+      get(&e.count, sizeof e.count);
+      get_vec(e.values);
+      get_vec(e.inputs);
+    }
+    if (at != bytes.size()) throw InvalidParameter("saved state", "bytes from save()", "trailing bytes");
+    if (j.x0.size() != n) throw InvalidParameter("saved state", "bytes from save()", "a start of another size");
+    return j;
+  }
+
+ private:
+  static constexpr char kMagic[8] = {'g', 'y', 'r', 'o', 'S', 'U', 'N', 'D'};
+};
+
 /// CVODE or ARKODE (by the options type) as a resumable integrator of the common interface; the solver memory
 /// is created once and kept across calls (CvodeIntegrator, ArkodeIntegrator).
 template <OdeModel M, class Options>
@@ -135,11 +235,16 @@ class SundialsIntegrator {
     session_->reset(t0, x0.data());
     events_.clear();
     sync();
+    journal_ = {};
+    journal_.t0 = t0;
+    journal_.x0.assign(x0.data(), x0.data() + N);
+    if constexpr (HasInputs<M>) journal_.inputs0 = input_bytes(model_->inputs());
   }
   /// No step goes past `t` (>= time()).
   void set_stop_time(double t) {
     require_stop_time(t, time());
     session_->set_stop_time(t);
+    journal_.entries.push_back({SundialsJournal::Op::stop_time, 0, {t}, {}});
   }
   double stop_time() const { return session_->stop_time(); }
   /// Replaces the state at time() (an input jump).
@@ -148,16 +253,73 @@ class SundialsIntegrator {
     session_->restart(x.data());
     events_.clear();
     sync();
+    journal_.entries.push_back({SundialsJournal::Op::restart, 0, std::vector<double>(x.data(), x.data() + N), {}});
+  }
+  /// Models with inputs: replaces the inputs at time() and restarts there (the integrator then holds its own
+  /// copy of the model).
+  template <HasInputs U = M>
+  void set_inputs(const typename U::Inputs& u) {
+    apply_inputs(u);
+    session_->restart(x_.data());
+    events_.clear();
+    journal_.entries.push_back({SundialsJournal::Op::inputs, 0, {}, input_bytes(u)});
   }
   /// One internal step, never past the stop time; false, doing nothing, at the stop time.
   bool step() {
     if (time() >= stop_time()) return false;
     raw_.clear();
     session_->step(raw_);
-    events_.clear();
-    for (const auto& e : raw_) events_.push_back(EventType{e.t, Eigen::Map<const State>(e.x.data()), e.index, e.direction});
+    convert_events();
     sync();
+    journal_.add_step();
     return true;
+  }
+
+  /// The run as bytes: its start and every call since (SundialsJournal). restore() re-runs them on this
+  /// integrator's solver memory, which must have the same model parameters and options: the continuation is
+  /// then bit for bit that of the saved run; restoring costs the time of the run since its reset.
+  std::vector<unsigned char> save() const { return journal_.to_bytes(N); }
+  /// @throws InvalidParameter for bytes that save() of this integrator type did not write.
+  void restore(const std::vector<unsigned char>& bytes) {
+    SundialsJournal j = SundialsJournal::from_bytes(bytes, N);
+    if constexpr (HasInputs<M>) apply_inputs(inputs_from(j.inputs0));
+    reset(j.t0, Eigen::Map<const State>(j.x0.data()));
+    for (const auto& e : j.entries) switch (e.op) {
+        case SundialsJournal::Op::steps:
+          for (std::uint64_t i = 0; i < e.count; ++i) {
+            raw_.clear();
+            session_->step(raw_);
+          }
+          convert_events();
+          sync();
+          break;
+        case SundialsJournal::Op::stop_time:
+          if (e.values.size() != 1) throw InvalidParameter("saved state", "bytes from save()", "a bad stop time");
+          session_->set_stop_time(e.values[0]);
+          break;
+        case SundialsJournal::Op::restart:
+          if (e.values.size() != N) throw InvalidParameter("saved state", "bytes from save()", "a bad state");
+          session_->restart(e.values.data());
+          events_.clear();
+          sync();
+          break;
+        case SundialsJournal::Op::dense: {
+          if (e.values.size() != 1) throw InvalidParameter("saved state", "bytes from save()", "a bad time");
+          State out;
+          session_->dense(e.values[0], out.data());
+          break;
+        }
+        case SundialsJournal::Op::inputs:
+          if constexpr (HasInputs<M>) {
+            apply_inputs(inputs_from(e.inputs));
+            session_->restart(x_.data());
+            events_.clear();
+          } else {
+            throw InvalidParameter("saved state", "bytes from save() of a model without inputs", "inputs");
+          }
+          break;
+      }
+    journal_ = std::move(j);
   }
   /// Steps until t lies in the last step (t <= the stop time); x(t) from SUNDIALS' interpolant.
   State advance_to(double t) {
@@ -173,6 +335,7 @@ class SundialsIntegrator {
     require_in_last_step(t, previous_time(), time());
     State out;
     session_->dense(t, out.data());
+    journal_.entries.push_back({SundialsJournal::Op::dense, 0, {t}, {}});
     return out;
   }
   const std::vector<EventType>& events() const { return events_; }
@@ -184,6 +347,29 @@ class SundialsIntegrator {
 
  private:
   void sync() { x_ = Eigen::Map<const State>(session_->state()); }
+  void convert_events() {
+    events_.clear();
+    for (const auto& e : raw_) events_.push_back(EventType{e.t, Eigen::Map<const State>(e.x.data()), e.index, e.direction});
+  }
+  template <class U>
+  static std::vector<unsigned char> input_bytes(const U& u) {
+    const auto* c = reinterpret_cast<const unsigned char*>(&u);
+    return {c, c + sizeof u};
+  }
+  template <HasInputs U = M>
+  static typename U::Inputs inputs_from(const std::vector<unsigned char>& b) {
+    typename U::Inputs u;
+    if (b.size() != sizeof u) throw InvalidParameter("saved state", "bytes from save()", "inputs of another size");
+    std::memcpy(&u, b.data(), sizeof u);
+    return u;
+  }
+  template <HasInputs U = M>
+  void apply_inputs(const typename U::Inputs& u) {
+    auto model = std::make_shared<M>(*model_);
+    model->set_inputs(u);
+    model_ = std::move(model);
+    table_->model = model_.get();  // the session calls the model through the table
+  }
 
   std::shared_ptr<const M> model_;
   Options opt_;
@@ -192,6 +378,7 @@ class SundialsIntegrator {
   State x_;
   std::vector<SundialsEvent> raw_;
   std::vector<EventType> events_;
+  mutable SundialsJournal journal_;  // dense() is const, and a call the solver sees
 };
 
 /// integrate_cvode and integrate_arkode: the scheduler over a SundialsIntegrator of a model used in place.
