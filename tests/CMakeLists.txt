@@ -50,6 +50,7 @@ foreach(src IN LISTS GYRO_TEST_SOURCES)
 endforeach()
 
 include(${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_tests.cmake OPTIONAL)
+include(${CMAKE_CURRENT_SOURCE_DIR}/fmu/fmu_tests.cmake)
 if(NOT GYRO_SANITIZE)
   include(${CMAKE_CURRENT_SOURCE_DIR}/golden/golden_tests.cmake)
 endif()
