@@ -30,6 +30,7 @@ target_include_directories(gyro_fmi2_headers INTERFACE ${CMAKE_CURRENT_SOURCE_DI
 add_custom_target(fmus ALL)
 
 # gyro_add_fmu(<id> <source>): <id>.so, <id>_model_description, and <id>.fmu (a zip) in this build folder.
+set(GYRO_FMU_EXPORTS ${CMAKE_CURRENT_SOURCE_DIR}/exports.map)
 function(gyro_add_fmu id source)
   set(root ${CMAKE_CURRENT_BINARY_DIR}/${id})
   add_library(${id} MODULE ${source})
@@ -39,11 +40,12 @@ function(gyro_add_fmu id source)
   target_link_libraries(${id} PRIVATE gyro_core gyro_fmi2_headers gyro_warnings)
   # every symbol resolved at link time (-z defs); only fmi2* exported (the version script hides the rest,
   # including the C++ runtime's weak template instances)
-  target_link_options(${id} PRIVATE -Wl,-z,defs -Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/exports.map)
-  set_property(TARGET ${id} APPEND PROPERTY LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/exports.map)
+  target_link_options(${id} PRIVATE -Wl,-z,defs -Wl,--version-script=${GYRO_FMU_EXPORTS})
+  set_property(TARGET ${id} APPEND PROPERTY LINK_DEPENDS ${GYRO_FMU_EXPORTS})
+  target_compile_definitions(${id} PRIVATE GYRO_FMU_IDENTIFIER="${id}")
 
   add_executable(${id}_model_description ${source})
-  target_compile_definitions(${id}_model_description PRIVATE GYRO_FMU_GENERATOR)
+  target_compile_definitions(${id}_model_description PRIVATE GYRO_FMU_GENERATOR GYRO_FMU_IDENTIFIER="${id}")
   target_link_libraries(${id}_model_description PRIVATE gyro_core gyro_fmi2_headers gyro_warnings)
 
   add_custom_command(OUTPUT ${root}/modelDescription.xml
@@ -61,6 +63,10 @@ function(gyro_add_fmu id source)
   set_property(GLOBAL APPEND PROPERTY GYRO_FMU_IDS ${id})  # tests/fmu tests each one
 endfunction()
 
-# one line per FMU: the gyrohorizoncompass FMU is one more gyro_add_fmu
-gyro_add_fmu(gyro_cardan cardan.cpp)
-gyro_add_fmu(gyro_gyrocompass gyrocompass.cpp)
+# Every fmu/<name>.cpp is the FMU gyro_<name> (its kModelIdentifier, checked at compile time): adding an FMU is
+# adding its .cpp.
+file(GLOB GYRO_FMU_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+foreach(src IN LISTS GYRO_FMU_SOURCES)
+  get_filename_component(name ${src} NAME_WE)
+  gyro_add_fmu(gyro_${name} ${src})
+endforeach()

@@ -260,10 +260,22 @@ struct Api {
   }                                                                                                                   \
   }
 
+// The build names the FMU after its file (fmu/<name>.cpp is gyro_<name>): F must say the same.
+#ifdef GYRO_FMU_IDENTIFIER
+#define GYRO_FMU_CHECK_IDENTIFIER(F)                                  \
+  static_assert(F::kModelIdentifier == std::string_view(GYRO_FMU_IDENTIFIER), \
+                "kModelIdentifier must be gyro_<name> for fmu/<name>.cpp");
+#else
+#define GYRO_FMU_CHECK_IDENTIFIER(F)
+#endif
+
 #ifdef GYRO_FMU_GENERATOR
 #include "model_description.hpp"
-#define GYRO_FMU(F) \
+#define GYRO_FMU(F)              \
+  GYRO_FMU_CHECK_IDENTIFIER(F)   \
   int main(int argc, char** argv) { return gyro::fmu::generator_main<F>(argc, argv); }
 #else
-#define GYRO_FMU(F) GYRO_FMU_ENTRY_POINTS(F)
+#define GYRO_FMU(F)            \
+  GYRO_FMU_CHECK_IDENTIFIER(F) \
+  GYRO_FMU_ENTRY_POINTS(F)
 #endif
