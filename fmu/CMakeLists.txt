@@ -29,9 +29,11 @@ target_include_directories(gyro_fmi2_headers INTERFACE ${CMAKE_CURRENT_SOURCE_DI
 
 add_custom_target(fmus ALL)
 
-# gyro_add_fmu(<id> <source>): <id>.so, <id>_model_description, and <id>.fmu (a zip) in this build folder.
-set(GYRO_FMU_EXPORTS ${CMAKE_CURRENT_SOURCE_DIR}/exports.map)
+# gyro_add_fmu(<id> <source> [TEST]): <id>.so, <id>_model_description, and <id>.fmu (a zip) in the calling
+# folder's build folder; part of `fmus` unless TEST (a test FMU, tests/fmu, built with the tests).
 function(gyro_add_fmu id source)
+  cmake_parse_arguments(PARSE_ARGV 2 arg "TEST" "" "")
+  set(exports ${PROJECT_SOURCE_DIR}/fmu/exports.map)  # a path that holds when tests/ calls this too
   set(root ${CMAKE_CURRENT_BINARY_DIR}/${id})
   add_library(${id} MODULE ${source})
   set_target_properties(${id} PROPERTIES PREFIX "" OUTPUT_NAME ${id}
@@ -40,8 +42,8 @@ function(gyro_add_fmu id source)
   target_link_libraries(${id} PRIVATE gyro_core gyro_fmi2_headers gyro_warnings)
   # every symbol resolved at link time (-z defs); only fmi2* exported (the version script hides the rest,
   # including the C++ runtime's weak template instances)
-  target_link_options(${id} PRIVATE -Wl,-z,defs -Wl,--version-script=${GYRO_FMU_EXPORTS})
-  set_property(TARGET ${id} APPEND PROPERTY LINK_DEPENDS ${GYRO_FMU_EXPORTS})
+  target_link_options(${id} PRIVATE -Wl,-z,defs -Wl,--version-script=${exports})
+  set_property(TARGET ${id} APPEND PROPERTY LINK_DEPENDS ${exports})
   target_compile_definitions(${id} PRIVATE GYRO_FMU_IDENTIFIER="${id}")
 
   add_executable(${id}_model_description ${source})
@@ -58,9 +60,15 @@ function(gyro_add_fmu id source)
                      WORKING_DIRECTORY ${root}
                      DEPENDS ${root}/modelDescription.xml ${id}
                      COMMENT "${id}.fmu")
-  add_custom_target(${id}_fmu DEPENDS ${CMAKE_CURRENT_BINARY_DIR}/${id}.fmu)
-  add_dependencies(fmus ${id}_fmu)
+  if(arg_TEST)
+    add_custom_target(${id}_fmu ALL DEPENDS ${CMAKE_CURRENT_BINARY_DIR}/${id}.fmu)
+  else()
+    add_custom_target(${id}_fmu DEPENDS ${CMAKE_CURRENT_BINARY_DIR}/${id}.fmu)
+    add_dependencies(fmus ${id}_fmu)
+  endif()
   set_property(GLOBAL APPEND PROPERTY GYRO_FMU_IDS ${id})  # tests/fmu tests each one
+  set_target_properties(${id} PROPERTIES GYRO_FMU_FILE ${CMAKE_CURRENT_BINARY_DIR}/${id}.fmu
+                                         GYRO_FMU_XML ${root}/modelDescription.xml)
 endfunction()
 
 # Every fmu/<name>.cpp is the FMU gyro_<name> (its kModelIdentifier, checked at compile time): adding an FMU is

@@ -100,6 +100,11 @@ Library& gyrocompass() {
   return lib;
 }
 
+Library& forced() {  // tests/fmu/forced_oscillator.cpp: x'' = -w^2 x + u, u an input
+  static Library lib(GYRO_TEST_FORCED_SO, GYRO_TEST_FORCED_XML);
+  return lib;
+}
+
 /// Everything the instance logged.
 struct Log {
   std::vector<std::string> lines;
@@ -359,4 +364,56 @@ TEST_CASE("the Cardan FMU conserves the first integral and starts where the para
   // (1.4) is of order 2 omega Omega = 4e4 rad^2/s^2; DOP853 at rtol 1e-10 keeps it to 7e-7 (2e-11 of it) over
   // 5 s; 1e-4 is a hundred times that, and a wrong E0 or a residual of the wrong state is off by O(1e4)
   CHECK(std::abs(in.get("first_integral_residual")) < 1e-4);
+}
+
+TEST_CASE("inputs act over exactly the steps they are set for, and FMU states carry them") {
+  // x'' = -w^2 x + u with u held over each step: between changes x = u/w^2 + (x_k - u/w^2) cos(w s) + v_k/w sin(w s)
+  const double w = 1.3;
+  const auto exact = [&](double& x, double& v, double u, double s) {
+    const double c = std::cos(w * s), sn = std::sin(w * s), d = x - u / (w * w);
+    x = u / (w * w) + d * c + v / w * sn;
+    v = -d * w * sn + v * c;
+  };
+  const std::vector<double> force{0, 1, 1, 1, -2, -2, 0.5, 0.5, 0.5, 0};  // per step of 0.25 s
+  Instance in(forced());
+  REQUIRE(in.start({{"w", w}, {"x0", 0.3}}) == fmi2OK);
+  double x = 0.3, v = 0;
+  std::vector<fmi2Byte> bytes;
+  std::vector<double> after_save;
+  for (std::size_t k = 0; k < force.size(); ++k) {
+    if (k == 5) {  // a state after an input change, continued below in another instance
+      fmi2FMUstate s = nullptr;
+      REQUIRE(forced().fmi2GetFMUstate(in.c, &s) == fmi2OK);
+      std::size_t n = 0;
+      REQUIRE(forced().fmi2SerializedFMUstateSize(in.c, s, &n) == fmi2OK);
+      bytes.resize(n);
+      REQUIRE(forced().fmi2SerializeFMUstate(in.c, s, bytes.data(), n) == fmi2OK);
+      REQUIRE(forced().fmi2FreeFMUstate(in.c, &s) == fmi2OK);
+    }
+    REQUIRE(in.set("u", force[k]) == fmi2OK);
+    in.steps(1, 0.25);
+    exact(x, v, force[k], 0.25);
+    // DOP853 at rtol 1e-12 over 2.5 s of an O(1) oscillator: ~1e-12 of error; an input applied one step late
+    // or early is off by ~1e-2
+    CHECK(std::abs(in.get("x") - x) < 1e-10);
+    CHECK(std::abs(in.get("v") - v) < 1e-10);
+    if (k >= 5) after_save.push_back(in.get("x"));
+  }
+  Instance other(forced(), "other");
+  fmi2FMUstate d = nullptr;
+  REQUIRE(forced().fmi2DeSerializeFMUstate(other.c, bytes.data(), bytes.size(), &d) == fmi2OK);
+  REQUIRE(forced().fmi2SetFMUstate(other.c, d) == fmi2OK);
+  REQUIRE(forced().fmi2FreeFMUstate(other.c, &d) == fmi2OK);
+  other.t = 5 * 0.25;
+  for (std::size_t k = 5; k < force.size(); ++k) {
+    REQUIRE(other.set("u", force[k]) == fmi2OK);
+    other.steps(1, 0.25);
+    CHECK(other.get("x") == after_save[k - 5]);  // bit for bit
+  }
+  // a non-finite input fails the step by name
+  REQUIRE(in.set("u", NAN) == fmi2OK);
+  CHECK(forced().fmi2DoStep(in.c, in.t, 0.25, fmi2True) == fmi2Error);
+  INFO(in.log->all());
+  CHECK(in.log->has("fmi2DoStep: u: expected a finite value, got nan"));
+  reset_and_run(in, {"x", "v"});
 }

@@ -15,11 +15,15 @@ function(gyro_fmu_test name timeout)
   set_tests_properties("fmu: ${name}" PROPERTIES LABELS unit TIMEOUT ${timeout})
 endfunction()
 
-# every FMU of fmu/CMakeLists.txt (gyro_add_fmu), the ones added later included
+# a test FMU with an input: the core's input path (fmu_abi.cpp)
+gyro_add_fmu(gyro_test_forced ${GYRO_FMU_TESTS}/forced_oscillator.cpp TEST)
+
+# every FMU of fmu/CMakeLists.txt (gyro_add_fmu), the ones added later included, and the test FMU
 get_property(GYRO_FMU_IDS GLOBAL PROPERTY GYRO_FMU_IDS)
 foreach(id IN LISTS GYRO_FMU_IDS)
+  get_target_property(fmu_file ${id} GYRO_FMU_FILE)
   gyro_fmu_test("${id}.fmu passes fmpy's validation, with units and descriptions" 60
-                ${GYRO_FMU_PY} ${GYRO_FMU_TESTS}/fmu_validate.py ${GYRO_FMU_DIR}/${id}.fmu)
+                ${GYRO_FMU_PY} ${GYRO_FMU_TESTS}/fmu_validate.py ${fmu_file})
   gyro_fmu_test("${id}.so needs only the C/C++ runtimes and exports only fmi2*" 60
                 ${CMAKE_COMMAND} -DSO=$<TARGET_FILE:${id}> -P ${GYRO_FMU_TESTS}/fmu_elf_check.cmake)
 endforeach()
@@ -38,11 +42,11 @@ gyro_fmu_test("gyro_cardan.fmu: 600 steps of 1 s end where one step of 600 s doe
 # the C ABI, dlopen'ed from the build tree (not part of the *_test.cpp glob: it needs the FMUs built)
 add_executable(test_fmu_abi ${GYRO_FMU_TESTS}/fmu_abi.cpp $<TARGET_OBJECTS:gyro_catch_main>)
 target_link_libraries(test_fmu_abi PRIVATE Catch2::Catch2 gyro_fmi2_headers gyro_warnings ${CMAKE_DL_LIBS})
-foreach(id cardan gyrocompass)
+foreach(id cardan gyrocompass test_forced)
   string(TOUPPER ${id} ID)
-  target_compile_definitions(test_fmu_abi PRIVATE GYRO_${ID}_SO="$<TARGET_FILE:gyro_${id}>"
-                                                  GYRO_${ID}_XML="${GYRO_FMU_DIR}/gyro_${id}/modelDescription.xml")
+  get_target_property(fmu_xml gyro_${id} GYRO_FMU_XML)
+  target_compile_definitions(test_fmu_abi PRIVATE GYRO_${ID}_SO="$<TARGET_FILE:gyro_${id}>" GYRO_${ID}_XML="${fmu_xml}")
 endforeach()
-add_dependencies(test_fmu_abi fmus)
+add_dependencies(test_fmu_abi fmus gyro_test_forced_fmu)
 add_dependencies(gyro_tests test_fmu_abi)
 catch_discover_tests(test_fmu_abi TEST_PREFIX "fmu: " PROPERTIES LABELS unit TIMEOUT 60)
