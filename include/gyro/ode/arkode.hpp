@@ -23,19 +23,14 @@
 namespace gyro {
 
 /// Options of integrate_arkode. Defaults in brackets.
-struct ArkodeOptions {
+struct ArkodeOptions : IntegratorOptions {
   enum class Table {
     fehlberg_13_7_8,       ///< ARKODE_FEHLBERG_13_7_8, order 8
     verner_8_5_6,          ///< ARKODE_VERNER_8_5_6, order 6
     dormand_prince_7_4_5,  ///< ARKODE_DORMAND_PRINCE_7_4_5, order 5
   };
   Table table = Table::fehlberg_13_7_8;  ///< [fehlberg_13_7_8]
-  Tolerances tolerances;                 ///< [rtol 1e-8, atol 1e-10]
-  OutputSchedule output;                 ///< [end_only]
-  long max_steps = 1'000'000'000;        ///< steps over the whole run [1e9]
   double fixed_step = 0;                 ///< > 0: constant steps, no error control [0]
-  double initial_step = 0;               ///< 0 = ARKODE's estimate [0]
-  double max_step = 0;                   ///< 0 = unbounded [0]
   /// Uniform output: step exactly to each output time instead of interpolating. ERKStep's interpolant
   /// has degree <= 5, far below the tables' orders: interpolated outputs at rtol 1e-10 are ~5e-7 off
   /// (measured on the unit oscillator), stepped ones as accurate as the steps. [true]
@@ -76,12 +71,8 @@ struct ArkodeOptions {
   }
 
   void validate(int n) const {
-    if (fixed_step == 0) tolerances.validate(n);
-    output.validate();
-    if (max_steps < 1) throw InvalidParameter("max_steps", "an integer >= 1", std::to_string(max_steps));
+    validate_common(n, fixed_step == 0);
     detail::require_non_negative("fixed_step", fixed_step);
-    detail::require_non_negative("initial_step", initial_step);
-    detail::require_non_negative("max_step", max_step);
     if (std::isnan(hold_step_lb) || std::isnan(hold_step_ub))
       throw InvalidParameter("hold_step", "finite bounds", "nan");
     if (hold_step_lb > 1)

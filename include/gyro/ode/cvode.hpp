@@ -17,17 +17,12 @@
 namespace gyro {
 
 /// Options of integrate_cvode. Defaults in brackets.
-struct CvodeOptions {
+struct CvodeOptions : IntegratorOptions {
   enum class Method { adams, bdf };
   enum class Iteration { newton, fixed_point };
   Method method = Method::adams;            ///< [adams]
   Iteration iteration = Iteration::newton;  ///< [newton, dense linear solver]
-  Tolerances tolerances;                    ///< [rtol 1e-8, atol 1e-10]
-  OutputSchedule output;                    ///< [end_only]
-  long max_steps = 1'000'000'000;           ///< steps over the whole run before SolverError [1e9]
   int max_order = 0;                        ///< 0 = method maximum (Adams 12, BDF 5) [0]
-  double initial_step = 0;                  ///< 0 = CVODE's estimate [0]
-  double max_step = 0;                      ///< 0 = unbounded [0]
   bool project = true;                      ///< use the model's `project` if it has one (BDF) [true]
   /// CVodeSetEtaFixedStepBounds: CVODE keeps h unchanged while the proposed ratio eta = h_new/h lies
   /// strictly inside (eta_min, eta_max) (SUNDIALS' default (0, 1.5)). Over many oscillation cycles a held
@@ -55,14 +50,10 @@ struct CvodeOptions {
   }
 
   void validate(int n) const {
-    tolerances.validate(n);
-    output.validate();
-    if (max_steps < 1) throw InvalidParameter("max_steps", "an integer >= 1", std::to_string(max_steps));
+    validate_common(n);
     const int top = method == Method::adams ? 12 : 5;
     if (max_order < 0 || max_order > top)
       throw InvalidParameter("max_order", "0..." + std::to_string(top), std::to_string(max_order));
-    detail::require_non_negative("initial_step", initial_step);
-    detail::require_non_negative("max_step", max_step);
     if (hold_step_eta_min >= 0 && !(hold_step_eta_min < 1))
       throw InvalidParameter("hold_step_eta_min", "a value in [0, 1) (or < 0 for the default)",
                              detail::format_value(hold_step_eta_min));

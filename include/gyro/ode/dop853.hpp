@@ -40,13 +40,8 @@
 
 namespace gyro {
 
-/// Options of integrate_dop853. Defaults in brackets.
-struct Dop853Options {
-  Tolerances tolerances;           ///< [rtol 1e-8, atol 1e-10]
-  OutputSchedule output;           ///< [end_only]
-  long max_steps = 1'000'000'000;  ///< accepted + rejected steps before SolverError [1e9]
-  double initial_step = 0;         ///< first step; 0 = Hairer's automatic estimate [0]
-  double max_step = 0;             ///< largest step; 0 = unbounded [0]
+/// Options of DOP853 (initial_step 0: Hairer's automatic estimate). Defaults in brackets.
+struct Dop853Options : IntegratorOptions {
   double fixed_step = 0;           ///< > 0: constant steps, no error control (order studies) [0]
   double event_tolerance = 0;      ///< absolute time tolerance of event location; 0 = 64 ulp of t [0]
   bool compensated = true;         ///< Kahan summation of t and x [true]
@@ -56,11 +51,7 @@ struct Dop853Options {
   static constexpr int kMaxEventSubdivisions = 16;
 
   void validate(int n) const {
-    if (fixed_step == 0) tolerances.validate(n);
-    output.validate();
-    if (max_steps < 1) throw InvalidParameter("max_steps", "an integer >= 1", std::to_string(max_steps));
-    detail::require_non_negative("initial_step", initial_step);
-    detail::require_non_negative("max_step", max_step);
+    validate_common(n, fixed_step == 0);
     detail::require_non_negative("fixed_step", fixed_step);
     detail::require_non_negative("event_tolerance", event_tolerance);
     if (event_subdivisions < 1 || event_subdivisions > kMaxEventSubdivisions)

@@ -64,6 +64,25 @@ struct Tolerances {
   double atol_of(int i) const { return atol_vector.empty() ? atol : atol_vector[static_cast<std::size_t>(i)]; }
 };
 
+/// The options every integrator has (Dop853Options, CvodeOptions and ArkodeOptions derive from it).
+/// Defaults in brackets.
+struct IntegratorOptions {
+  Tolerances tolerances;           ///< [rtol 1e-8, atol 1e-10]
+  OutputSchedule output;           ///< the run-to-end drivers' outputs [end_only]
+  long max_steps = 1'000'000'000;  ///< steps over the run before SolverError (DOP853: rejected ones too) [1e9]
+  double initial_step = 0;         ///< the first step; 0 = the integrator's own estimate [0]
+  double max_step = 0;             ///< the largest step; 0 = unbounded [0]
+
+  /// Checks these fields, the tolerances only for an adaptive method. @throws InvalidParameter naming the field.
+  void validate_common(int n, bool adaptive = true) const {
+    if (adaptive) tolerances.validate(n);
+    output.validate();
+    if (max_steps < 1) throw InvalidParameter("max_steps", "an integer >= 1", std::to_string(max_steps));
+    detail::require_non_negative("initial_step", initial_step);
+    detail::require_non_negative("max_step", max_step);
+  }
+};
+
 /// A located event: g_index crossed zero in `direction` (+1 rising, -1 falling) at (t, x).
 template <class Scalar, int N>
 struct Event {
