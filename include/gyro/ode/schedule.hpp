@@ -4,21 +4,60 @@
 /// are this loop over their resumable integrators. Any type with
 ///   step() -> bool (one accepted step, false at the stop time), time(), state(), dense(t) inside the last step,
 ///   events() (those located in the last step, in time order), stats(), set_stop_time(t)
-/// can be driven by it. Uniform outputs are t0 + k·dt, never accumulated; events come in time order with the
+/// (with breakpoints also previous_time() and set_state(x)) can be driven by it. Uniform outputs are t0 + k·dt, never accumulated; events come in time order with the
 /// uniform outputs before them; every_step output reports every `every`-th accepted step; the end time is always
-/// reported.
+/// reported. Breakpoints (times where the right-hand side is not smooth) are stop times: the integrator steps
+/// exactly onto each and restarts there (set_state), so no step and no dense output spans one.
 
+#include <algorithm>
+#include <limits>
+#include <span>
+#include <type_traits>
+
+#include "gyro/errors.hpp"
 #include "gyro/ode/solve.hpp"
 
 namespace gyro::detail {
 
+/// Breakpoints must be finite and ascending (equal neighbours are allowed: one restart).
+/// @throws InvalidParameter naming "breakpoints".
+inline void require_breakpoints(std::span<const double> breakpoints) {
+  for (std::size_t i = 0; i < breakpoints.size(); ++i) {
+    require_finite("breakpoints", breakpoints[i]);
+    if (i > 0 && breakpoints[i] < breakpoints[i - 1])
+      throw InvalidParameter("breakpoints", "times in ascending order",
+                             format_value(breakpoints[i - 1]) + " before " + format_value(breakpoints[i]));
+  }
+}
+
+/// The first breakpoint after t, or +inf.
+template <class Scalar>
+Scalar next_breakpoint(std::span<const double> breakpoints, Scalar t) {
+  const auto it = std::upper_bound(breakpoints.begin(), breakpoints.end(), t,
+                                   [](Scalar a, double b) { return a < Scalar(b); });
+  return it == breakpoints.end() ? std::numeric_limits<Scalar>::infinity() : Scalar(*it);
+}
+
+/// True when `in` has stepped onto a breakpoint and not yet restarted there (a restart leaves the last step
+/// empty: previous_time() == time()).
+template <class Integrator>
+bool on_breakpoint_unrestarted(const Integrator& in, std::span<const double> breakpoints) {
+  using Scalar = std::decay_t<decltype(in.time())>;
+  const Scalar t = in.time();
+  return in.previous_time() < t && std::binary_search(breakpoints.begin(), breakpoints.end(), t,
+                                                      [](auto a, auto b) { return Scalar(a) < Scalar(b); });
+}
+
 /// Runs `in` (reset at (t0, x0)) to t_end, calling the observer as `out` says. With `exact_outputs` every uniform
 /// output time becomes a stop time, so outputs are stepped to rather than interpolated (ARKODE's low-order
-/// interpolant).
+/// interpolant). Every time in `breakpoints` (ascending; see require_breakpoints) inside (t0, t_end) is a stop time
+/// too: the integrator lands on it, an output due there is reported from the state, and it restarts there with
+/// set_state (same state, step size kept), so the next step's derivative and dense output are the right-hand
+/// side's beyond the breakpoint.
 template <class Integrator, class Observer, class Scalar, class State>
 SolveResult<Scalar, Integrator::N> run_schedule(Integrator& in, Scalar t0, const State& x0, Scalar t_end,
                                                 Observer& observer, const OutputSchedule& out, bool exact_outputs,
-                                                const Stopwatch& clock) {
+                                                const Stopwatch& clock, std::span<const double> breakpoints = {}) {
   SolveResult<Scalar, Integrator::N> result{t0, x0, {}, Termination::reached_end};
   const auto finish = [&](Scalar t, const State& x, Termination why) {
     result.t = t;
@@ -33,7 +72,13 @@ SolveResult<Scalar, Integrator::N> run_schedule(Integrator& in, Scalar t0, const
   const bool uniform = out.kind == OutputSchedule::Kind::uniform;
   long uniform_k = 1;  // the next uniform output: t0 + k dt
   const auto next_output = [&] { return t0 + Scalar(uniform_k) * Scalar(out.dt); };
-  if (uniform && exact_outputs && next_output() < t_end) in.set_stop_time(next_output());
+  // the next stop before t_end: an exact output time or a breakpoint (t_end itself is the caller's stop time)
+  const auto next_stop = [&] {
+    Scalar s = std::min(t_end, next_breakpoint(breakpoints, in.time()));
+    if (uniform && exact_outputs && next_output() < s) s = next_output();
+    return s;
+  };
+  if (next_stop() < t_end) in.set_stop_time(next_stop());
   Scalar t_stop = t0;
   State x_stop = x0;
   // the uniform outputs before `until` (and not past t_end) within the last step; false when the observer stops
@@ -53,7 +98,8 @@ SolveResult<Scalar, Integrator::N> run_schedule(Integrator& in, Scalar t0, const
   while (true) {
     if (!in.step()) {
       if (in.time() >= t_end) break;
-      in.set_stop_time(uniform && exact_outputs && next_output() < t_end ? next_output() : t_end);
+      if (on_breakpoint_unrestarted(in, breakpoints)) in.set_state(in.state());
+      in.set_stop_time(next_stop());
       continue;
     }
     ++steps;
@@ -65,7 +111,8 @@ SolveResult<Scalar, Integrator::N> run_schedule(Integrator& in, Scalar t0, const
     bool sample = last;
     if (uniform) {
       if (!uniform_before(in.time())) return finish(t_stop, x_stop, Termination::observer_stop);
-      if (exact_outputs && !last && in.time() == next_output()) {  // landed on an output time: report it
+      // landed on an output time (a stop time when exact, or a breakpoint before the restart): report it
+      if (!last && in.time() == next_output() && (exact_outputs || on_breakpoint_unrestarted(in, breakpoints))) {
         if (!notify_sample(observer, in.time(), in.state()))
           return finish(in.time(), in.state(), Termination::observer_stop);
         ++uniform_k;
