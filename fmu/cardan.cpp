@@ -11,10 +11,10 @@ namespace {
 
 using gyro::fmu::Causality;
 using gyro::fmu::Initial;
-using gyro::fmu::Type;
-using gyro::fmu::Variability;
 using gyro::fmu::real_output;
 using gyro::fmu::real_parameter;
+using gyro::fmu::Type;
+using gyro::fmu::Variability;
 
 struct CardanFmu {
   using Model = gyro::CardanGyro<double>;
@@ -38,7 +38,7 @@ struct CardanFmu {
   static constexpr gyro::CardanInitial kIc{};
   // the CLI's default span (one base revolution 2 pi/omega) and output interval (span/1000)
   static constexpr gyro::fmu::DefaultExperiment kDefaultExperiment{0, 2 * std::numbers::pi / kPar.omega,
-                                                                    2 * std::numbers::pi / kPar.omega / 1000};
+                                                                   2 * std::numbers::pi / kPar.omega / 1000};
 
   static constexpr std::array<gyro::fmu::Unit, 4> kUnits{{
       {.name = "1"},
@@ -47,22 +47,27 @@ struct CardanFmu {
       {.name = "rad2/s2", .s = -2, .rad = 2},
   }};
   static constexpr std::array<gyro::fmu::EnumType, 1> kEnumerations{{
-      {"Push", "initial rates alpha_dot(0) = omega chi1, beta_dot(0) = omega chi2",
-       {{{"compensating", kCompensating, "chi = chi*, the right side of (1.9): only O(mu^2) nutation (the CLI's default)"},
+      {"Push",
+       "initial rates alpha_dot(0) = omega chi1, beta_dot(0) = omega chi2",
+       {{{"compensating", kCompensating,
+          "chi = chi*, the right side of (1.9): only O(mu^2) nutation (the CLI's default)"},
          {"released", kReleased, "chi = 0: the released gyro"},
          {"chi", kChi, "chi1 and chi2 as given (the CLI's --chi1 --chi2)"}}},
        3},
   }};
 
   static constexpr std::array<gyro::fmu::Variable<Data>, 20> kVariables{{
-      real_parameter("P", 1, "1", "(I0 + I1y)/I: inertia about the inner-frame axis over the rotor's axial inertia", kPar.P, &Data::P),
+      real_parameter("P", 1, "1", "(I0 + I1y)/I: inertia about the inner-frame axis over the rotor's axial inertia",
+                     kPar.P, &Data::P),
       real_parameter("Q", 2, "1", "(I0 + I1z + I2z)/I", kPar.Q, &Data::Q),
       real_parameter("R", 3, "1", "(I0 + I1z - I1x)/I", kPar.R, &Data::R),
       real_parameter("S", 4, "1", "(I1z - I1y + I2x - I2y)/I", kPar.S, &Data::S),
       real_parameter("a", 5, "1", "imbalance m g lambda/(I Omega)", kPar.a, &Data::a),
-      real_parameter("phi", 6, "rad", "phi: the base axis e makes the angle pi/2 - phi with Z, |phi| <= pi/2", kPar.phi, &Data::phi),
+      real_parameter("phi", 6, "rad", "phi: the base axis e makes the angle pi/2 - phi with Z, |phi| <= pi/2", kPar.phi,
+                     &Data::phi),
       real_parameter("omega", 7, "rad/s", "base rate omega > 0", kPar.omega, &Data::omega),
-      real_parameter("Omega", 8, "rad/s", "total axial rate of the rotor, != 0 (sign = sense of rotation)", kPar.Omega, &Data::Omega),
+      real_parameter("Omega", 8, "rad/s", "total axial rate of the rotor, != 0 (sign = sense of rotation)", kPar.Omega,
+                     &Data::Omega),
       real_parameter("alpha0", 9, "rad", "alpha(0): outer-frame angle", kIc.alpha0, &Data::alpha0),
       real_parameter("beta0", 10, "rad", "beta(0): inner-frame angle, |beta0| < pi/2", kIc.beta0, &Data::beta0),
       {"push", 11, Type::enumeration, Causality::parameter, Variability::fixed, Initial::exact, "",
@@ -71,15 +76,16 @@ struct CardanFmu {
       real_parameter("chi1", 12, "1", "alpha_dot(0)/omega when push = chi", kIc.chi1, &Data::chi1),
       real_parameter("chi2", 13, "1", "beta_dot(0)/omega when push = chi", kIc.chi2, &Data::chi2),
       real_parameter("rtol", 14, "1", "DOP853 relative tolerance (the CLI's --rtol)", 1e-10, &Data::rtol),
-      real_parameter("atol", 15, "1", "DOP853 absolute tolerance, in the units of each state component (the CLI's --atol)",
-          1e-12, &Data::atol),
+      real_parameter("atol", 15, "1",
+                     "DOP853 absolute tolerance, in the units of each state component (the CLI's --atol)", 1e-12,
+                     &Data::atol),
       real_output("alpha", 101, "rad", "alpha: rotation of the outer frame about Z", &Data::alpha),
       real_output("beta", 102, "rad", "beta: rotation of the inner frame about -y2", &Data::beta),
       real_output("alpha_dot", 103, "rad/s", "d alpha/dt", &Data::alpha_dot),
       real_output("beta_dot", 104, "rad/s", "d beta/dt", &Data::beta_dot),
       real_output("first_integral_residual", 105, "rad2/s2",
-          "the first integral (1.4) f alpha_dot^2 + P beta_dot^2 + 2 omega F at t minus its value at the start",
-          &Data::first_integral_residual),
+                  "the first integral (1.4) f alpha_dot^2 + P beta_dot^2 + 2 omega F at t minus its value at the start",
+                  &Data::first_integral_residual),
   }};
 
   /// @throws gyro::InvalidParameter naming the parameter (CardanParameters, CardanInitial, Tolerances).

@@ -124,11 +124,13 @@ class Instance {
   Instance(const Instance&) = delete;
   Instance& operator=(const Instance&) = delete;
 
-  /// Logs an error of `fn` and enters the state `error`.
-  void fail(const char* fn, const std::string& what) { fail(std::string(fn) + ": " + what); }
-  void fail(const std::string& message) {
-    log(fmi2Error, "logStatusError", message);
+  /// Logs an error of `fn` and enters the state `error` (never throws: it runs in the entry points' handlers).
+  void fail(const char* fn, const char* what) noexcept {
     phase_ = Phase::error;
+    try {
+      log(fmi2Error, "logStatusError", fn ? std::string(fn) + ": " + what : std::string(what));
+    } catch (...) {  // no memory for the message: the status still says fmi2Error
+    }
   }
   void log(fmi2Status status, const char* category, const std::string& msg) const {
     if (cb_.logger && (logging_on_ || status >= fmi2Warning))
@@ -205,13 +207,13 @@ class Instance {
     // relative accepts that and nothing a real mismatch would give.
     const double tol = 1e-12 * std::max({1.0, std::abs(t), std::abs(time_)});
     if (std::abs(t - time_) > tol)
-      throw CallError("fmi2DoStep: currentCommunicationPoint " + detail::format_value(t) +
-                      " is not the FMU's time " + detail::format_value(time_));
+      throw CallError("fmi2DoStep: currentCommunicationPoint " + detail::format_value(t) + " is not the FMU's time " +
+                      detail::format_value(time_));
     double target = t + h;
     if (target > stop_) {
       if (target - stop_ > tol)
-        throw CallError("fmi2DoStep: the step to t = " + detail::format_value(target) +
-                        " passes the stop time " + detail::format_value(stop_) + " of fmi2SetupExperiment");
+        throw CallError("fmi2DoStep: the step to t = " + detail::format_value(target) + " passes the stop time " +
+                        detail::format_value(stop_) + " of fmi2SetupExperiment");
       target = stop_;
     }
     target = std::max(target, time_);
@@ -222,7 +224,7 @@ class Instance {
       for (const auto& v : F::kVariables)
         if (v.causality == Causality::input)
           changed = changed || (v.type == Type::real ? !(data_.*v.real == last_inputs_.*v.real)
-                                                      : data_.*v.integer != last_inputs_.*v.integer);
+                                                     : data_.*v.integer != last_inputs_.*v.integer);
       F::on_step(data_, *integrator_, time_, target - time_, changed);
       last_inputs_ = data_;
     }
@@ -239,12 +241,12 @@ class Instance {
 
   // --- variables ---
   template <class T>
-  void get(const char* fn, const fmi2ValueReference vr[], std::size_t n, T value[], bool real) {
+  void get(const char* fn, Type type, const fmi2ValueReference vr[], std::size_t n, T value[]) {
     require(fn, {Phase::initialization_mode, Phase::step_complete, Phase::terminated, Phase::error});
     if (n > 0 && (vr == nullptr || value == nullptr)) throw CallError(std::string(fn) + ": null array");
     if (phase_ == Phase::initialization_mode) refresh_initial_outputs();
     for (std::size_t i = 0; i < n; ++i) {
-      const auto& v = find(fn, vr[i], real);
+      const auto& v = find(fn, vr[i], type);
       if constexpr (std::is_same_v<T, fmi2Real>)
         value[i] = data_.*v.real;
       else
@@ -252,30 +254,26 @@ class Instance {
     }
   }
   template <class T>
-  void set(const char* fn, const fmi2ValueReference vr[], std::size_t n, const T value[], bool real) {
+  void set(const char* fn, Type type, const fmi2ValueReference vr[], std::size_t n, const T value[]) {
     require(fn, {Phase::instantiated, Phase::initialization_mode, Phase::step_complete});
     if (n > 0 && (vr == nullptr || value == nullptr)) throw CallError(std::string(fn) + ": null array");
     // every reference is checked before any value is stored: a failed call changes nothing
-    for (std::size_t i = 0; i < n; ++i) check_settable(fn, find(fn, vr[i], real), value[i]);
+    for (std::size_t i = 0; i < n; ++i) check_settable(fn, find(fn, vr[i], type), value[i]);
     for (std::size_t i = 0; i < n; ++i) {
-      const auto& v = find(fn, vr[i], real);
+      const auto& v = find(fn, vr[i], type);
       if constexpr (std::is_same_v<T, fmi2Real>)
         data_.*v.real = value[i];
       else
         data_.*v.integer = v.type == Type::boolean ? (value[i] != 0) : value[i];
     }
   }
-  /// The variable of `vr` among those of the base type fmi2GetReal/fmi2SetReal (`real`) or the Integer,
-  /// Boolean and enumeration calls address, which of the two the caller's name tells apart.
-  const Variable<Data>& find(const char* fn, fmi2ValueReference vr, bool real) const {
-    const std::string_view f(fn);
-    const Type want = real                                ? Type::real
-                      : f.find("Boolean") != f.npos ? Type::boolean
-                                                          : Type::integer;
+  /// The variable of `vr` among those of the base type `type` (Integer calls also address enumerations).
+  const Variable<Data>& find(const char* fn, fmi2ValueReference vr, Type type) const {
     for (const auto& v : F::kVariables)
-      if (v.vr == vr && (v.type == want || (want == Type::integer && v.type == Type::enumeration))) return v;
-    throw CallError(std::string(fn) + ": no " + (want == Type::real ? "Real" : want == Type::boolean ? "Boolean" :
-                    "Integer or Enumeration") + " variable has value reference " + std::to_string(vr));
+      if (v.vr == vr && (v.type == type || (type == Type::integer && v.type == Type::enumeration))) return v;
+    throw CallError(std::string(fn) + ": no " + std::string(to_string(type)) +
+                    (type == Type::integer ? " or Enumeration" : "") + " variable has value reference " +
+                    std::to_string(vr));
   }
 
   // --- FMU states ---
@@ -288,8 +286,8 @@ class Instance {
     std::vector<unsigned char> integrator;
   };
   State save() const {
-    return {phase_, data_, last_inputs_, t_start_, time_, stop_, stop_defined_,
-            integrator_ ? integrator_->save() : std::vector<unsigned char>{}};
+    return {phase_, data_, last_inputs_,  t_start_,
+            time_,  stop_, stop_defined_, integrator_ ? integrator_->save() : std::vector<unsigned char>{}};
   }
   void restore(const State& s) {
     // the model is rebuilt from the saved parameters, then the integrator continues from its bytes (which
@@ -370,14 +368,15 @@ class Instance {
   /// set; after initialization, inputs and tunable parameters.
   template <class T>
   void check_settable(const char* fn, const Variable<Data>& v, T value) const {
-    const auto who = [&] { return std::string(fn) + ": " + std::string(v.name) + " (value reference " +
-                                  std::to_string(v.vr) + ")"; };
+    const auto who = [&] {
+      return std::string(fn) + ": " + std::string(v.name) + " (value reference " + std::to_string(v.vr) + ")";
+    };
     const bool before = phase_ != Phase::step_complete;
-    const bool ok = before ? (v.variability != Variability::constant &&
-                              (v.initial == Initial::exact || v.initial == Initial::approx ||
-                               v.causality == Causality::input))
-                           : (v.causality == Causality::input ||
-                              (v.causality == Causality::parameter && v.variability == Variability::tunable));
+    const bool ok =
+        before ? (v.variability != Variability::constant &&
+                  (v.initial == Initial::exact || v.initial == Initial::approx || v.causality == Causality::input))
+               : (v.causality == Causality::input ||
+                  (v.causality == Causality::parameter && v.variability == Variability::tunable));
     if (!ok) {
       if (v.causality == Causality::parameter)
         throw CallError(who() + " is a fixed parameter: set it before fmi2ExitInitializationMode");
@@ -391,8 +390,10 @@ class Instance {
             std::string names;
             for (std::size_t i = 0; i < e.count; ++i) {
               if (e.items[i].value == value) return;
-              names += std::string(i == 0 ? "" : i + 1 == e.count ? " or " : ", ") + std::string(e.items[i].name) +
-                       " (" + std::to_string(e.items[i].value) + ")";
+              names += std::string(i == 0             ? ""
+                                   : i + 1 == e.count ? " or "
+                                                      : ", ") +
+                       std::string(e.items[i].name) + " (" + std::to_string(e.items[i].value) + ")";
             }
             throw InvalidParameter(v.name, names, std::to_string(value));
           }
@@ -431,7 +432,7 @@ fmi2Status guarded(fmi2Component c, const char* fn, Body&& body) noexcept {
     body(in);
     return fmi2OK;
   } catch (const CallError& e) {
-    in.fail(e.what());  // names the function already
+    in.fail(nullptr, e.what());  // names the function already
   } catch (const std::exception& e) {
     in.fail(fn, e.what());
   } catch (...) {

@@ -47,12 +47,14 @@ struct Api {
   }
   static void free_instance(fmi2Component c) noexcept { delete static_cast<In*>(c); }
 
-  static fmi2Status set_debug_logging(fmi2Component c, fmi2Boolean on, std::size_t n, const fmi2String cats[]) noexcept {
+  static fmi2Status set_debug_logging(fmi2Component c, fmi2Boolean on, std::size_t n,
+                                      const fmi2String cats[]) noexcept {
     return guarded<F>(c, "fmi2SetDebugLogging", [&](In& in) {
       for (std::size_t i = 0; i < n; ++i) {
         const std::string_view cat = cats && cats[i] ? cats[i] : "";
         if (std::find(kLogCategories.begin(), kLogCategories.end(), cat) == kLogCategories.end())
-          throw CallError("fmi2SetDebugLogging: unknown log category '" + std::string(cat) + "' (known: logStatusError)");
+          throw CallError("fmi2SetDebugLogging: unknown log category '" + std::string(cat) +
+                          "' (known: logStatusError)");
       }
       in.set_logging(on != fmi2False);
     });
@@ -60,7 +62,8 @@ struct Api {
   static fmi2Status setup_experiment(fmi2Component c, fmi2Boolean /*tolerance_defined*/, fmi2Real /*tolerance*/,
                                      fmi2Real start, fmi2Boolean stop_defined, fmi2Real stop) noexcept {
     // the tolerance of the experiment is not used: the FMU's rtol and atol parameters set the integrator's
-    return guarded<F>(c, "fmi2SetupExperiment", [&](In& in) { in.setup_experiment(stop_defined != fmi2False, start, stop); });
+    return guarded<F>(c, "fmi2SetupExperiment",
+                      [&](In& in) { in.setup_experiment(stop_defined != fmi2False, start, stop); });
   }
   static fmi2Status enter_initialization(fmi2Component c) noexcept {
     return guarded<F>(c, "fmi2EnterInitializationMode", [](In& in) { in.enter_initialization(); });
@@ -79,13 +82,14 @@ struct Api {
   }
 
   template <class T>
-  static fmi2Status get(fmi2Component c, const char* fn, const fmi2ValueReference vr[], std::size_t n, T v[]) noexcept {
-    return guarded<F>(c, fn, [&](In& in) { in.get(fn, vr, n, v, std::is_same_v<T, fmi2Real>); });
+  static fmi2Status get(fmi2Component c, const char* fn, Type type, const fmi2ValueReference vr[], std::size_t n,
+                        T v[]) noexcept {
+    return guarded<F>(c, fn, [&](In& in) { in.get(fn, type, vr, n, v); });
   }
   template <class T>
-  static fmi2Status set(fmi2Component c, const char* fn, const fmi2ValueReference vr[], std::size_t n,
+  static fmi2Status set(fmi2Component c, const char* fn, Type type, const fmi2ValueReference vr[], std::size_t n,
                         const T v[]) noexcept {
-    return guarded<F>(c, fn, [&](In& in) { in.set(fn, vr, n, v, std::is_same_v<T, fmi2Real>); });
+    return guarded<F>(c, fn, [&](In& in) { in.set(fn, type, vr, n, v); });
   }
   /// No String variables: any value reference is unknown.
   static fmi2Status strings(fmi2Component c, const char* fn, const fmi2ValueReference vr[], std::size_t n) noexcept {
@@ -98,8 +102,8 @@ struct Api {
 
   static fmi2Status get_state(fmi2Component c, fmi2FMUstate* s) noexcept {
     return guarded<F>(c, "fmi2GetFMUstate", [&](In& in) {
-      in.require("fmi2GetFMUstate", {Phase::instantiated, Phase::initialization_mode, Phase::step_complete,
-                                     Phase::terminated});
+      in.require("fmi2GetFMUstate",
+                 {Phase::instantiated, Phase::initialization_mode, Phase::step_complete, Phase::terminated});
       if (s == nullptr) throw CallError("fmi2GetFMUstate: FMUstate is a null pointer");
       if (*s != nullptr)
         *static_cast<State*>(*s) = in.save();  // the master hands back a state of ours to overwrite
@@ -133,8 +137,8 @@ struct Api {
       if (s == nullptr || bytes == nullptr) throw CallError("fmi2SerializeFMUstate: null argument");
       const auto b = In::serialize(*static_cast<const State*>(s));
       if (b.size() != size)
-        throw CallError("fmi2SerializeFMUstate: size " + std::to_string(size) + " is not fmi2SerializedFMUstateSize's " +
-                        std::to_string(b.size()));
+        throw CallError("fmi2SerializeFMUstate: size " + std::to_string(size) +
+                        " is not fmi2SerializedFMUstateSize's " + std::to_string(b.size()));
       std::memcpy(bytes, b.data(), b.size());
     });
   }
@@ -160,109 +164,112 @@ struct Api {
 
 }  // namespace gyro::fmu
 
-#define GYRO_FMU_ENTRY_POINTS(F)                                                                                      \
-  extern "C" {                                                                                                        \
-  const char* fmi2GetTypesPlatform(void) { return fmi2TypesPlatform; }                                                \
-  const char* fmi2GetVersion(void) { return fmi2Version; }                                                            \
-  fmi2Status fmi2SetDebugLogging(fmi2Component c, fmi2Boolean on, size_t n, const fmi2String cats[]) {                \
-    return gyro::fmu::Api<F>::set_debug_logging(c, on, n, cats);                                                      \
-  }                                                                                                                   \
-  fmi2Component fmi2Instantiate(fmi2String name, fmi2Type type, fmi2String guid, fmi2String, const fmi2CallbackFunctions* cb, \
-                                fmi2Boolean, fmi2Boolean logging) {                                                   \
-    return gyro::fmu::Api<F>::instantiate(name, type, guid, cb, logging);                                             \
-  }                                                                                                                   \
-  void fmi2FreeInstance(fmi2Component c) { gyro::fmu::Api<F>::free_instance(c); }                                     \
-  fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean td, fmi2Real tol, fmi2Real t0, fmi2Boolean sd,         \
-                                 fmi2Real stop) {                                                                     \
-    return gyro::fmu::Api<F>::setup_experiment(c, td, tol, t0, sd, stop);                                             \
-  }                                                                                                                   \
-  fmi2Status fmi2EnterInitializationMode(fmi2Component c) { return gyro::fmu::Api<F>::enter_initialization(c); }     \
-  fmi2Status fmi2ExitInitializationMode(fmi2Component c) { return gyro::fmu::Api<F>::exit_initialization(c); }       \
-  fmi2Status fmi2Terminate(fmi2Component c) { return gyro::fmu::Api<F>::terminate(c); }                              \
-  fmi2Status fmi2Reset(fmi2Component c) { return gyro::fmu::Api<F>::reset(c); }                                      \
-  fmi2Status fmi2GetReal(fmi2Component c, const fmi2ValueReference vr[], size_t n, fmi2Real v[]) {                   \
-    return gyro::fmu::Api<F>::get(c, "fmi2GetReal", vr, n, v);                                                        \
-  }                                                                                                                   \
-  fmi2Status fmi2GetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t n, fmi2Integer v[]) {             \
-    return gyro::fmu::Api<F>::get(c, "fmi2GetInteger", vr, n, v);                                                     \
-  }                                                                                                                   \
-  fmi2Status fmi2GetBoolean(fmi2Component c, const fmi2ValueReference vr[], size_t n, fmi2Boolean v[]) {             \
-    return gyro::fmu::Api<F>::get(c, "fmi2GetBoolean", vr, n, v);                                                     \
-  }                                                                                                                   \
-  fmi2Status fmi2GetString(fmi2Component c, const fmi2ValueReference vr[], size_t n, fmi2String[]) {                 \
-    return gyro::fmu::Api<F>::strings(c, "fmi2GetString", vr, n);                                                     \
-  }                                                                                                                   \
-  fmi2Status fmi2SetReal(fmi2Component c, const fmi2ValueReference vr[], size_t n, const fmi2Real v[]) {             \
-    return gyro::fmu::Api<F>::set(c, "fmi2SetReal", vr, n, v);                                                        \
-  }                                                                                                                   \
-  fmi2Status fmi2SetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t n, const fmi2Integer v[]) {       \
-    return gyro::fmu::Api<F>::set(c, "fmi2SetInteger", vr, n, v);                                                     \
-  }                                                                                                                   \
-  fmi2Status fmi2SetBoolean(fmi2Component c, const fmi2ValueReference vr[], size_t n, const fmi2Boolean v[]) {       \
-    return gyro::fmu::Api<F>::set(c, "fmi2SetBoolean", vr, n, v);                                                     \
-  }                                                                                                                   \
-  fmi2Status fmi2SetString(fmi2Component c, const fmi2ValueReference vr[], size_t n, const fmi2String[]) {           \
-    return gyro::fmu::Api<F>::strings(c, "fmi2SetString", vr, n);                                                     \
-  }                                                                                                                   \
-  fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate* s) { return gyro::fmu::Api<F>::get_state(c, s); }        \
-  fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate s) { return gyro::fmu::Api<F>::set_state(c, s); }         \
-  fmi2Status fmi2FreeFMUstate(fmi2Component c, fmi2FMUstate* s) { return gyro::fmu::Api<F>::free_state(c, s); }      \
-  fmi2Status fmi2SerializedFMUstateSize(fmi2Component c, fmi2FMUstate s, size_t* n) {                                 \
-    return gyro::fmu::Api<F>::state_size(c, s, n);                                                                    \
-  }                                                                                                                   \
-  fmi2Status fmi2SerializeFMUstate(fmi2Component c, fmi2FMUstate s, fmi2Byte b[], size_t n) {                         \
-    return gyro::fmu::Api<F>::serialize(c, s, b, n);                                                                  \
-  }                                                                                                                   \
-  fmi2Status fmi2DeSerializeFMUstate(fmi2Component c, const fmi2Byte b[], size_t n, fmi2FMUstate* s) {                \
-    return gyro::fmu::Api<F>::deserialize(c, b, n, s);                                                                \
-  }                                                                                                                   \
-  fmi2Status fmi2GetDirectionalDerivative(fmi2Component c, const fmi2ValueReference[], size_t,                        \
-                                          const fmi2ValueReference[], size_t, const fmi2Real[], fmi2Real[]) {         \
-    return gyro::fmu::Api<F>::unsupported(c, "fmi2GetDirectionalDerivative", "not provided "                          \
-                                          "(providesDirectionalDerivative = false)");                                 \
-  }                                                                                                                   \
-  fmi2Status fmi2SetRealInputDerivatives(fmi2Component c, const fmi2ValueReference[], size_t, const fmi2Integer[],    \
-                                         const fmi2Real[]) {                                                          \
-    return gyro::fmu::Api<F>::unsupported(c, "fmi2SetRealInputDerivatives", "inputs are not interpolated "            \
-                                          "(canInterpolateInputs = false)");                                          \
-  }                                                                                                                   \
-  fmi2Status fmi2GetRealOutputDerivatives(fmi2Component c, const fmi2ValueReference[], size_t, const fmi2Integer[],   \
-                                          fmi2Real[]) {                                                               \
-    return gyro::fmu::Api<F>::unsupported(c, "fmi2GetRealOutputDerivatives", "not provided "                          \
-                                          "(maxOutputDerivativeOrder = 0)");                                          \
-  }                                                                                                                   \
-  fmi2Status fmi2DoStep(fmi2Component c, fmi2Real t, fmi2Real h, fmi2Boolean no_set_state_prior) {                   \
-    return gyro::fmu::Api<F>::do_step(c, t, h, no_set_state_prior);                                                  \
-  }                                                                                                                   \
-  fmi2Status fmi2CancelStep(fmi2Component c) {                                                                        \
-    return gyro::fmu::Api<F>::unsupported(c, "fmi2CancelStep", "fmi2DoStep never runs asynchronously");               \
-  }                                                                                                                   \
-  fmi2Status fmi2GetStatus(fmi2Component c, const fmi2StatusKind s, fmi2Status*) {                                    \
-    return gyro::fmu::Api<F>::status_unavailable(c, "fmi2GetStatus", s);                                             \
-  }                                                                                                                   \
-  fmi2Status fmi2GetRealStatus(fmi2Component c, const fmi2StatusKind s, fmi2Real* v) {                                \
-    if (c == nullptr || v == nullptr || s != fmi2LastSuccessfulTime)                                                  \
-      return gyro::fmu::Api<F>::status_unavailable(c, "fmi2GetRealStatus", s);                                        \
-    *v = static_cast<gyro::fmu::Instance<F>*>(c)->time();                                                             \
-    return fmi2OK;                                                                                                    \
-  }                                                                                                                   \
-  fmi2Status fmi2GetIntegerStatus(fmi2Component c, const fmi2StatusKind s, fmi2Integer*) {                            \
-    return gyro::fmu::Api<F>::status_unavailable(c, "fmi2GetIntegerStatus", s);                                      \
-  }                                                                                                                   \
-  fmi2Status fmi2GetBooleanStatus(fmi2Component c, const fmi2StatusKind s, fmi2Boolean* v) {                          \
-    if (c == nullptr || v == nullptr || s != fmi2Terminated)                                                          \
-      return gyro::fmu::Api<F>::status_unavailable(c, "fmi2GetBooleanStatus", s);                                     \
-    *v = fmi2False; /* the FMU never asks to end the simulation */                                                    \
-    return fmi2OK;                                                                                                    \
-  }                                                                                                                   \
-  fmi2Status fmi2GetStringStatus(fmi2Component c, const fmi2StatusKind s, fmi2String*) {                              \
-    return gyro::fmu::Api<F>::status_unavailable(c, "fmi2GetStringStatus", s);                                       \
-  }                                                                                                                   \
+#define GYRO_FMU_ENTRY_POINTS(F)                                                                                    \
+  extern "C" {                                                                                                      \
+  const char* fmi2GetTypesPlatform(void) { return fmi2TypesPlatform; }                                              \
+  const char* fmi2GetVersion(void) { return fmi2Version; }                                                          \
+  fmi2Status fmi2SetDebugLogging(fmi2Component c, fmi2Boolean on, size_t n, const fmi2String cats[]) {              \
+    return gyro::fmu::Api<F>::set_debug_logging(c, on, n, cats);                                                    \
+  }                                                                                                                 \
+  fmi2Component fmi2Instantiate(fmi2String name, fmi2Type type, fmi2String guid, fmi2String,                        \
+                                const fmi2CallbackFunctions* cb, fmi2Boolean, fmi2Boolean logging) {                \
+    return gyro::fmu::Api<F>::instantiate(name, type, guid, cb, logging);                                           \
+  }                                                                                                                 \
+  void fmi2FreeInstance(fmi2Component c) { gyro::fmu::Api<F>::free_instance(c); }                                   \
+  fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean td, fmi2Real tol, fmi2Real t0, fmi2Boolean sd,        \
+                                 fmi2Real stop) {                                                                   \
+    return gyro::fmu::Api<F>::setup_experiment(c, td, tol, t0, sd, stop);                                           \
+  }                                                                                                                 \
+  fmi2Status fmi2EnterInitializationMode(fmi2Component c) { return gyro::fmu::Api<F>::enter_initialization(c); }    \
+  fmi2Status fmi2ExitInitializationMode(fmi2Component c) { return gyro::fmu::Api<F>::exit_initialization(c); }      \
+  fmi2Status fmi2Terminate(fmi2Component c) { return gyro::fmu::Api<F>::terminate(c); }                             \
+  fmi2Status fmi2Reset(fmi2Component c) { return gyro::fmu::Api<F>::reset(c); }                                     \
+  fmi2Status fmi2GetReal(fmi2Component c, const fmi2ValueReference vr[], size_t n, fmi2Real v[]) {                  \
+    return gyro::fmu::Api<F>::get(c, "fmi2GetReal", gyro::fmu::Type::real, vr, n, v);                               \
+  }                                                                                                                 \
+  fmi2Status fmi2GetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t n, fmi2Integer v[]) {            \
+    return gyro::fmu::Api<F>::get(c, "fmi2GetInteger", gyro::fmu::Type::integer, vr, n, v);                         \
+  }                                                                                                                 \
+  fmi2Status fmi2GetBoolean(fmi2Component c, const fmi2ValueReference vr[], size_t n, fmi2Boolean v[]) {            \
+    return gyro::fmu::Api<F>::get(c, "fmi2GetBoolean", gyro::fmu::Type::boolean, vr, n, v);                         \
+  }                                                                                                                 \
+  fmi2Status fmi2GetString(fmi2Component c, const fmi2ValueReference vr[], size_t n, fmi2String[]) {                \
+    return gyro::fmu::Api<F>::strings(c, "fmi2GetString", vr, n);                                                   \
+  }                                                                                                                 \
+  fmi2Status fmi2SetReal(fmi2Component c, const fmi2ValueReference vr[], size_t n, const fmi2Real v[]) {            \
+    return gyro::fmu::Api<F>::set(c, "fmi2SetReal", gyro::fmu::Type::real, vr, n, v);                               \
+  }                                                                                                                 \
+  fmi2Status fmi2SetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t n, const fmi2Integer v[]) {      \
+    return gyro::fmu::Api<F>::set(c, "fmi2SetInteger", gyro::fmu::Type::integer, vr, n, v);                         \
+  }                                                                                                                 \
+  fmi2Status fmi2SetBoolean(fmi2Component c, const fmi2ValueReference vr[], size_t n, const fmi2Boolean v[]) {      \
+    return gyro::fmu::Api<F>::set(c, "fmi2SetBoolean", gyro::fmu::Type::boolean, vr, n, v);                         \
+  }                                                                                                                 \
+  fmi2Status fmi2SetString(fmi2Component c, const fmi2ValueReference vr[], size_t n, const fmi2String[]) {          \
+    return gyro::fmu::Api<F>::strings(c, "fmi2SetString", vr, n);                                                   \
+  }                                                                                                                 \
+  fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate* s) { return gyro::fmu::Api<F>::get_state(c, s); }       \
+  fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate s) { return gyro::fmu::Api<F>::set_state(c, s); }        \
+  fmi2Status fmi2FreeFMUstate(fmi2Component c, fmi2FMUstate* s) { return gyro::fmu::Api<F>::free_state(c, s); }     \
+  fmi2Status fmi2SerializedFMUstateSize(fmi2Component c, fmi2FMUstate s, size_t* n) {                               \
+    return gyro::fmu::Api<F>::state_size(c, s, n);                                                                  \
+  }                                                                                                                 \
+  fmi2Status fmi2SerializeFMUstate(fmi2Component c, fmi2FMUstate s, fmi2Byte b[], size_t n) {                       \
+    return gyro::fmu::Api<F>::serialize(c, s, b, n);                                                                \
+  }                                                                                                                 \
+  fmi2Status fmi2DeSerializeFMUstate(fmi2Component c, const fmi2Byte b[], size_t n, fmi2FMUstate* s) {              \
+    return gyro::fmu::Api<F>::deserialize(c, b, n, s);                                                              \
+  }                                                                                                                 \
+  fmi2Status fmi2GetDirectionalDerivative(fmi2Component c, const fmi2ValueReference[], size_t,                      \
+                                          const fmi2ValueReference[], size_t, const fmi2Real[], fmi2Real[]) {       \
+    return gyro::fmu::Api<F>::unsupported(c, "fmi2GetDirectionalDerivative",                                        \
+                                          "not provided "                                                           \
+                                          "(providesDirectionalDerivative = false)");                               \
+  }                                                                                                                 \
+  fmi2Status fmi2SetRealInputDerivatives(fmi2Component c, const fmi2ValueReference[], size_t, const fmi2Integer[],  \
+                                         const fmi2Real[]) {                                                        \
+    return gyro::fmu::Api<F>::unsupported(c, "fmi2SetRealInputDerivatives",                                         \
+                                          "inputs are not interpolated "                                            \
+                                          "(canInterpolateInputs = false)");                                        \
+  }                                                                                                                 \
+  fmi2Status fmi2GetRealOutputDerivatives(fmi2Component c, const fmi2ValueReference[], size_t, const fmi2Integer[], \
+                                          fmi2Real[]) {                                                             \
+    return gyro::fmu::Api<F>::unsupported(c, "fmi2GetRealOutputDerivatives",                                        \
+                                          "not provided "                                                           \
+                                          "(maxOutputDerivativeOrder = 0)");                                        \
+  }                                                                                                                 \
+  fmi2Status fmi2DoStep(fmi2Component c, fmi2Real t, fmi2Real h, fmi2Boolean no_set_state_prior) {                  \
+    return gyro::fmu::Api<F>::do_step(c, t, h, no_set_state_prior);                                                 \
+  }                                                                                                                 \
+  fmi2Status fmi2CancelStep(fmi2Component c) {                                                                      \
+    return gyro::fmu::Api<F>::unsupported(c, "fmi2CancelStep", "fmi2DoStep never runs asynchronously");             \
+  }                                                                                                                 \
+  fmi2Status fmi2GetStatus(fmi2Component c, const fmi2StatusKind s, fmi2Status*) {                                  \
+    return gyro::fmu::Api<F>::status_unavailable(c, "fmi2GetStatus", s);                                            \
+  }                                                                                                                 \
+  fmi2Status fmi2GetRealStatus(fmi2Component c, const fmi2StatusKind s, fmi2Real* v) {                              \
+    if (c == nullptr || v == nullptr || s != fmi2LastSuccessfulTime)                                                \
+      return gyro::fmu::Api<F>::status_unavailable(c, "fmi2GetRealStatus", s);                                      \
+    *v = static_cast<gyro::fmu::Instance<F>*>(c)->time();                                                           \
+    return fmi2OK;                                                                                                  \
+  }                                                                                                                 \
+  fmi2Status fmi2GetIntegerStatus(fmi2Component c, const fmi2StatusKind s, fmi2Integer*) {                          \
+    return gyro::fmu::Api<F>::status_unavailable(c, "fmi2GetIntegerStatus", s);                                     \
+  }                                                                                                                 \
+  fmi2Status fmi2GetBooleanStatus(fmi2Component c, const fmi2StatusKind s, fmi2Boolean* v) {                        \
+    if (c == nullptr || v == nullptr || s != fmi2Terminated)                                                        \
+      return gyro::fmu::Api<F>::status_unavailable(c, "fmi2GetBooleanStatus", s);                                   \
+    *v = fmi2False; /* the FMU never asks to end the simulation */                                                  \
+    return fmi2OK;                                                                                                  \
+  }                                                                                                                 \
+  fmi2Status fmi2GetStringStatus(fmi2Component c, const fmi2StatusKind s, fmi2String*) {                            \
+    return gyro::fmu::Api<F>::status_unavailable(c, "fmi2GetStringStatus", s);                                      \
+  }                                                                                                                 \
   }
 
 // The build names the FMU after its file (fmu/<name>.cpp is gyro_<name>): F must say the same.
 #ifdef GYRO_FMU_IDENTIFIER
-#define GYRO_FMU_CHECK_IDENTIFIER(F)                                  \
+#define GYRO_FMU_CHECK_IDENTIFIER(F)                                          \
   static_assert(F::kModelIdentifier == std::string_view(GYRO_FMU_IDENTIFIER), \
                 "kModelIdentifier must be gyro_<name> for fmu/<name>.cpp");
 #else
@@ -271,8 +278,8 @@ struct Api {
 
 #ifdef GYRO_FMU_GENERATOR
 #include "model_description.hpp"
-#define GYRO_FMU(F)              \
-  GYRO_FMU_CHECK_IDENTIFIER(F)   \
+#define GYRO_FMU(F)            \
+  GYRO_FMU_CHECK_IDENTIFIER(F) \
   int main(int argc, char** argv) { return gyro::fmu::generator_main<F>(argc, argv); }
 #else
 #define GYRO_FMU(F)            \

@@ -35,9 +35,9 @@ struct Variable {
   Initial initial;
   std::string_view unit;  ///< Real only: a name in F::kUnits
   std::string_view description;
-  double start;                       ///< the value at fmi2Instantiate and fmi2Reset
-  double Data::*real = nullptr;       ///< Type::real
-  int Data::*integer = nullptr;       ///< the other types
+  double start;                      ///< the value at fmi2Instantiate and fmi2Reset
+  double Data::* real = nullptr;     ///< Type::real
+  int Data::* integer = nullptr;     ///< the other types
   std::string_view declared_type{};  ///< Type::enumeration: a name in F::kEnumerations
 };
 
@@ -45,22 +45,22 @@ struct Variable {
 /// continuous Real output (computed by the FMU).
 template <class Data>
 constexpr Variable<Data> real_parameter(std::string_view name, unsigned vr, std::string_view unit,
-                                        std::string_view description, double start, double Data::*field) {
-  return {name, vr, Type::real, Causality::parameter, Variability::fixed, Initial::exact, unit, description, start,
-          field};
+                                        std::string_view description, double start, double Data::* field) {
+  return {name,        vr,    Type::real, Causality::parameter, Variability::fixed, Initial::exact, unit,
+          description, start, field};
 }
 template <class Data>
 constexpr Variable<Data> real_output(std::string_view name, unsigned vr, std::string_view unit,
-                                     std::string_view description, double Data::*field) {
-  return {name, vr, Type::real, Causality::output, Variability::continuous, Initial::calculated, unit, description, 0,
-          field};
+                                     std::string_view description, double Data::* field) {
+  return {name,        vr, Type::real, Causality::output, Variability::continuous, Initial::calculated, unit,
+          description, 0,  field};
 }
 /// A Real input: set by the master before each fmi2DoStep (continuous: the FMU holds it over the step).
 template <class Data>
 constexpr Variable<Data> real_input(std::string_view name, unsigned vr, std::string_view unit,
-                                    std::string_view description, double start, double Data::*field) {
-  return {name, vr, Type::real, Causality::input, Variability::continuous, Initial::none, unit, description, start,
-          field};
+                                    std::string_view description, double start, double Data::* field) {
+  return {name,        vr,    Type::real, Causality::input, Variability::continuous, Initial::none, unit,
+          description, start, field};
 }
 
 /// A unit of UnitDefinitions: the exponents of the SI base units it is made of.

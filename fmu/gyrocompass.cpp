@@ -2,19 +2,20 @@
 // x' = (A0 + mu omega sin(omega t) K) x, FMI 2.0 Co-Simulation. The parameters are those of the trajectory mode
 // of `gyro gyrocompass --t-end` (`-` -> `_`), the outputs its CSV columns x1..x4 (tests/fmu compares the two).
 
+#include "gyro/models/gyrocompass.hpp"
+
 #include <numbers>
 
 #include "fmu_entry_points.hpp"
-#include "gyro/models/gyrocompass.hpp"
 
 namespace {
 
 using gyro::fmu::Causality;
 using gyro::fmu::Initial;
-using gyro::fmu::Type;
-using gyro::fmu::Variability;
 using gyro::fmu::real_output;
 using gyro::fmu::real_parameter;
+using gyro::fmu::Type;
+using gyro::fmu::Variability;
 
 struct GyrocompassFmu {
   using Model = gyro::Gyrocompass<double>;
@@ -33,7 +34,7 @@ struct GyrocompassFmu {
   static constexpr double kOmega = 1;
   // five circulation periods 2 pi/omega, outputs every period/100
   static constexpr gyro::fmu::DefaultExperiment kDefaultExperiment{0, 10 * std::numbers::pi / kOmega,
-                                                                    2 * std::numbers::pi / kOmega / 100};
+                                                                   2 * std::numbers::pi / kOmega / 100};
 
   static constexpr std::array<gyro::fmu::Unit, 5> kUnits{{
       {.name = "1"},
@@ -55,8 +56,9 @@ struct GyrocompassFmu {
       real_parameter("x3_0", 8, "rad", "x3(0) = gamma(0)", 0.01, &Data::x3_0),
       real_parameter("x4_0", 9, "m/s", "x4(0) = 2 B sin(eps0) g delta(0)/(P l)", 0, &Data::x4_0),
       real_parameter("rtol", 10, "1", "DOP853 relative tolerance (the CLI's --rtol)", 1e-12, &Data::rtol),
-      real_parameter("atol", 11, "1", "DOP853 absolute tolerance, in the units of each state component (the CLI's --atol)",
-          1e-14, &Data::atol),
+      real_parameter("atol", 11, "1",
+                     "DOP853 absolute tolerance, in the units of each state component (the CLI's --atol)", 1e-14,
+                     &Data::atol),
       real_output("x1", 101, "m/s", "x1 = V alpha", &Data::x1),
       real_output("x2", 102, "rad", "x2 = beta", &Data::x2),
       real_output("x3", 103, "rad", "x3 = gamma", &Data::x3),

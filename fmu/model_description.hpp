@@ -18,11 +18,20 @@ inline std::string xml_escape(std::string_view s) {
   std::string out;
   for (char c : s) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -47,8 +56,8 @@ void write_model_description(std::ostream& os) {
   };
   os << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
      << "<fmiModelDescription fmiVersion=\"2.0\" modelName=" << q(F::kModelName) << " guid=" << q(guid<F>())
-     << "\n  description=" << q(F::kDescription) << "\n  author=\"the gyro developers\" version=\""
-     << gyro::kVersion << "\" copyright=\"Copyright 2026 the gyro developers\" license=\"BSD-3-Clause\""
+     << "\n  description=" << q(F::kDescription) << "\n  author=\"the gyro developers\" version=\"" << gyro::kVersion
+     << "\" copyright=\"Copyright 2026 the gyro developers\" license=\"BSD-3-Clause\""
      << "\n  generationTool=\"gyro " << gyro::kVersion
      << " (fmu/model_description.hpp)\" variableNamingConvention=\"flat\" numberOfEventIndicators=\"0\">\n";
   os << "  <CoSimulation modelIdentifier=" << q(F::kModelIdentifier)

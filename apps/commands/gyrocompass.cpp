@@ -48,11 +48,16 @@ struct Options {
 int run_trajectory(const Options& o, const gyro::GyrocompassParams<double>& prm) {
   // a trajectory is one parameter point: the grid options (named as typed) belong to the stability mode
   std::string grid;
-  if (!o.omega_range.empty()) grid = "--omega-range " + o.omega_range;
-  else if (!o.mu_range.empty()) grid = "--mu-range " + o.mu_range;
-  else if (!o.p_range.empty()) grid = "--p-range " + o.p_range;
-  else if (o.series) grid = "--series";
-  else if (o.resonances) grid = "--resonances";
+  if (!o.omega_range.empty())
+    grid = "--omega-range " + o.omega_range;
+  else if (!o.mu_range.empty())
+    grid = "--mu-range " + o.mu_range;
+  else if (!o.p_range.empty())
+    grid = "--p-range " + o.p_range;
+  else if (o.series)
+    grid = "--series";
+  else if (o.resonances)
+    grid = "--resonances";
   if (!grid.empty())
     throw gyro::InvalidParameter(
         "t-end", "no grid option with a trajectory (--omega-range, --mu-range, --p-range, --series, --resonances)",
@@ -90,7 +95,8 @@ int run_trajectory(const Options& o, const gyro::GyrocompassParams<double>& prm)
         d);
   } catch (const gyro::SolverError&) {
     progress.finish();
-    std::cerr << "gyro gyrocompass: run stopped at t = " << t_last << " s; " << csv.rows() << " complete rows written\n";
+    std::cerr << "gyro gyrocompass: run stopped at t = " << t_last << " s; " << csv.rows()
+              << " complete rows written\n";
     throw;
   }
   progress.finish();
@@ -271,7 +277,8 @@ const bool registered_gyrocompass = gyro::cli::register_command(
        sub.add_flag("--resonances", o->resonances, "list the instability tongues found (stderr)");
        sub.add_option("--rtol", o->rtol, "DOP853 relative tolerance (of the fundamental matrix, or the trajectory)")
            ->capture_default_str();
-       sub.add_option("--t-end", o->t_end, "trajectory mode: integrate x' = A(t) x from t = 0 to t-end [s] "
+       sub.add_option("--t-end", o->t_end,
+                      "trajectory mode: integrate x' = A(t) x from t = 0 to t-end [s] "
                       "(CSV t,x1,x2,x3,x4; no grid options)");
        sub.add_option("--dt-out", o->dt_out, "trajectory: output interval [s] (default: t-end/1000)");
        sub.add_option("--x1-0", o->x0[0], "trajectory: x1(0) = V alpha(0) [m/s] (default 0)");

@@ -42,9 +42,10 @@ struct ForcedFmu {
   struct Data {
     double w, x0, u, x, v;
   };
-  static constexpr std::array<gyro::fmu::Unit, 4> kUnits{{
-      {.name = "m", .m = 1}, {.name = "m/s", .m = 1, .s = -1}, {.name = "m/s2", .m = 1, .s = -2},
-      {.name = "rad/s", .s = -1, .rad = 1}}};
+  static constexpr std::array<gyro::fmu::Unit, 4> kUnits{{{.name = "m", .m = 1},
+                                                          {.name = "m/s", .m = 1, .s = -1},
+                                                          {.name = "m/s2", .m = 1, .s = -2},
+                                                          {.name = "rad/s", .s = -1, .rad = 1}}};
   static constexpr std::array<gyro::fmu::EnumType, 0> kEnumerations{};
   static constexpr std::array<gyro::fmu::Variable<Data>, 5> kVariables{{
       real_parameter("w", 1, "rad/s", "natural frequency", 1, &Data::w),
