@@ -49,9 +49,9 @@ else:
     sys.exit(f"unknown model {model}")
 
 failed = False
-for name, start, options, stop, dt in cases:
+for index, (name, start, options, stop, dt) in enumerate(cases):
     res = simulate_fmu(fmu, start_values=start, stop_time=stop, output_interval=dt, output=columns)
-    out = f"{outdir}/fmu_vs_cli_{model}_{len(options)}.csv"
+    out = f"{outdir}/fmu_vs_cli_{model}_{index}.csv"
     if model == "cardan":
         cmd = [gyro, "cardan", *options, "--t-end", repr(stop), "--dt-out", repr(dt), "--out", out]
     else:
