@@ -192,3 +192,45 @@ TEST_CASE("the averaged driver rejects bad options and an end before the first m
   CHECK_THROWS_WITH(gyro::marked_point_average(g, ic, 1e-4),
                     Catch::Matchers::StartsWith("t-end: expected an end time after the first marked point"));
 }
+
+TEST_CASE("the macro flow's right-hand side is a function of the state; the branch of alpha changes only round-off",
+          "[analysis][averaging]") {
+  using Options = AveragingOptions;
+  const auto g = gyro_at(1e-4, 0.3);
+  const auto ic = CardanInitial::released(0.3, 0.2);
+  const Options opt;
+  const gyro::detail::MarkedPointStepper<Options> st(g, ic, opt);
+  const gyro::detail::MarkedPointChart chart(g, gyro::AveragingChart::kinematic);
+  // the first first-kind marked point (the macro flow's start)
+  const auto p0 = gyro::marked_point_average(g, ic, 0.2, opt).macro_points.front();
+  const Eigen::Vector2d c = chart.to_chart(p0.alpha, p0.beta);
+  const Eigen::Vector3d y(c[0], c[1], 0);
+
+  gyro::detail::MicroTally tally;
+  const Eigen::Vector3d d0 = gyro::detail::macro_derivative(st, chart, opt, y, p0.alpha, tally);
+  REQUIRE(d0.allFinite());
+  CHECK(tally.cycles == opt.micro_cycles);  // one micro-integration over M cycles
+  CHECK(tally.strip_width > 0);
+  // α one turn further: the same derivative up to the round-off of the micro-integration at a larger |α|
+  const Eigen::Vector3d d1 = gyro::detail::macro_derivative(st, chart, opt, y, p0.alpha + 2 * M_PI, tally);
+  CHECK(tally.cycles == 2 * opt.micro_cycles);
+  for (int i = 0; i < 3; ++i) CHECK_THAT(d1[i], WithinAbs(d0[i], 1e-6 * std::abs(d0[i])));
+  CHECK(d1 != d0);  // (not bit for bit: which is why the driver keeps the branch continuous along a step)
+
+  // the flow: its rhs is macro_derivative, bit for bit, with no state but its own tally of the micro cycles
+  gyro::detail::MarkedPointFlow<Options> flow(st, chart, opt, 1e9, Eigen::Vector4d::Zero(), p0.alpha);
+  Eigen::Vector3d a, b;
+  flow.rhs(0, y, a);
+  flow.rhs(0, y, b);
+  CHECK(a == d0);
+  CHECK(b == d0);
+  CHECK(flow.tally().cycles == 2 * opt.micro_cycles);
+  flow.set_alpha_reference(p0.alpha + 2 * M_PI);
+  flow.rhs(0, y, b);
+  CHECK(b == d1);
+  // a result gets the tally once, when the scope that ran the flow ends
+  gyro::AveragingResult res;
+  { const gyro::detail::AddTallyOnExit<gyro::detail::MarkedPointFlow<Options>> add(flow, res); }
+  CHECK(res.micro_cycles == 3 * opt.micro_cycles);
+  CHECK(res.strip_width == flow.tally().strip_width);
+}

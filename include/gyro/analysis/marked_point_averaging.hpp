@@ -26,6 +26,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <numbers>
 #include <optional>
 #include <string>
@@ -113,15 +114,26 @@ struct AveragingResult {
 
 namespace detail {
 
-/// Everything the two macro methods share: the reconstruction (4.1), the micro-integration and the
-/// bookkeeping of marked points.
+/// What micro-integrations add to an AveragingResult besides their marked points: the nutation cycles
+/// integrated and the strip width seen.
+struct MicroTally {
+  long cycles = 0;
+  double strip_width = 0;
+  void add_to(AveragingResult& res) const {
+    res.micro_cycles += cycles;
+    res.strip_width = std::max(res.strip_width, strip_width);
+  }
+};
+
+/// Everything the two macro methods share: the reconstruction (4.1) and the micro-integration. Holds no
+/// result: each micro-integration reports into the tally (and the marked-point lists) it is given.
 template <class Options>
 class MarkedPointStepper {
  public:
   using State = CardanGyro<double>::State;
 
-  MarkedPointStepper(const CardanGyro<double>& g, const CardanInitial& ic, const Options& opt, AveragingResult& res)
-      : g_(g), ic_(ic), opt_(opt), res_(res), events_(marked_point_events(g)) {}
+  MarkedPointStepper(const CardanGyro<double>& g, const CardanInitial& ic, const Options& opt)
+      : g_(g), ic_(ic), opt_(opt), events_(marked_point_events(g)) {}
 
   /// The state at a first-kind marked point at (α, β): rates (4.1). NaN rates outside G_ω⁺ (K ≤ 0).
   State state_at(double al, double be) const {
@@ -134,9 +146,11 @@ class MarkedPointStepper {
 
   double period_at(double be) const { return 2 * std::numbers::pi / std::abs(g_.nutation_frequency(be)); }
 
-  /// Integrates from a first-kind point (t0, x0) until `count` further first-kind points (or t_stop),
-  /// recording every marked point; returns the first-kind points including the start.
-  std::vector<MarkedPoint<double>> micro(double t0, const State& x0, int count, double t_stop, bool record = true) {
+  /// Integrates from a first-kind point (t0, x0) until `count` further first-kind points (or t_stop); adds
+  /// the cycles and the strip width to `tally` and, with `record`, every marked point to its lists. Returns
+  /// the first-kind points including the start.
+  std::vector<MarkedPoint<double>> micro(double t0, const State& x0, int count, double t_stop, MicroTally& tally,
+                                         AveragingResult* record = nullptr) const {
     std::vector<MarkedPoint<double>> pts{{t0, x0[0], x0[1], x0[2], x0[3], MarkKind::first, g_.F(x0[0], x0[1])}};
     const double T = period_at(x0[1]);
     const double t_end = std::min(t_stop, t0 + (count + 2) * 1.5 * T);
@@ -150,16 +164,16 @@ class MarkedPointStepper {
                   if (m.kind == MarkKind::first) {
                     pts.push_back(m);
                     last_first = pts.size() - 1;
-                    if (record) res_.first_kind.push_back(m);
+                    if (record) record->first_kind.push_back(m);
                     return static_cast<int>(pts.size()) <= count;
                   }
                   width = std::max(width, std::hypot(m.alpha - pts[last_first].alpha, m.beta - pts[last_first].beta));
-                  if (record) res_.second_kind.push_back(m);
+                  if (record) record->second_kind.push_back(m);
                   return true;
                 });
     const auto r = integrate(events_, t0, x0, t_end, obs, opt_.micro);
-    res_.micro_cycles += static_cast<long>(pts.size()) - 1;
-    res_.strip_width = std::max(res_.strip_width, width);
+    tally.cycles += static_cast<long>(pts.size()) - 1;
+    tally.strip_width = std::max(tally.strip_width, width);
     (void)r;
     return pts;
   }
@@ -180,7 +194,6 @@ class MarkedPointStepper {
   const CardanGyro<double>& g_;
   CardanInitial ic_;
   const Options& opt_;
-  AveragingResult& res_;
   decltype(marked_point_events(std::declval<const CardanGyro<double>&>())) events_;
 };
 
@@ -216,6 +229,12 @@ class MarkedPointChart {
   }
   /// (α, β) from chart coordinates; α is taken on the branch nearest `alpha_ref`. NaN off the chart.
   Eigen::Vector2d from_chart(const Eigen::Vector2d& c, double alpha_ref) const {
+    Eigen::Vector2d p = from_chart(c);
+    if (kinematic()) p[0] += 2 * std::numbers::pi * std::round((alpha_ref - p[0]) / (2 * std::numbers::pi));
+    return p;
+  }
+  /// (α, β) from chart coordinates with α in [−π, π] (the kinematic chart gives α mod 2π). NaN off the chart.
+  Eigen::Vector2d from_chart(const Eigen::Vector2d& c) const {
     if (!kinematic()) return c;
     const double N = g_.Phi0_norm(), Phi = c[0], D2 = N * N - Phi * Phi;
     if (!(D2 > 0)) return {NAN, NAN};
@@ -223,9 +242,7 @@ class MarkedPointChart {
     if (!(std::abs(sb) < 1)) return {NAN, NAN};
     const double be = std::asin(sb), cb = std::cos(be);
     const double sa = -std::cos(c[1]) * D / (N * cb), ca = (g_.kappa() * sb - Phi) / (g_.cos_phi() * cb);
-    double al = std::atan2(sa, ca);
-    al += 2 * std::numbers::pi * std::round((alpha_ref - al) / (2 * std::numbers::pi));
-    return {al, be};
+    return {std::atan2(sa, ca), be};
   }
   /// The second chart coordinate of a sequence, unwrapped (ψ is an angle) relative to `reference`.
   static double unwrap(double value, double reference) {
@@ -237,7 +254,40 @@ class MarkedPointChart {
   AveragingChart kind_;
 };
 
-/// The macro flow in k for DOP853: state (c1, c2, t) in chart coordinates, G from a micro-integration.
+/// The macro derivative G(c1, c2, t) = (dc1/dk, dc2/dk, dt/dk) at a first-kind point in chart coordinates,
+/// from a micro-integration over opt.micro_cycles nutation cycles (its cycles and strip width go to `tally`).
+/// NaN off the chart, outside G_ω⁺, or where the marked points are irregular.
+///
+/// α is reconstructed on the branch nearest `alpha_ref`. Everything here is 2π-periodic in α, so the branch
+/// changes G by round-off only; but that round-off must be continuous along a macro step: with one fixed
+/// branch (the principal one, say) the stages of a step across its cut α = ±π mix branches, G jumps by
+/// round-off there, and at tight macro tolerances the controller fails on the jump as on a discontinuity
+/// (Earth day, macro_tol 1e-10 ... 3e-8: 6 of 13 runs failed so against 2 of 13 with a following reference).
+/// So the driver keeps alpha_ref at the last accepted point's α.
+template <class Options>
+Eigen::Vector3d macro_derivative(const MarkedPointStepper<Options>& st, const MarkedPointChart& chart,
+                                 const Options& opt, const Eigen::Vector3d& y, double alpha_ref, MicroTally& tally) {
+  const Eigen::Vector3d nan = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+  const Eigen::Vector2d p = chart.from_chart(y.head<2>(), alpha_ref);
+  const auto x = p.allFinite() ? st.state_at(p[0], p[1]) : MarkedPointStepper<Options>::State::Constant(NAN);
+  if (!x.allFinite()) return nan;  // off the chart or outside G_ω⁺: the driver rejects the step and shrinks it
+  const auto pts = st.micro(0.0, x, opt.micro_cycles, std::numeric_limits<double>::infinity(), tally);
+  if (static_cast<int>(pts.size()) < opt.micro_cycles + 1 || !st.regular(pts)) return nan;
+  std::vector<double> c1, c2, t;
+  double previous = y[1];
+  for (const auto& q : pts) {
+    const Eigen::Vector2d c = chart.to_chart(q.alpha, q.beta);
+    previous = MarkedPointChart::unwrap(c[1], previous);
+    c1.push_back(c[0]), c2.push_back(previous), t.push_back(q.t);
+  }
+  return {fitted_slope_at_zero(c1, opt.fit_degree), fitted_slope_at_zero(c2, opt.fit_degree),
+          fitted_slope_at_zero(t, opt.fit_degree)};
+}
+
+/// The macro flow in k for DOP853: state (c1, c2, t) in chart coordinates, G = macro_derivative.
+/// Its one input, the branch reference of α, leaves the right-hand side the same function of the state (it
+/// only picks the branch the round-off follows, see macro_derivative): the driver sets it between steps, and
+/// the integrator needs no restart for it (its derivative at the step's end and its dense output stay valid).
 template <class Options>
 class MarkedPointFlow {
  public:
@@ -248,49 +298,45 @@ class MarkedPointFlow {
   static constexpr bool kExpensiveRhs = true;  // each evaluation is a micro-integration: do not inline it
 
   /// `section`: (c_r, v): the return is the rising zero of (c − c_r)·v in chart coordinates.
-  MarkedPointFlow(MarkedPointStepper<Options>& st, const MarkedPointChart& chart, const Options& opt, double t_handover,
-                  Eigen::Vector4d section, double alpha_ref)
+  MarkedPointFlow(const MarkedPointStepper<Options>& st, const MarkedPointChart& chart, const Options& opt,
+                  double t_handover, Eigen::Vector4d section, double alpha_ref)
       : st_(st), chart_(chart), opt_(opt), t_handover_(t_handover), section_(section), alpha_ref_(alpha_ref) {}
 
-  Eigen::Vector2d angles(const State& y) const { return chart_.from_chart(y.head<2>(), alpha_ref_); }
-
   void rhs(double, const State& y, State& dy) const {
-    const Eigen::Vector2d p = angles(y);
-    const auto x = p.allFinite() ? st_.state_at(p[0], p[1]) : MarkedPointStepper<Options>::State::Constant(NAN);
-    if (!x.allFinite()) {  // off the chart or outside G_ω⁺: the driver rejects the step and shrinks it
-      dy.setConstant(std::numeric_limits<double>::quiet_NaN());
-      return;
-    }
-    const auto pts = st_.micro(0.0, x, opt_.micro_cycles, std::numeric_limits<double>::infinity(), false);
-    if (static_cast<int>(pts.size()) < opt_.micro_cycles + 1 || !st_.regular(pts)) {
-      dy.setConstant(std::numeric_limits<double>::quiet_NaN());
-      return;
-    }
-    std::vector<double> c1, c2, t;
-    double previous = y[1];
-    for (const auto& q : pts) {
-      const Eigen::Vector2d c = chart_.to_chart(q.alpha, q.beta);
-      previous = MarkedPointChart::unwrap(c[1], previous);
-      c1.push_back(c[0]), c2.push_back(previous), t.push_back(q.t);
-    }
-    dy << fitted_slope_at_zero(c1, opt_.fit_degree), fitted_slope_at_zero(c2, opt_.fit_degree),
-        fitted_slope_at_zero(t, opt_.fit_degree);
+    dy = macro_derivative(st_, chart_, opt_, y, alpha_ref_, tally_);
   }
   void events(double, const State& y, Eigen::Matrix<double, 2, 1>& g) const {
     g << y[2] - t_handover_, (y[0] - section_[0]) * section_[2] + (y[1] - section_[1]) * section_[3];
   }
   int event_direction(int) const { return +1; }
-  void set_section(const Eigen::Vector4d& s) { section_ = s; }
-  /// Keeps α on the branch of the last accepted point (α winds on an open line).
+  /// The branch reference of α (see above): the driver moves it to each accepted point, between steps.
   void set_alpha_reference(double a) { alpha_ref_ = a; }
+  /// The cycles and strip width of the micro-integrations the right-hand side ran so far.
+  const MicroTally& tally() const { return tally_; }
 
  private:
-  MarkedPointStepper<Options>& st_;
+  const MarkedPointStepper<Options>& st_;
   const MarkedPointChart& chart_;
   const Options& opt_;
   double t_handover_;
   Eigen::Vector4d section_;
   double alpha_ref_;
+  // Statistics, not state: every rhs evaluation is a micro-integration, whose cycles and strip width the
+  // result reports. They are counted here, in the flow that ran them (the rhs is const for the integrator;
+  // nothing it computes depends on them), and added to the result when the run ends.
+  mutable MicroTally tally_;
+};
+
+/// Adds a flow's tally to the result when the scope ends, normally or by an exception (a macro run that fails
+/// still reports the strip width it saw, as the direct fallback keeps it).
+template <class Flow>
+struct AddTallyOnExit {
+  const Flow& flow;
+  AveragingResult& res;
+  AddTallyOnExit(const Flow& f, AveragingResult& r) : flow(f), res(r) {}
+  AddTallyOnExit(const AddTallyOnExit&) = delete;
+  AddTallyOnExit& operator=(const AddTallyOnExit&) = delete;
+  ~AddTallyOnExit() { flow.tally().add_to(res); }
 };
 
 }  // namespace detail
@@ -308,7 +354,14 @@ AveragingResult marked_point_average(const CardanGyro<double>& g, const CardanIn
   detail::require_positive("t-end", t_end);
   const auto clock0 = std::chrono::steady_clock::now();
   AveragingResult res;
-  detail::MarkedPointStepper<Options> st(g, ic, opt, res);
+  const detail::MarkedPointStepper<Options> st(g, ic, opt);
+  // a micro-integration of the driver's own: its cycles and strip width count, its marked points with `record`
+  const auto micro = [&](double t0, const CardanGyro<double>::State& x, double t_stop, bool record) {
+    detail::MicroTally tally;
+    auto pts = st.micro(t0, x, opt.micro_cycles, t_stop, tally, record ? &res : nullptr);
+    tally.add_to(res);
+    return pts;
+  };
 
   // 1. the first first-kind marked point, by integrating the full equations from the initial conditions
   const auto x0 = ic.state(g);
@@ -362,7 +415,7 @@ AveragingResult marked_point_average(const CardanGyro<double>& g, const CardanIn
   res.macro_points.push_back({first->t, first->alpha, first->beta, x_first[2], x_first[3]});
   // the premise: one first-kind point per nutation cycle. It fails when the nutation is O(μ²) (e.g. after
   // the compensating push), where the slow modulation of F competes with the nutation.
-  if (!st.regular(st.micro(first->t, x_first, opt.micro_cycles, t_end, false))) {
+  if (!st.regular(micro(first->t, x_first, t_end, false))) {
     res.first_kind.clear(), res.second_kind.clear(), res.macro_points.clear();
     res.micro_cycles = 0;
     return direct(0.0, x0,
@@ -387,7 +440,7 @@ AveragingResult marked_point_average(const CardanGyro<double>& g, const CardanIn
       while (t < t_handover) {
         if (res.macro_steps + res.rejected_macro_steps >= opt.max_macro_steps)
           throw SolverError("marked_point_average", "too many macro steps", t);
-        const auto pts = st.micro(t, st.state_at(al, be), opt.micro_cycles, t_end);
+        const auto pts = micro(t, st.state_at(al, be), t_end, true);
         if (static_cast<int>(pts.size()) < opt.micro_cycles + 1) break;  // near the end: hand over
         if (!st.regular(pts))
           throw SolverError("marked_point_average", "irregular marked points (nutation below resolution)", t);
@@ -454,22 +507,24 @@ AveragingResult marked_point_average(const CardanGyro<double>& g, const CardanIn
         t1 = std::max(step, opt.t1_periods * st.period_at(be));
       }
     } else {
+      using Flow = detail::MarkedPointFlow<Options>;
       const detail::MarkedPointChart chart(g, opt.chart);
       const Eigen::Vector2d c0 = chart.to_chart(al, be);
-      detail::MarkedPointFlow<Options> flow(st, chart, opt, t_handover, Eigen::Vector4d::Zero(), al);
-      typename detail::MarkedPointFlow<Options>::State y0(c0[0], c0[1], t);
+      const Eigen::Vector3d y0(c0[0], c0[1], t);
+      Eigen::Vector4d section;
       {  // the return section, across the initial drift: in (Φ, ψ) one turn of ψ; in (α, β) the line
          // through the start (shifted by 2π in α on an open line)
-        typename detail::MarkedPointFlow<Options>::State dy;
-        flow.rhs(0, y0, dy);
+        detail::MicroTally tally;
+        const Eigen::Vector3d dy = detail::macro_derivative(st, chart, opt, y0, al, tally);
+        tally.add_to(res);
         if (!dy.allFinite())
           throw SolverError("marked_point_average", "no macro derivative at the first marked point", t);
         if (chart.kinematic()) {
           const double dir = dy[1] > 0 ? 1 : -1;
-          flow.set_section(Eigen::Vector4d(c0[0], c0[1] + 2 * std::numbers::pi * dir, 0, dir));
+          section = Eigen::Vector4d(c0[0], c0[1] + 2 * std::numbers::pi * dir, 0, dir);
         } else {
           const double shift = open ? 2 * std::numbers::pi * (dy[0] > 0 ? 1 : -1) : 0.0;
-          flow.set_section(Eigen::Vector4d(al + shift, be, dy[0], dy[1]));
+          section = Eigen::Vector4d(al + shift, be, dy[0], dy[1]);
         }
       }
       if (t < t_handover) {
@@ -477,43 +532,54 @@ AveragingResult marked_point_average(const CardanGyro<double>& g, const CardanIn
         mo.tolerances.rtol = opt.macro_tol;
         mo.tolerances.atol = opt.macro_tol;
         mo.max_steps = opt.max_macro_steps;
-        mo.output = OutputSchedule::every_step();
         mo.event_subdivisions = 1;  // the macro flow is slow: one sign check per step suffices
         // k is bounded by the number of cycles left; the handover event stops it first
         const double k_max = 2 * (t_end - t) / st.period_at(be) + 10;
-        const auto r = integrate_dop853(flow, 0.0, y0, k_max,
-                                        observe(
-                                            [&](double, const typename detail::MarkedPointFlow<Options>::State& y) {
-                                              const Eigen::Vector2d p = flow.angles(y);
-                                              flow.set_alpha_reference(p[0]);
-                                              const auto x = st.state_at(p[0], p[1]);
-                                              res.macro_points.push_back({y[2], p[0], p[1], x[2], x[3]});
-                                            },
-                                            [&](const Event<double, 3>& e) {
-                                              if (e.index == 1) {
-                                                if (!res.return_time && e.x[2] - first->t > 0.25 * g.return_time())
-                                                  res.return_time = e.x[2];
-                                                return true;
-                                              }
-                                              return false;  // handover
-                                            }),
-                                        mo);
-        res.macro_steps = r.stats.steps;
-        res.rejected_macro_steps = r.stats.error_test_failures;
+        Flow flow(st, chart, opt, t_handover, section, al);
+        const detail::AddTallyOnExit<Flow> count_flow(flow, res);
+        // the flow outlives the integrator, which uses it in place
+        Dop853Integrator<Flow> in(std::shared_ptr<const Flow>(std::shared_ptr<const Flow>(), &flow), mo);
+        in.reset(0.0, y0);
+        in.set_stop_time(k_max);
+        // a macro point per accepted step, α on the branch of the previous one (α winds on an open line);
+        // the flow's branch reference follows, set here between two steps
+        double alpha_ref = al;
+        const auto macro_point = [&](const Eigen::Vector3d& y) {
+          const Eigen::Vector2d p = chart.from_chart(y.head<2>(), alpha_ref);
+          alpha_ref = p[0];
+          flow.set_alpha_reference(alpha_ref);
+          const auto x = st.state_at(p[0], p[1]);
+          res.macro_points.push_back({y[2], p[0], p[1], x[2], x[3]});
+        };
+        macro_point(y0);
+        double k = k_max;  // where the flow stops: the handover event, else k_max
+        Eigen::Vector3d y = y0;
+        bool handover = false;
+        while (!handover && in.step()) {
+          for (const auto& e : in.events()) {
+            if (e.index == 0) {  // handover
+              k = e.t, y = e.x, handover = true;
+              break;
+            }
+            if (!res.return_time && e.x[2] - first->t > 0.25 * g.return_time()) res.return_time = e.x[2];
+          }
+          if (!handover) macro_point(in.state());
+        }
+        if (!handover) k = in.time(), y = in.state();
+        res.macro_steps = in.stats().steps;
+        res.rejected_macro_steps = in.stats().error_test_failures;
         // the handover time falls between two first-kind points: finish the flow at the next whole k, so
         // the direct part continues from a marked point of the same trajectory
-        typename detail::MarkedPointFlow<Options>::State y = r.x;
-        const double k_int = std::ceil(r.t);
-        if (k_int > r.t) {
-          Dop853Options last = mo;
-          last.output = OutputSchedule::end_only();
-          detail::MarkedPointFlow<Options> tail(st, chart, opt, std::numeric_limits<double>::infinity(), Eigen::Vector4d::Zero(),
-                                       flow.angles(y)[0]);
-          const auto r2 = integrate_dop853(tail, r.t, y, k_int, NoObserver{}, last);
+        const double k_int = std::ceil(k);
+        if (k_int > k) {
+          const Flow tail(st, chart, opt, std::numeric_limits<double>::infinity(), Eigen::Vector4d::Zero(),
+                          chart.from_chart(y.head<2>(), alpha_ref)[0]);
+          const detail::AddTallyOnExit<Flow> count_tail(tail, res);
+          const auto r2 = integrate_dop853(tail, k, y, k_int, NoObserver{}, mo);
           y = r2.x;
           res.macro_steps += r2.stats.steps;
         }
-        const Eigen::Vector2d p = flow.angles(y);
+        const Eigen::Vector2d p = chart.from_chart(y.head<2>(), alpha_ref);
         al = p[0], be = p[1], t = y[2];
         res.macro_points.push_back({t, al, be, st.state_at(al, be)[2], st.state_at(al, be)[3]});
       }
