@@ -34,4 +34,5 @@
 #include "gyro/analysis/level_curves.hpp"
 #include "gyro/analysis/marked_point_averaging.hpp"
 #include "gyro/analysis/marked_points.hpp"
+#include "gyro/analysis/potential_trajectory.hpp"
 #include "gyro/analysis/resonance.hpp"
