@@ -262,8 +262,9 @@ class MarkedPointChart {
 /// changes G by round-off only; but that round-off must be continuous along a macro step: with one fixed
 /// branch (the principal one, say) the stages of a step across its cut α = ±π mix branches, G jumps by
 /// round-off there, and at tight macro tolerances the controller fails on the jump as on a discontinuity
-/// (Earth day, macro_tol 1e-10 ... 3e-8: 6 of 13 runs failed so against 2 of 13 with a following reference).
-/// So the driver keeps alpha_ref at the last accepted point's α.
+/// (Earth day, 13 macro tolerances in 1e-10 ... 3e-8: with the principal branch 6 runs failed, 4 of them where
+/// α crosses −π; with a reference that follows the trajectory 2). So the driver keeps alpha_ref at the last
+/// accepted point's α.
 template <class Options>
 Eigen::Vector3d macro_derivative(const MarkedPointStepper<Options>& st, const MarkedPointChart& chart,
                                  const Options& opt, const Eigen::Vector3d& y, double alpha_ref, MicroTally& tally) {
