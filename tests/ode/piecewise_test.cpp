@@ -93,9 +93,9 @@ TEST_CASE("integrate_piecewise follows the closed form across the kinks within i
         tight(rtol), m.f.nodes);
     CHECK(calls == n);
     CHECK(n == 33);  // t0, 31 uniform outputs before t_end, t_end
-    // |x| ~ 4 over ~1.5 periods: the global error of DOP853 at rtol = atol stays within ~10 rtol per unit
-    // |x|; 100 rtol (|x| + 1) is the bound, far below the O(h^2) error a step across a kink would leave
-    CHECK(worst < 100 * rtol * 5);
+    // |x| <= 4 over ~1.5 periods: DOP853's global error at rtol = atol is a few rtol (measured 4.6 rtol at 1e-8,
+    // 5-10 rtol at 1e-11); the bound is 20 rtol (|x| + 1)
+    CHECK(worst < 20 * rtol * 5);
   }
 }
 
@@ -119,7 +119,15 @@ TEST_CASE("run_schedule with breakpoints lands every step on them: no step strad
   REQUIRE(std::is_sorted(ends.begin(), ends.end()));
   for (const double b : m.f.nodes) CHECK(std::find(ends.begin(), ends.end(), b) != ends.end());
   CHECK(static_cast<long>(ends.size()) == r.stats.steps + 1);
-  CHECK((r.x - exact(m.f, t0, x0, t_end)).cwiseAbs().maxCoeff() < 100 * 1e-10 * 5);
+  CHECK((r.x - exact(m.f, t0, x0, t_end)).cwiseAbs().maxCoeff() < 20 * 1e-10 * 5);
+  // without the breakpoints the error control finds each kink by rejecting steps (a cascade per kink)
+  auto plain = opt;
+  plain.output = gyro::OutputSchedule::end_only();
+  const auto rp = gyro::integrate_dop853(m, t0, x0, t_end, gyro::NoObserver{}, plain);
+  INFO("rejected steps: " << r.stats.error_test_failures << " with breakpoints, " << rp.stats.error_test_failures
+                          << " without");
+  CHECK(10 * r.stats.error_test_failures < rp.stats.error_test_failures);
+  CHECK(r.stats.steps < rp.stats.steps);
 
   // integrate_piecewise: the right-hand side is evaluated exactly at each breakpoint (the step's end and the
   // restart), and after the first evaluation beyond a breakpoint never again before it
@@ -150,7 +158,7 @@ TEST_CASE("integrate_piecewise reports t0 + k dt exactly, once, also on a breakp
   REQUIRE(ts.size() == 21);
   for (std::size_t k = 0; k < ts.size(); ++k) CHECK(ts[k] == t0 + static_cast<double>(k) * dt);  // not accumulated
   for (std::size_t k = 0; k < ts.size(); ++k)
-    CHECK((xs[k] - exact(m.f, t0, x0, ts[k])).cwiseAbs().maxCoeff() < 100 * 1e-10 * 5);
+    CHECK((xs[k] - exact(m.f, t0, x0, ts[k])).cwiseAbs().maxCoeff() < 20 * 1e-10 * 5);
 
   // the observer may stop the run; the calls are counted up to and with the one that said stop
   long seen = 0;
@@ -205,7 +213,7 @@ TEST_CASE("advance_across: many calls give the numbers of one run bit for bit, b
   std::sort(targets.begin(), targets.end());
   for (const double t : targets) {
     const Eigen::Vector2d x = gyro::advance_across(hops, t, bps);
-    CHECK((x - exact(m.f, t0, x0, t)).cwiseAbs().maxCoeff() < 100 * 1e-10 * 5);
+    CHECK((x - exact(m.f, t0, x0, t)).cwiseAbs().maxCoeff() < 20 * 1e-10 * 5);
     CHECK(hops.stop_time() == t_end);
   }
   const Eigen::Vector2d x_hops = gyro::advance_across(hops, t_end, bps);
