@@ -1,6 +1,7 @@
 // `gyro cardan`: a direct run of the Cardan gyro (seed 000), streaming CSV.
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <iostream>
 #include <memory>
@@ -12,8 +13,10 @@
 #include "cli/csv.hpp"
 #include "cli/run_control.hpp"
 #include "cli/summary.hpp"
+#include "gyro/analysis/level_curves.hpp"
 #include "gyro/analysis/marked_point_averaging.hpp"
 #include "gyro/analysis/marked_points.hpp"
+#include "gyro/analysis/potential_trajectory.hpp"
 #include "gyro/models/cardan_gyro.hpp"
 #include "cli/driver.hpp"
 
@@ -40,7 +43,101 @@ struct Options {
   double t1_periods = 150, macro_tol = 1e-8;
   double micro_tol = gyro::AveragingOptions::kMicroTolerance;  // the micro-integrations' rtol = atol, not --rtol
   int micro_cycles = 3;
+  std::string curve;  // --curve: kinematic, potential or energy (empty: a run of the equations of motion)
 };
+
+/// A number as the user would type it: the shortest decimal that reads back as the same double.
+std::string typed(double v) {
+  char b[32];
+  const auto r = std::to_chars(b, b + sizeof b, v);
+  return std::string(b, r.ptr);
+}
+
+/// `--curve`: the traced curves of section 1 and 4 from the start (alpha0, beta0) — the kinematic trajectory (1.9)
+/// Phi = Phi0 and the potential trajectory F = F0 with its schedule (the paper's denominator cos beta + mu p/2,
+/// include/gyro/analysis/potential_trajectory.hpp), integrated by DOP853 at --rtol/--atol over --t-end (default:
+/// the return time T), and the energy trajectory K = 0 traced by continuation (no schedule: no t column).
+int run_curve(const Options& o, const CardanGyro<double>& gyro, const CardanInitial& ic, const gyro::Tolerances& tol) {
+  const auto& par = gyro.parameters();
+  if (o.driver != "auto" && o.driver != "dop853")
+    throw gyro::InvalidParameter("driver", "auto or dop853 with --curve (the curves are integrated by DOP853)",
+                                 "'" + o.driver + "'");
+  gyro::cli::Summary s;
+  s.add("model", "cardan gyro (seed 000), traced curve");
+  s.add("curve", o.curve);
+  s.add("mu = omega/Omega", par.mu());
+  s.add("alpha0 [rad]", o.alpha0);
+  s.add("beta0 [rad]", o.beta0);
+  s.add("return time T = 2pi/(omega Phi0) [s]", gyro.return_time());
+  long rows = 0;
+  if (o.curve == "kinematic" || o.curve == "potential") {
+    // the span: --t-end or --revolutions as given, else one return time T of the kinematic trajectory
+    const double span = o.t_end ? *o.t_end
+                        : o.revolutions ? *o.revolutions * 2 * std::numbers::pi / par.omega
+                                        : gyro.return_time();
+    gyro::detail::require_positive("t-end", span);
+    const double dt_out = o.dt_out > 0 ? o.dt_out : span / 1000;
+    gyro::detail::require_positive("dt-out", dt_out);
+    gyro::Dop853Options dop;
+    dop.tolerances = tol;
+    dop.max_steps = o.max_steps;
+    dop.output = gyro::OutputSchedule::uniform(dt_out);
+    gyro::cli::CsvWriter csv(o.out, {"t", "alpha", "beta"});
+    const Eigen::Vector2d x0(o.alpha0, o.beta0);
+    double drift = 0;
+    const auto trace = [&](const auto& model, const char* invariant) {
+      const double I0 = model.first_integral(0.0, x0);
+      const auto r = gyro::integrate_dop853(
+          model, 0.0, x0, span,
+          [&](double t, const Eigen::Vector2d& x) {
+            csv.row({t, x[0], x[1]});
+            drift = std::max(drift, std::abs(model.first_integral(t, x) - I0));
+          },
+          dop);
+      s.add("t_end [s]", r.t);
+      s.add(std::string("max |") + invariant + " - its start value|", drift);
+      s.add("steps", r.stats.steps);
+    };
+    if (o.curve == "kinematic") {
+      trace(gyro::KinematicTrajectory<double>(par), "Phi");
+    } else {
+      const gyro::PotentialTrajectory<double> pot(par, gyro::PotentialSchedule::half_p);
+      s.add("schedule", "alpha_dot = omega F_beta/(Omega D), beta_dot = -omega F_alpha/(Omega D), D = cos beta + mu p/2");
+      trace(pot, "F/Omega");
+    }
+    rows = csv.rows();
+  } else if (o.curve == "energy") {
+    std::vector<gyro::Point2> pts;
+    try {
+      // K changes by O(Omega^3) across the strip beside the well's edge: steps of 2e-3 rad keep the tracer's
+      // Newton correction converging for mu down to 1e-4 (1e-2 fails there)
+      gyro::LevelCurveOptions lo;
+      lo.step = 2e-3;
+      lo.max_points = 5000;
+      pts = gyro::energy_trajectory(gyro, ic, gyro::Point2(o.alpha0, o.beta0), 1e-2, lo);
+    } catch (const gyro::InvalidParameter&) {
+      const double K = gyro::energy_function_K(gyro, ic, o.alpha0, o.beta0);
+      throw gyro::InvalidParameter(
+          "curve",
+          "a start with a zero of K within 0.01 rad along grad F for the energy trajectory K = 0 (section 4)",
+          "'" + o.curve + "' from (alpha0, beta0) = (" + typed(o.alpha0) + ", " + typed(o.beta0) +
+              ") with chi = (" + typed(ic.chi1) + ", " + typed(ic.chi2) + ")" +
+              " (K = " + gyro::detail::format_value(K) + " there and no sign change nearby)");
+    }
+    gyro::cli::CsvWriter csv(o.out, {"alpha", "beta"});
+    for (const auto& q : pts) csv.row({q[0], q[1]});
+    rows = csv.rows();
+    s.add("points", static_cast<long>(pts.size()));
+  } else {
+    throw gyro::InvalidParameter("curve", "kinematic, potential or energy", "'" + o.curve + "'");
+  }
+  s.add("rows written", rows);
+  s.add("status", "completed");
+  std::cerr << "gyro cardan summary:\n";
+  s.print(std::cerr);
+  if (!o.summary.empty()) s.write_json(o.summary);
+  return gyro::cli::kExitOk;
+}
 
 /// `--driver averaged`: the marked-point averaging driver (include/gyro/analysis/marked_point_averaging.hpp).
 int run_averaged(const Options& o, const CardanGyro<double>& gyro, const CardanInitial& ic, double t_end) {
@@ -142,6 +239,7 @@ int run(const Options& o) {
   tol.rtol = o.rtol;
   tol.atol = o.atol;
   tol.validate(4);
+  if (!o.curve.empty()) return run_curve(o, gyro, ic, tol);
   if (o.driver == "averaged") return run_averaged(o, gyro, ic, t_end);
   // dop853 is the fastest driver for this non-stiff model at every tolerance (bench/nutation_throughput)
   const std::string driver = o.driver == "auto" ? "dop853" : o.driver;
@@ -262,6 +360,10 @@ const bool registered = gyro::cli::register_command(
        sub.add_option("--out", o->out, "trajectory CSV (- = stdout)")->capture_default_str();
        sub.add_option("--marks", o->marks, "marked points CSV: t,alpha,beta,kind,F (kind 1: min of F, 2: max)");
        sub.add_option("--summary", o->summary, "write the summary as JSON");
+       sub.add_option("--curve", o->curve,
+                      "write a traced curve instead of a run: kinematic (Phi = Phi0, with t), potential (F = F0 "
+                      "with the schedule D = cos beta + mu p/2, with t) or energy (K = 0, no t); CSV "
+                      "t,alpha,beta or alpha,beta; span --t-end (default: the return time T)");
        return [o] { return run(*o); };
      }});
 

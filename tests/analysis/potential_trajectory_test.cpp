@@ -5,12 +5,14 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <limits>
 #include <numbers>
 #include <string>
 #include <vector>
 
 #include "gyro/analysis/cardan_analysis.hpp"
+#include "gyro/analysis/level_curves.hpp"
 #include "gyro/analysis/marked_point_averaging.hpp"
 #include "gyro/analysis/marked_points.hpp"
 #include "gyro/ode/dop853.hpp"
@@ -215,7 +217,7 @@ void print_table(double a, bool released, const std::vector<double>& mus, const 
 
 }  // namespace
 
-TEST_CASE("the error table of the kinematic, potential and guiding-centre trajectories (docs/cardan.md)",
+TEST_CASE("the error table of the kinematic and potential and guiding-centre trajectories (docs/cardan.md)",
           "[.slow][analysis][cardan][potential]") {
   const std::vector<double> mus = {1e-2, 1e-3, 1e-4, 1e-5};
   for (double a : {0.0, 0.3})
@@ -228,7 +230,7 @@ TEST_CASE("the error table of the kinematic, potential and guiding-centre trajec
 
 // ---------------------------------------------------------------- the schedule's ingredients
 
-TEST_CASE("the kinematic accelerations, inertial terms and phase gradient agree with finite differences",
+TEST_CASE("the kinematic accelerations and inertial terms and the phase gradient agree with finite differences",
           "[analysis][cardan][potential]") {
   CardanParameters p = params(0.3, 1e-3);
   const CardanGyro<double> g(p);
@@ -263,7 +265,7 @@ TEST_CASE("the kinematic accelerations, inertial terms and phase gradient agree 
   }
 }
 
-TEST_CASE("the potential trajectory stays on F = F0, the opposite reading and (1.9) do not",
+TEST_CASE("the potential trajectory stays on F = F0 while the opposite reading and (1.9) do not",
           "[analysis][cardan][potential]") {
   const double mu = 1e-3;
   const CardanParameters p = params(0.3, mu);
@@ -310,7 +312,7 @@ TEST_CASE("the potential trajectory stays on F = F0, the opposite reading and (1
   CHECK(kin > 1e-2 * mu);
 }
 
-TEST_CASE("for a = 0 and inertialess frames (P = Q = R, S = 0) the schedule is (1.9), and so is the motion",
+TEST_CASE("for a = 0 and inertialess frames (P = Q = R and S = 0) the schedule is (1.9) and so is the motion",
           "[analysis][cardan][potential]") {
   CardanParameters p = params(0.0, 1e-2);
   // P = Q = R makes f = P cos²β vanish at β = ±π/2, which CardanParameters rejects: Q exceeds R by 1e-14,
@@ -378,7 +380,7 @@ std::vector<double> column(const std::vector<Measured>& ms, int k) {
 }
 }  // namespace
 
-TEST_CASE("compensating push: the guiding centre is O(mu^2), every F = F0 schedule and (1.9) O(mu); phase-matched wins",
+TEST_CASE("compensating push: the guiding centre is O(mu^2) and every F = F0 schedule and (1.9) O(mu); phase-matched wins on F = F0",
           "[analysis][cardan][potential]") {
   const std::vector<double> mus = {1e-3, 3e-4, 1e-4};
   for (double a : {0.0, 0.3}) {
@@ -398,8 +400,8 @@ TEST_CASE("compensating push: the guiding centre is O(mu^2), every F = F0 schedu
   }
 }
 
-TEST_CASE("released gyro against the mean motion: every continuous approximation is O(mu), best the guiding "
-          "centre from the nutation centre; the averaged driver follows the first-kind points",
+TEST_CASE("released gyro against the mean motion: every continuous approximation is O(mu) and the best is the "
+          "guiding centre from the nutation centre; the averaged driver follows the first-kind points",
           "[analysis][cardan][potential]") {
   const std::vector<double> mus = {1e-3, 3e-4, 1e-4};
   for (double a : {0.0, 0.3}) {
@@ -419,4 +421,47 @@ TEST_CASE("released gyro against the mean motion: every continuous approximation
     }
     check_slope("averaged vs mean", mus, {ms[0].averaged_vs_mean, ms[1].averaged_vs_mean, ms[2].averaged_vs_mean}, 1);
   }
+}
+
+// ---------------------------------------------------------------- the library's curves for the CLI test
+
+namespace {
+void write_csv(const std::string& path, const char* header, const std::vector<std::vector<double>>& rows) {
+  std::FILE* f = std::fopen(path.c_str(), "w");
+  REQUIRE(f);
+  std::fprintf(f, "%s\n", header);
+  for (const auto& r : rows) {
+    for (std::size_t i = 0; i < r.size(); ++i) std::fprintf(f, i ? ",%.17g" : "%.17g", r[i]);
+    std::fprintf(f, "\n");
+  }
+  std::fclose(f);
+}
+}  // namespace
+
+// Run by tests/cli/cardan_curve_cli.cmake (the CLI's curves equal these); hidden from the default run.
+TEST_CASE("the library's curves at the CLI's defaults written to GYRO_CURVE_DIR", "[.cli-curves]") {
+  const char* dir = std::getenv("GYRO_CURVE_DIR");
+  REQUIRE(dir);
+  const CardanParameters p;  // the CLI's defaults
+  const CardanGyro<double> g(p);
+  const auto ic = CardanInitial::compensating(g, 0.3, 0.2);
+  const double T = g.return_time();
+  gyro::Dop853Options o;
+  o.tolerances.rtol = 1e-10, o.tolerances.atol = 1e-12;
+  o.max_steps = 1'000'000'000;
+  o.output = gyro::OutputSchedule::uniform(T / 1000);
+  const auto trace = [&](const auto& model) {
+    std::vector<std::vector<double>> rows;
+    gyro::integrate_dop853(model, 0.0, Vec2(0.3, 0.2), T,
+                           [&](double t, const Vec2& x) { rows.push_back({t, x[0], x[1]}); }, o);
+    return rows;
+  };
+  write_csv(std::string(dir) + "/kinematic.csv", "t,alpha,beta", trace(gyro::KinematicTrajectory<double>(p)));
+  write_csv(std::string(dir) + "/potential.csv", "t,alpha,beta",
+            trace(PotentialTrajectory<double>(p, PotentialSchedule::half_p)));
+  gyro::LevelCurveOptions lo;
+  lo.step = 2e-3, lo.max_points = 5000;
+  std::vector<std::vector<double>> rows;
+  for (const auto& q : gyro::energy_trajectory(g, ic, gyro::Point2(0.3, 0.2), 1e-2, lo)) rows.push_back({q[0], q[1]});
+  write_csv(std::string(dir) + "/energy.csv", "alpha,beta", rows);
 }
