@@ -92,7 +92,13 @@ struct Measured {
   double averaged_vs_mean = NAN;        ///< ... against the mean motion
   std::string fallback;
   std::size_t samples = 0;
+  /// Compensating push: the track errors, max over the samples of the actual motion of |h − h0|/|∇h| for the
+  /// lines h = Φ (kinematic), Φ + μΨ (F = F0), Φ − μΨ (the opposite reading), Φ + μ(Ψ + ½T) (guiding centre,
+  /// T = f α′² + P β′² at the kinematic rates): the distance from the line, whatever the schedule on it.
+  std::array<double, 4> track{};
 };
+constexpr std::array<const char*, 4> kTrackNames = {"Phi = Phi0 (kinematic)", "F = F0 (potential)",
+                                                    "Phi - mu Psi = const (opposite)", "guiding-centre line"};
 
 CardanParameters params(double a, double mu) {
   CardanParameters p;  // P 1.2, Q 1.5, R 1.1, S 0.2, φ 0.5
@@ -110,9 +116,10 @@ Measured measure(double a, bool released, double mu, bool with_averaged = true) 
   const double a0 = 0.3, b0 = 0.2, t_end = 2 * std::numbers::pi;
   const CardanInitial ic = released ? CardanInitial::released(a0, b0) : CardanInitial::compensating(g, a0, b0);
   gyro::Dop853Options o;
-  // the reference: its global error over 0.7/μ nutation cycles stays below 1e-9 rad (checked by halving the
-  // tolerance, docs/cardan.md), well under the smallest error measured (O(μ²) ≈ 1e-10 only at μ = 1e-5,
-  // where the guiding-centre row is not used)
+  // the reference: after the compensating push it differs from a run at rtol = atol = 1e-12 by < 1e-12 rad at
+  // every sample (μ = 1e-2 ... 1e-5, a = 0 and 0.3; docs/cardan.md), under the smallest error measured
+  // (3e-11 rad). The released gyro's mean points are the nutation centres to O(μ²), which resolves the O(μ)
+  // errors measured against them.
   o.tolerances.rtol = 1e-13, o.tolerances.atol = 1e-13;
   o.max_steps = 2'000'000'000;
   std::vector<Sample> ref, first, second;
@@ -138,6 +145,27 @@ Measured measure(double a, bool released, double mu, bool with_averaged = true) 
   }
   Measured m;
   m.samples = ref.size();
+  if (!released) {
+    const gyro::GuidingCentreTrajectory<double> gc(p);
+    const auto level = [&](int k, double al, double be) {
+      switch (k) {
+        case 0: return g.Phi(al, be);
+        case 1: return g.Phi(al, be) + mu * g.Psi(al, be);
+        case 2: return g.Phi(al, be) - mu * g.Psi(al, be);
+        default: return gc.energy_level(Vec2(al, be));
+      }
+    };
+    for (int k = 0; k < 4; ++k) {
+      const double h0 = level(k, a0, b0), d = 1e-6;  // ∇h by central differences: relative error 1e-12
+      double worst = 0;
+      for (const auto& q : ref) {
+        const double ga = (level(k, q.alpha + d, q.beta) - level(k, q.alpha - d, q.beta)) / (2 * d);
+        const double gb = (level(k, q.alpha, q.beta + d) - level(k, q.alpha, q.beta - d)) / (2 * d);
+        worst = std::max(worst, std::abs(level(k, q.alpha, q.beta) - h0) / std::hypot(ga, gb));
+      }
+      m.track[static_cast<std::size_t>(k)] = worst;
+    }
+  }
   const Vec2 x0(a0, b0);
   m.err[kKinematic] = max_error(gyro::KinematicTrajectory<double>(p), x0, ref);
   m.err[kHalfP] = max_error(PotentialTrajectory<double>(p, PotentialSchedule::half_p), x0, ref);
@@ -211,6 +239,18 @@ void print_table(double a, bool released, const std::vector<double>& mus, const 
     std::printf(" %.2f |\n", fit_slope(mus, e2).slope);
     for (const auto& m : ms)
       if (!m.fallback.empty()) std::printf("(fallback: %s)\n", m.fallback.c_str());
+  } else {
+    std::printf("\ntrack errors (distance of the actual motion from the line, any schedule):\n\n| line |");
+    for (double mu : mus) std::printf(" mu = %.0e |", mu);
+    std::printf(" slope |\n|---|");
+    for (std::size_t i = 0; i < mus.size(); ++i) std::printf("---|");
+    std::printf("---|\n");
+    for (std::size_t k = 0; k < 4; ++k) {
+      std::vector<double> e;
+      std::printf("| %s |", kTrackNames[k]);
+      for (const auto& m : ms) std::printf(" %.2e |", m.track[k]), e.push_back(m.track[k]);
+      std::printf(" %.2f |\n", fit_slope(mus, e).slope);
+    }
   }
   std::fflush(stdout);
 }
@@ -362,8 +402,9 @@ TEST_CASE("for a = 0 and inertialess frames (P = Q = R and S = 0) the schedule i
 
 namespace {
 /// Asserts the fitted slope: within three standard errors of the fit, plus the change of the local slope
-/// across the range (the next order's share, measured), plus 0.02 for the reference's error (< 1e-10 rad,
-/// the μ² row of the slow table reaches 1.7e-10 on a clean line, against errors ≥ 1e-8 here).
+/// across the range (the next order's share, measured), plus 0.02 for the reference's error (< 1e-12 rad
+/// against errors ≥ 3e-9 here: < 1e-3 relative, a slope error below 1e-3; 0.02 also covers the O(μ²) share of
+/// the released gyro's mean points).
 void check_slope(const char* what, const std::vector<double>& mus, const std::vector<double>& err, double expected) {
   const auto f = fit_slope(mus, err);
   const std::size_t n = mus.size();
@@ -388,6 +429,16 @@ TEST_CASE("compensating push: the guiding centre is O(mu^2) and every F = F0 sch
     std::vector<Measured> ms;
     for (double mu : mus) ms.push_back(measure(a, false, mu, false));
     check_slope("guiding centre", mus, column(ms, kGuiding), 2);
+    // the lines themselves: F = F0 is O(μ) from the actual track, so no schedule on it does better than O(μ);
+    // the guiding-centre line is O(μ²)
+    std::vector<double> track_F, track_gc;
+    for (const auto& m : ms) track_F.push_back(m.track[1]), track_gc.push_back(m.track[3]);
+    check_slope("track of F = F0", mus, track_F, 1);
+    check_slope("track of the guiding-centre line", mus, track_gc, 2);
+    // and the phase-matched schedule adds nothing to its line's distance at O(μ): its error (max-norm, ≤ the
+    // Euclidean distance) is within its O(μ²) phase error of the track error (5 % at μ ≤ 1e-3 allows a
+    // coefficient up to 50 μ² / (μ · 1e-3 rad))
+    for (const auto& m : ms) CHECK(m.err[kPhaseMatched] < 1.05 * m.track[1]);
     for (int k : {kKinematic, kHalfP, kFullP, kCosBeta, kPhaseMatched})
       check_slope(kApproxNames[static_cast<std::size_t>(k)], mus, column(ms, k), 1);
     for (const auto& m : ms) {
