@@ -29,9 +29,11 @@ gyro_golden_test(cardan 1e-8 1e-9 cardan --t-end 0.05 --dt-out 0.005 --rtol 1e-1
 # invariants agree to ~1e-10, the multipliers off collisions to ~1e-9; verdicts and kinds must be equal.
 gyro_golden_test(gyrocompass 1e-7 1e-7 gyrocompass --omega-range 0.5:1.5:5 --mu-range 0.05:0.25:3 --series)
 # Gyrohorizoncompass, imbalance 1e-4 from the quasi-steady start, 10 m/s with a 90 degree turn, 3 h at rtol 1e-11:
-# tilts and azimuth error (~1e-4 rad) agree to ~1e3 rtol relative over the run; atol 1e-10 rad for the
-# components that pass through zero.
-gyro_golden_test(horizon 1e-7 1e-10 horizon --speed 10 --manoeuvre turn --manoeuvre-start 1800 --delta 1e-4
+# tilts and azimuth error (~1e-4 rad) agree to ~1e3 rtol relative over the run. The run's own error against an
+# rtol 1e-14 reference is 1.3e-10 rad in azimuth_error (the turn's kinks cost accuracy); another compiler's
+# round-off changes the step sequence and so that error by its own size: atol 5e-10 rad for the components that
+# pass through zero.
+gyro_golden_test(horizon 1e-7 5e-10 horizon --speed 10 --manoeuvre turn --manoeuvre-start 1800 --delta 1e-4
                  --start steady --t-end 10800 --dt-out 900)
 # Fluid-filled top over a spin-rate grid through the stability boundary: closed-form coefficients and the
 # eigenvalues of a 3x3 companion matrix, accurate to ~1e-14 relative; roots at a double root (the boundary)

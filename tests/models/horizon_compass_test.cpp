@@ -162,8 +162,12 @@ TEST_CASE("the imbalanced compass keeps |r| = 1 and H·r = 0", "[models][horizon
   p.delta = 1e-3;
   const auto compass = ideal_on<double>(gyro::speed_change<double>(kEarth, {deg(50), 0}, deg(90), 2, 12, 600, 300), p);
   const auto ex = run(compass, compass.tilted_start(0, 1e-3, -5e-4), kDay / 2);
-  CHECK(ex.norm_r < 1e-13);
-  CHECK(ex.h_dot_r < 1e-12);
+  // sampled every 60 s from DOP853's 7th-order dense output, whose error is of the order of the tolerance
+  // (rtol 1e-12) on each component: |r| - 1 and H·r/|H| are that small (measured 1.2e-12 for H·r at
+  // interpolated times, 7.5e-17 at step ends), where a model that breaks either invariant drifts linearly to
+  // ~1e-6 over half a day
+  CHECK(ex.norm_r < 1e-11);
+  CHECK(ex.h_dot_r < 1e-11);
   CHECK(ex.azimuth > 1e-5);  // it is disturbed (the test is not vacuous)
 }
 

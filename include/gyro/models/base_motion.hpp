@@ -348,7 +348,9 @@ class ShipTrajectory {
   const SpeedProfile& speed_profile() const { return speed_; }
 
  private:
-  /// The time at which the arc length reaches s (the speed profile is monotone; bisection).
+  /// The first time at which the arc length reaches s (the speed profile is monotone): bisection down to adjacent
+  /// doubles, so that a breakpoint is the time where sample() switches legs, not a time near it (a step ending a
+  /// fraction of a microsecond early straddles the jump of r̈1 and costs a cascade of rejected steps).
   double time_at_length(double s_target) const {
     double lo = 0, hi = 1;
     const auto s_at = [&](double t) {
@@ -357,11 +359,12 @@ class ShipTrajectory {
       return s;
     };
     while (s_at(hi) < s_target && hi < 1e12) hi *= 2;
-    for (int i = 0; i < 200 && hi - lo > 1e-12 * hi; ++i) {
-      const double mid = (lo + hi) / 2;
+    for (int i = 0; i < 2100; ++i) {  // ~1100 halvings reach adjacent doubles from any [0, hi]
+      const double mid = lo + (hi - lo) / 2;
+      if (mid <= lo || mid >= hi) break;
       (s_at(mid) < s_target ? lo : hi) = mid;
     }
-    return (lo + hi) / 2;
+    return hi;
   }
 
   EarthParameters earth_;
