@@ -360,19 +360,22 @@ TEST_CASE("for a = 0 and inertialess frames (P = Q = R and S = 0) the schedule i
   p.P = p.R = 1.3, p.Q = 1.3 + 1e-14, p.S = 0;
   const gyro::KinematicTrajectory<double> kin(p);
   const PotentialTrajectory<double> half(p, PotentialSchedule::half_p), full(p, PotentialSchedule::full_p),
-      matched(p, PotentialSchedule::phase_matched);
+      matched(p, PotentialSchedule::phase_matched), opposite(p, PotentialSchedule::half_p, PotentialSign::opposite);
   const gyro::GuidingCentreTrajectory<double> gc(p);
   double full_dev = 0;
   for (double al = -3; al <= 3; al += 0.5)
     for (double be = -1.2; be <= 1.2; be += 0.3) {
-      Vec2 vk, vh, vf, vm, vg;
+      Vec2 vk, vh, vf, vm, vg, vo;
       kin.rhs(0, Vec2(al, be), vk), half.rhs(0, Vec2(al, be), vh), full.rhs(0, Vec2(al, be), vf);
-      matched.rhs(0, Vec2(al, be), vm), gc.rhs(0, Vec2(al, be), vg);
+      matched.rhs(0, Vec2(al, be), vm), gc.rhs(0, Vec2(al, be), vg), opposite.rhs(0, Vec2(al, be), vo);
       // (Φ_β + μRΦΦ_β)/(cos β + μRΦ cos β) = Φ_β/cos β identically: equal to round-off, ~10 ulp of |v| ≤ 3
       const double tol = 1e-14 * (1 + vk.norm());
       CHECK((vh - vk).norm() < tol);
       CHECK((vm - vk).norm() < tol);
       CHECK((vg - vk).norm() < tol);
+      // the limit fixes r's sign relative to Ψ's, not the overall sign: the opposite reading reduces too (the
+      // line F = F0 fixes that, see the F = F0 test)
+      CHECK((vo - vk).norm() < tol);
       full_dev = std::max(full_dev, (vf - vk).norm());
     }
   // the "simplified" denominator cos β + μp does not reduce: it is off by ~μ|p|/2 |v| (μ = 1e-2, |p| up to 2.6)
