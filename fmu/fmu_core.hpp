@@ -132,9 +132,13 @@ class Instance {
     } catch (...) {  // no memory for the message: the status still says fmi2Error
     }
   }
+  /// The message goes as the format itself, '%' doubled: an importer that cannot expand C varargs (fmpy's
+  /// Python loggers receive the bare format) still reads the text.
   void log(fmi2Status status, const char* category, const std::string& msg) const {
-    if (cb_.logger && (logging_on_ || status >= fmi2Warning))
-      cb_.logger(cb_.componentEnvironment, name_.c_str(), status, category, "%s", msg.c_str());
+    if (!cb_.logger || !(logging_on_ || status >= fmi2Warning)) return;
+    std::string format;
+    for (char c : msg) format += c == '%' ? std::string("%%") : std::string(1, c);
+    cb_.logger(cb_.componentEnvironment, name_.c_str(), status, category, format.c_str());
   }
   void set_logging(bool on) { logging_on_ = on; }
 

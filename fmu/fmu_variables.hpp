@@ -67,6 +67,7 @@ constexpr Variable<Data> real_input(std::string_view name, unsigned vr, std::str
 struct Unit {
   std::string_view name;
   int kg = 0, m = 0, s = 0, rad = 0;
+  double factor = 1;  ///< the value in SI units is factor times the value in this unit (deg: pi/180)
 };
 
 struct EnumItem {

@@ -76,6 +76,7 @@ void write_model_description(std::ostream& os) {
     if (u.m) os << " m=\"" << u.m << "\"";
     if (u.s) os << " s=\"" << u.s << "\"";
     if (u.rad) os << " rad=\"" << u.rad << "\"";
+    if (u.factor != 1) os << " factor=\"" << xml_number(u.factor) << "\"";
     os << "/>\n    </Unit>\n";
   }
   os << "  </UnitDefinitions>\n";

@@ -29,9 +29,10 @@ int main() {
   const gyro::HorizonCompassParameters compass;  // m = 10 kg, a = 0.95 mm, no imbalance
   const auto first = orders(0);
   const gyro::Helm helm = gyro::Helm::steady(first.speed, first.course);
-  gyro::Dop853Integrator<gyro::SteeredHorizonCompass<double>> in(gyro::SteeredHorizonCompass<double>(compass, helm),
-                                                                 gyro::steered_compass_options(1e-11, compass));
-  in.reset(0, in.model().ideal_start(0, start));
+  const gyro::SteeredHorizonCompass<double> steered(compass, helm);
+  const auto x0 = steered.ideal_start(0, start);
+  gyro::Dop853Integrator in(steered, gyro::steered_compass_options(1e-11, x0));
+  in.reset(0, x0);
 
   std::vector<gyro::HelmCommand> log;  // the orders that changed the helm, for the route API below
   double max_tilt = 0, max_azimuth = 0;

@@ -100,6 +100,11 @@ Library& gyrocompass() {
   return lib;
 }
 
+Library& horizon() {
+  static Library lib(GYRO_HORIZON_SO, GYRO_HORIZON_XML);
+  return lib;
+}
+
 Library& forced() {  // tests/fmu/forced_oscillator.cpp: x'' = -w^2 x + u, u an input
   static Library lib(GYRO_TEST_FORCED_SO, GYRO_TEST_FORCED_XML);
   return lib;
@@ -181,6 +186,8 @@ struct Instance {
 
 const std::vector<std::string> kCardanOut{"alpha", "beta", "alpha_dot", "beta_dot", "first_integral_residual"};
 const std::vector<std::string> kCompassOut{"x1", "x2", "x3", "x4"};
+const std::vector<std::string> kHorizonOut{"tilt_n", "tilt_e", "azimuth_error", "ship_latitude_deg",
+                                           "ship_longitude_deg"};
 
 }  // namespace
 
@@ -259,6 +266,7 @@ void reset_and_run(Instance& in, const std::vector<std::string>& out) {
   CHECK(in.log->has("fmi2DoStep: not allowed in state error"));
   REQUIRE(in.lib.fmi2Reset(in.c) == fmi2OK);
   REQUIRE(in.start() == fmi2OK);
+  INFO(in.log->all());
   in.steps(5, 0.1);
   for (double v : in.get(out)) CHECK(std::isfinite(v));
 }
@@ -416,4 +424,102 @@ TEST_CASE("inputs act over exactly the steps they are set for, and FMU states ca
   INFO(in.log->all());
   CHECK(in.log->has("fmi2DoStep: u: expected a finite value, got nan"));
   reset_and_run(in, {"x", "v"});
+}
+
+// The gyrohorizoncompass FMU: its inputs (speed, course_deg) steer the ship; a change is a ramp over `smoothing`.
+TEST_CASE("the horizon FMU: instances are independent, FMU states mid-manoeuvre continue bit for bit") {
+  const std::map<std::string, double> pa{{"latitude_deg", 50}, {"tilt0_arcmin", 1}, {"speed", 8}, {"course_deg", 20}},
+      pb{{"latitude_deg", -30}, {"delta", 1e-4}, {"speed", 3}};
+  const auto manoeuvre = [](Instance& in) {  // 10 min, then a new course and speed, 10 more minutes
+    in.steps(10, 60);
+    REQUIRE(in.set("course_deg", 110) == fmi2OK);
+    REQUIRE(in.set("speed", 12) == fmi2OK);
+    in.steps(10, 60);
+  };
+  Instance a(horizon(), "a"), b(horizon(), "b"), alone(horizon(), "alone");
+  REQUIRE(a.start(pa, 86400) == fmi2OK);
+  REQUIRE(b.start(pb, 86400) == fmi2OK);
+  REQUIRE(alone.start(pa, 86400) == fmi2OK);
+  for (int i = 0; i < 10; ++i) a.steps(1, 60), b.steps(1, 60);  // interleaved
+  REQUIRE(a.set("course_deg", 110) == fmi2OK);
+  REQUIRE(a.set("speed", 12) == fmi2OK);
+  a.steps(10, 60);
+  manoeuvre(alone);
+  CHECK(a.get(kHorizonOut) == alone.get(kHorizonOut));
+  CHECK(a.get("ship_latitude_deg") != b.get("ship_latitude_deg"));
+
+  // a state taken during the ramp (the new orders were given at 20 min; smoothing 60 s) continues bit for bit,
+  // in this instance and, serialized, in another that has run something else
+  Instance in(horizon());
+  REQUIRE(in.start(pa, 86400) == fmi2OK);
+  manoeuvre(in);
+  REQUIRE(in.set("course_deg", 200) == fmi2OK);
+  in.steps(1, 30);  // mid-ramp
+  fmi2FMUstate s = nullptr;
+  REQUIRE(horizon().fmi2GetFMUstate(in.c, &s) == fmi2OK);
+  std::size_t size = 0;
+  REQUIRE(horizon().fmi2SerializedFMUstateSize(in.c, s, &size) == fmi2OK);
+  std::vector<fmi2Byte> bytes(size);
+  REQUIRE(horizon().fmi2SerializeFMUstate(in.c, s, bytes.data(), size) == fmi2OK);
+  const double t_saved = in.t;
+  in.steps(30, 60);
+  const auto uninterrupted = in.get(kHorizonOut);
+  REQUIRE(horizon().fmi2SetFMUstate(in.c, s) == fmi2OK);
+  in.t = t_saved;
+  in.steps(30, 60);
+  CHECK(in.get(kHorizonOut) == uninterrupted);
+  Instance other(horizon(), "other");
+  REQUIRE(other.start(pb, 86400) == fmi2OK);
+  other.steps(3, 100);
+  fmi2FMUstate d = nullptr;
+  REQUIRE(horizon().fmi2DeSerializeFMUstate(other.c, bytes.data(), bytes.size(), &d) == fmi2OK);
+  REQUIRE(horizon().fmi2SetFMUstate(other.c, d) == fmi2OK);
+  other.t = t_saved;
+  other.steps(30, 60);
+  CHECK(other.get(kHorizonOut) == uninterrupted);
+  for (auto* p : {&s, &d}) REQUIRE(horizon().fmi2FreeFMUstate(in.c, p) == fmi2OK);
+}
+
+TEST_CASE("the horizon FMU: bad parameters, inputs and calls are errors naming the culprit") {
+  {
+    Instance in(horizon());
+    CHECK(in.start({{"latitude_deg", 95}}) == fmi2Error);
+    INFO(in.log->all());
+    CHECK(in.log->has("fmi2ExitInitializationMode: latitude_deg: expected |latitude_deg| < 90, got 95"));
+    reset_and_run(in, kHorizonOut);
+  }
+  {
+    Instance in(horizon());
+    CHECK(in.start({{"delta", 0.5}}) == fmi2Error);
+    CHECK(in.log->has("fmi2ExitInitializationMode: delta: expected |delta| < 0.1 rad, got 0.5"));
+    reset_and_run(in, kHorizonOut);
+  }
+  {
+    Instance in(horizon());
+    CHECK(in.start({{"smoothing", 0}}) == fmi2Error);
+    CHECK(in.log->has("smoothing: expected a finite value > 0, got 0"));
+    reset_and_run(in, kHorizonOut);
+  }
+  {
+    Instance in(horizon());
+    REQUIRE(in.start({{"speed", 5}}, 100) == fmi2OK);
+    in.steps(2, 10);
+    REQUIRE(in.set("speed", -2) == fmi2OK);  // an input is taken at the next step
+    CHECK(in.lib.fmi2DoStep(in.c, in.t, 10, fmi2True) == fmi2Error);
+    INFO(in.log->all());
+    CHECK(in.log->has("fmi2DoStep: speed: expected a finite value >= 0, got -2"));
+    reset_and_run(in, kHorizonOut);
+  }
+  {
+    Instance in(horizon());
+    const fmi2ValueReference r = 4242;
+    double v = 0;
+    REQUIRE(in.start() == fmi2OK);
+    CHECK(in.lib.fmi2GetReal(in.c, &r, 1, &v) == fmi2Error);
+    CHECK(in.log->has("fmi2GetReal: no Real variable has value reference 4242"));
+    reset_and_run(in, kHorizonOut);
+    REQUIRE(in.lib.fmi2Terminate(in.c) == fmi2OK);
+    CHECK(in.lib.fmi2DoStep(in.c, in.t, 1, fmi2True) == fmi2Error);
+    CHECK(in.log->has("fmi2DoStep: not allowed in state terminated"));
+  }
 }

@@ -36,13 +36,18 @@ if(TARGET gyro_cli)
                 ${GYRO_FMU_PY} ${GYRO_FMU_TESTS}/fmu_vs_cli.py gyrocompass ${GYRO_FMU_DIR}/gyro_gyrocompass.fmu
                 $<TARGET_FILE:gyro_cli> ${CMAKE_CURRENT_BINARY_DIR}/fmu)
 endif()
+if(TARGET gyro_cli)
+  gyro_fmu_test("gyro_horizon.fmu: held inputs reproduce gyro horizon's CSV over a day; a 1 s zig-zag keeps the ideal compass ideal; a bad input is refused by name" 180
+                ${GYRO_FMU_PY} ${GYRO_FMU_TESTS}/horizon_fmu.py ${GYRO_FMU_DIR}/gyro_horizon.fmu
+                $<TARGET_FILE:gyro_cli> ${CMAKE_CURRENT_BINARY_DIR}/fmu)
+endif()
 gyro_fmu_test("gyro_cardan.fmu: 600 steps of 1 s end where one step of 600 s does" 60
               ${GYRO_FMU_PY} ${GYRO_FMU_TESTS}/fmu_step_invariance.py ${GYRO_FMU_DIR}/gyro_cardan.fmu)
 
 # the C ABI, dlopen'ed from the build tree (not part of the *_test.cpp glob: it needs the FMUs built)
 add_executable(test_fmu_abi ${GYRO_FMU_TESTS}/fmu_abi.cpp $<TARGET_OBJECTS:gyro_catch_main>)
 target_link_libraries(test_fmu_abi PRIVATE Catch2::Catch2 gyro_fmi2_headers gyro_warnings ${CMAKE_DL_LIBS})
-foreach(id cardan gyrocompass test_forced)
+foreach(id cardan gyrocompass horizon test_forced)
   string(TOUPPER ${id} ID)
   get_target_property(fmu_xml gyro_${id} GYRO_FMU_XML)
   target_compile_definitions(test_fmu_abi PRIVATE GYRO_${ID}_SO="$<TARGET_FILE:gyro_${id}>" GYRO_${ID}_XML="${fmu_xml}")

@@ -46,9 +46,11 @@ TEST_CASE("steered horizon compass: a held helm reproduces the compass on the rh
   const double speed = 10, course = deg(30);
   HorizonCompassParameters p;
   const gyro::HorizonCompass<double> on_route(p, gyro::straight_run<double>(kEarth, start, course, speed));
-  Integrator in(Steered(p, Helm::steady(speed, course)), gyro::steered_compass_options(1e-12, p));
+  const Steered steered(p, Helm::steady(speed, course));
   const double tn = 1 * kArcmin * 0.6, te = 1 * kArcmin * 0.8;
-  in.reset(0, in.model().tilted_start(0, start, tn, te));
+  const auto xs = steered.tilted_start(0, start, tn, te);
+  Integrator in(steered, gyro::steered_compass_options(1e-12, xs));
+  in.reset(0, xs);
   const auto x0 = on_route.tilted_start(0, tn, te);
   CHECK((in.state().head<6>() - x0).norm() <= 1e-14 * x0.norm());  // same start from the same base sample
 
@@ -87,8 +89,10 @@ TEST_CASE("steered horizon compass: a 1 Hz zig-zag loop stays ideal and equals t
   const double smoothing = 60, t_end = 3 * 3600;
   HorizonCompassParameters p;
   const auto first = autopilot(0);
-  Integrator in(Steered(p, Helm::steady(first.speed, first.course)), gyro::steered_compass_options(1e-11, p));
-  in.reset(0, in.model().ideal_start(0, start));
+  const Steered steered(p, Helm::steady(first.speed, first.course));
+  const auto xs = steered.ideal_start(0, start);
+  Integrator in(steered, gyro::steered_compass_options(1e-11, xs));
+  in.reset(0, xs);
   std::vector<HelmCommand> orders;
   double max_tilt = 0, max_az = 0;
   long restarts = 0;
@@ -134,13 +138,15 @@ TEST_CASE("steered horizon compass: a 1 Hz zig-zag loop stays ideal and equals t
 TEST_CASE("steered horizon compass: save and restore mid-ramp continue bit for bit, inputs included", "[steered]") {
   HorizonCompassParameters p;
   p.delta = 1e-4;  // an imbalanced compass: tilt and azimuth move
-  Integrator in(Steered(p, Helm::steady(10, 0)), gyro::steered_compass_options(1e-11, p));
-  in.reset(0, in.model().ideal_start(0, {deg(45), 0}));
+  const Steered steered(p, Helm::steady(10, 0));
+  const auto xs = steered.ideal_start(0, {deg(45), 0});
+  Integrator in(steered, gyro::steered_compass_options(1e-11, xs));
+  in.reset(0, xs);
   gyro::steer_to(in, 100);
   in.set_inputs(in.model().inputs().command(100, 12, deg(90), 120));
   gyro::steer_to(in, 150);  // mid-ramp
   const auto bytes = in.save();
-  Integrator copy(Steered(p, Helm::steady(3, 1)), gyro::steered_compass_options(1e-11, p));  // other inputs
+  Integrator copy(Steered(p, Helm::steady(3, 1)), gyro::steered_compass_options(1e-11, xs));  // other inputs
   copy.restore(bytes);
   CHECK(copy.model().inputs() == in.model().inputs());
   gyro::steer_to(in, 4000);
@@ -160,5 +166,6 @@ TEST_CASE("steered horizon compass: bad positions and times are refused, naming 
   }
   p.mass = -1;
   CHECK_THROWS_WITH(Steered(p, Helm::steady(10, 0)), Contains("mass"));
-  CHECK_THROWS_WITH(gyro::steered_compass_options(0, HorizonCompassParameters{}), Contains("rtol"));
+  CHECK_THROWS_WITH(gyro::steered_compass_options(0, m.ideal_start(0, {0.5, 0})), Contains("rtol"));
+  CHECK_THROWS_WITH(gyro::steered_compass_options(1e-11, Steered::State::Zero().eval()), Contains("H = 0"));
 }

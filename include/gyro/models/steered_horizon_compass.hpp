@@ -11,8 +11,10 @@
 /// continuous (the helm ramps them), so ṙ1 is, and H = a m R r1 × ṙ1 needs no jump.
 ///
 /// Stepping (a simulator's loop at its own clock):
-///   Dop853Integrator in(SteeredHorizonCompass(p, Helm::steady(v, course)), steered_compass_options(1e-11, p));
-///   in.reset(0, in.model().ideal_start(0, {lat, lon}));
+///   const SteeredHorizonCompass compass(p, Helm::steady(v, course));
+///   const auto x0 = compass.ideal_start(0, {lat, lon});
+///   Dop853Integrator in(compass, steered_compass_options(1e-11, x0));
+///   in.reset(0, x0);
 ///   for (t = 0; t < t_end; t += dt) {
 ///     steer_to(in, t + dt);                                            // exactly onto t + dt
 ///     in.set_inputs(in.model().inputs().command(t + dt, v, course, smoothing));  // the autopilot's new orders
@@ -92,14 +94,16 @@ class SteeredHorizonCompass {
   Perturbation perturbation_;
 };
 
-/// DOP853 options for the steered compass at `rtol`, scaled as integrate_horizon scales them: H is of order
-/// a·m·R·|ṙ1| with |ṙ1| >= the Earth's rate U cos φ (taken at |ṙ1| = U: the start may be at rest), r is a
-/// unit vector, φ and λ are angles of order 1.
-inline Dop853Options steered_compass_options(double rtol, const HorizonCompassParameters& p) {
+/// DOP853 options for the steered compass at `rtol` from the start x0, scaled as integrate_horizon scales them:
+/// H is of order |H(0)| = a·m·R·|ṙ1|, r is a unit vector, φ and λ are angles of order 1.
+/// @throws InvalidParameter for rtol <= 0 or a start with H = 0.
+template <class State>
+Dop853Options steered_compass_options(double rtol, const State& x0) {
   detail::require_positive("rtol", rtol);
+  const double h = rtol * static_cast<double>(x0.template head<3>().norm());
+  if (!(h > 0)) throw InvalidParameter("x0", "a start with H != 0", "H = 0");
   Dop853Options o;
   o.tolerances.rtol = rtol;
-  const double h = rtol * p.amR() * p.earth.rotation_rate;
   o.tolerances.atol_vector = {h, h, h, rtol, rtol, rtol, rtol, rtol};
   return o;
 }
