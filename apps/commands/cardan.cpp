@@ -62,6 +62,9 @@ int run_curve(const Options& o, const CardanGyro<double>& gyro, const CardanInit
   if (o.driver != "auto" && o.driver != "dop853")
     throw gyro::InvalidParameter("driver", "auto or dop853 with --curve (the curves are integrated by DOP853)",
                                  "'" + o.driver + "'");
+  if (!o.marks.empty())
+    throw gyro::InvalidParameter("marks", "no --marks with --curve (a traced curve has no marked points)",
+                                 "'" + o.marks + "'");
   gyro::cli::Summary s;
   s.add("model", "cardan gyro (seed 000), traced curve");
   s.add("curve", o.curve);

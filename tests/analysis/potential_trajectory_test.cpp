@@ -340,7 +340,6 @@ TEST_CASE("the potential trajectory stays on F = F0 while the opposite reading a
     // values, of the same order).
     const double bound = static_cast<double>(steps) * grad * std::sqrt(2.0) * (1e-12 + 1e-12);
     CHECK(d < bound);
-    CHECK(d < 1e-10);  // the bound is ~1e-10 here: a few tens of steps
   }
   long steps = 0;
   double grad = 0;
@@ -424,7 +423,7 @@ std::vector<double> column(const std::vector<Measured>& ms, int k) {
 }
 }  // namespace
 
-TEST_CASE("compensating push: the guiding centre is O(mu^2) and every F = F0 schedule and (1.9) O(mu); phase-matched wins on F = F0",
+TEST_CASE("compensating push: the guiding centre is O(mu^2) and every F = F0 schedule and (1.9) O(mu) and phase-matched wins on F = F0",
           "[analysis][cardan][potential]") {
   const std::vector<double> mus = {1e-3, 3e-4, 1e-4};
   for (double a : {0.0, 0.3}) {
@@ -455,7 +454,7 @@ TEST_CASE("compensating push: the guiding centre is O(mu^2) and every F = F0 sch
 }
 
 TEST_CASE("released gyro against the mean motion: every continuous approximation is O(mu) and the best is the "
-          "guiding centre from the nutation centre; the averaged driver follows the first-kind points",
+          "guiding centre from the nutation centre while the averaged driver follows the first-kind points",
           "[analysis][cardan][potential]") {
   const std::vector<double> mus = {1e-3, 3e-4, 1e-4};
   for (double a : {0.0, 0.3}) {

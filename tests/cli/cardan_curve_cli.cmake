@@ -20,6 +20,8 @@ gyro_cli_test("cardan --curve energy: a start without an energy trajectory is re
               -- ${GYRO} cardan --curve energy --Omega 100 --push released --alpha0 0 --beta0 1.2 --out ${OUT}/x.csv)
 gyro_cli_test("cardan --curve: the averaged driver is rejected by name" 2 "driver: expected auto or dop853 with --curve"
               -- ${GYRO} cardan --curve kinematic --driver averaged --out ${OUT}/x.csv)
+gyro_cli_test("cardan --curve: --marks is rejected by name" 2 "marks: expected no --marks with --curve"
+              -- ${GYRO} cardan --curve potential --marks ${OUT}/m.csv --out ${OUT}/x.csv)
 
 # The CLI's curves against the library's: the hidden case [.cli-curves] of test_potential_trajectory writes
 # the curves from the library (the CLI's defaults: the start (0.3, 0.2), Omega 1e4, the compensating push, one

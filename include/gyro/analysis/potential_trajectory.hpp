@@ -19,7 +19,6 @@
 
 #include <Eigen/Core>
 #include <cmath>
-#include <string>
 
 #include "gyro/errors.hpp"
 #include "gyro/models/cardan_gyro.hpp"
@@ -38,7 +37,7 @@ enum class PotentialSchedule {
 /// (the numerators are F_β/Ω, −F_α/Ω); `opposite` = −μ (the other reading of the printed ∓).
 enum class PotentialSign { derived = +1, opposite = -1 };
 
-/// The schedule's name as the CLI and the docs spell it.
+/// The schedule's name (for messages and tables).
 inline const char* schedule_name(PotentialSchedule s) {
   switch (s) {
     case PotentialSchedule::half_p: return "half-p";
@@ -186,14 +185,5 @@ class GuidingCentreTrajectory {
  private:
   CardanGyro<S> g_;
 };
-
-/// Parses a schedule name ("half-p", "full-p", "cos-beta", "phase-matched").
-/// @throws InvalidParameter naming `option` and the value as given.
-inline PotentialSchedule parse_potential_schedule(const std::string& s, const std::string& option = "schedule") {
-  for (auto v : {PotentialSchedule::half_p, PotentialSchedule::full_p, PotentialSchedule::cos_beta,
-                 PotentialSchedule::phase_matched})
-    if (s == schedule_name(v)) return v;
-  throw InvalidParameter(option, "one of half-p, full-p, cos-beta, phase-matched", "'" + s + "'");
-}
 
 }  // namespace gyro
