@@ -257,17 +257,6 @@ void print_table(double a, bool released, const std::vector<double>& mus, const 
 
 }  // namespace
 
-TEST_CASE("the error table of the kinematic and potential and guiding-centre trajectories (docs/cardan.md)",
-          "[.slow][analysis][cardan][potential]") {
-  const std::vector<double> mus = {1e-2, 1e-3, 1e-4, 1e-5};
-  for (double a : {0.0, 0.3})
-    for (bool released : {false, true}) {
-      std::vector<Measured> ms;
-      for (double mu : mus) ms.push_back(measure(a, released, mu));
-      print_table(a, released, mus, ms);
-    }
-}
-
 // ---------------------------------------------------------------- the schedule's ingredients
 
 TEST_CASE("the kinematic accelerations and inertial terms and the phase gradient agree with finite differences",
@@ -453,6 +442,28 @@ TEST_CASE("compensating push: the guiding centre is O(mu^2) and every F = F0 sch
   }
 }
 
+TEST_CASE("the guiding-centre motion keeps its energy level to O(mu^2)", "[analysis][cardan][potential]") {
+  // Φ + μ(Ψ + ½T) is the energy (1.4) with the kinematic rates; the first-order rates keep it up to their own
+  // O(μ²) error, so its drift over one base revolution falls like μ²
+  const std::vector<double> mus = {1e-2, 3e-3, 1e-3};
+  for (double a : {0.0, 0.3}) {
+    CAPTURE(a);
+    std::vector<double> drift;
+    for (double mu : mus) {
+      const gyro::GuidingCentreTrajectory<double> gc(params(a, mu));
+      const double E0 = gc.energy_level(Vec2(0.3, 0.2));
+      double worst = 0;
+      gyro::Dop853Options o;
+      o.tolerances.rtol = 1e-13, o.tolerances.atol = 1e-13;  // its error ~1e-12, under the 1e-8 drifts measured
+      o.output = gyro::OutputSchedule::uniform(0.01);
+      gyro::integrate_dop853(gc, 0.0, Vec2(0.3, 0.2), 2 * std::numbers::pi,
+                             [&](double, const Vec2& x) { worst = std::max(worst, std::abs(gc.energy_level(x) - E0)); }, o);
+      drift.push_back(worst);
+    }
+    check_slope("energy level drift", mus, drift, 2);
+  }
+}
+
 TEST_CASE("released gyro against the mean motion: every continuous approximation is O(mu) and the best is the "
           "guiding centre from the nutation centre while the averaged driver follows the first-kind points",
           "[analysis][cardan][potential]") {
@@ -474,6 +485,33 @@ TEST_CASE("released gyro against the mean motion: every continuous approximation
     }
     check_slope("averaged vs mean", mus, {ms[0].averaged_vs_mean, ms[1].averaged_vs_mean, ms[2].averaged_vs_mean}, 1);
   }
+}
+
+// The table of docs/cardan.md (μ = 1e-2 ... 1e-5), with the same assertions as the default cases over the wider
+// range: `build/tests/test_potential_trajectory "[.slow]"`.
+TEST_CASE("the error table of the kinematic and potential and guiding-centre trajectories (docs/cardan.md)",
+          "[.slow][analysis][cardan][potential]") {
+  const std::vector<double> mus = {1e-2, 1e-3, 1e-4, 1e-5};
+  for (double a : {0.0, 0.3})
+    for (bool released : {false, true}) {
+      CAPTURE(a, released);
+      std::vector<Measured> ms;
+      for (double mu : mus) ms.push_back(measure(a, released, mu));
+      print_table(a, released, mus, ms);
+      if (!released) {
+        check_slope("guiding centre", mus, column(ms, kGuiding), 2);
+        for (int k : {kKinematic, kHalfP, kFullP, kCosBeta, kPhaseMatched, kOppositeHalfP})
+          check_slope(kApproxNames[static_cast<std::size_t>(k)], mus, column(ms, k), 1);
+        for (const auto& m : ms) CHECK(m.err[kPhaseMatched] < 1.1 * m.track[1]);  // 10 %: μ up to 1e-2
+      } else {
+        for (int k : {kKinematic, kHalfP, kPhaseMatched, kGuiding, kGuidingFromCentre})
+          check_slope(kApproxNames[static_cast<std::size_t>(k)], mus, column(ms, k), 1);
+        for (const auto& m : ms) {
+          CHECK(m.fallback.empty());
+          CHECK(m.averaged_vs_first_kind < 1e-4);  // 2.5e-5 at μ = 1e-2, where a cycle drifts 0.08 rad
+        }
+      }
+    }
 }
 
 // ---------------------------------------------------------------- the library's curves for the CLI test
