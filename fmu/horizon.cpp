@@ -9,6 +9,7 @@
 #include <numbers>
 
 #include "fmu_entry_points.hpp"
+#include "gyro/models/heading.hpp"
 #include "gyro/models/horizon_observables.hpp"
 #include "gyro/models/steered_horizon_compass.hpp"
 
@@ -30,6 +31,7 @@ struct HorizonFmu {
     double latitude_deg, longitude_deg, delta, detuning, tilt0_arcmin, tilt0_azimuth_deg, rtol, smoothing;
     double speed, course_deg;
     double tilt_n, tilt_e, azimuth_error, ship_latitude_deg, ship_longitude_deg, norm_r_minus_1, h_dot_r;
+    double indicated_heading_deg, true_heading_deg, heading_error_deg, speed_error_deg;
   };
 
   // `gyro horizon`'s defaults: one day, outputs every minute
@@ -45,7 +47,7 @@ struct HorizonFmu {
   }};
   static constexpr std::array<gyro::fmu::EnumType, 0> kEnumerations{};
 
-  static constexpr std::array<gyro::fmu::Variable<Data>, 17> kVariables{{
+  static constexpr std::array<gyro::fmu::Variable<Data>, 21> kVariables{{
       real_parameter("latitude_deg", 1, "deg", "start latitude, |.| < 90", 60, &Data::latitude_deg),
       real_parameter("longitude_deg", 2, "deg", "start longitude", 0, &Data::longitude_deg),
       real_parameter("delta", 3, "rad", "generalized imbalance delta (6.3), |delta| < 0.1", 0, &Data::delta),
@@ -70,6 +72,18 @@ struct HorizonFmu {
       real_output("norm_r_minus_1", 106, "1", "|r| - 1, zero on the compass's manifold (a monitor)",
                   &Data::norm_r_minus_1),
       real_output("h_dot_r", 107, "1", "H.r/|H|, zero on the compass's manifold (a monitor)", &Data::h_dot_r),
+      // the navigation outputs (gyro/models/heading.hpp, docs/navigation.md), as gyro horizon's last CSV columns
+      real_output("indicated_heading_deg", 108, "deg",
+                  "heading read against the compass's north axis, clockwise from true north, in [0, 360)",
+                  &Data::indicated_heading_deg),
+      real_output("true_heading_deg", 109, "deg",
+                  "the ship's course over ground (the course input while at rest), in [0, 360)",
+                  &Data::true_heading_deg),
+      real_output("heading_error_deg", 110, "deg",
+                  "indicated - true heading in (-180, 180] (> 0: the compass reads high)", &Data::heading_error_deg),
+      real_output("speed_error_deg", 111, "deg",
+                  "closed-form speed error atan2(v cos C, R U cos(lat) + v sin C): the ideal compass's heading error",
+                  &Data::speed_error_deg),
   }};
 
   static double rad(double degrees) { return degrees * std::numbers::pi / 180; }
@@ -116,6 +130,13 @@ struct HorizonFmu {
     const Eigen::Vector3d H = c.head<3>(), r = c.tail<3>();
     d.norm_r_minus_1 = r.norm() - 1;
     d.h_dot_r = H.dot(r) / H.norm();
+    // at rest the ship heads where the helm points it
+    const auto hd = gyro::heading_observables_from<double>(m.parameters().earth, m.base_sample(t, x), H,
+                                                           m.inputs().course(t));
+    d.indicated_heading_deg = gyro::heading_deg(hd.indicated);
+    d.true_heading_deg = gyro::heading_deg(hd.true_heading);
+    d.heading_error_deg = gyro::signed_deg(hd.error);
+    d.speed_error_deg = gyro::signed_deg(hd.speed_error);
   }
 };
 

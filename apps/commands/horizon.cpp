@@ -19,6 +19,7 @@
 #include "gyro/models/horizon_observables.hpp"
 #include "gyro/analysis/imbalance_estimator.hpp"
 #include "gyro/models/base_motion.hpp"
+#include "gyro/models/heading.hpp"
 #include "gyro/models/horizon_compass.hpp"
 
 namespace {
@@ -116,8 +117,10 @@ int run(const Options& o) {
   const auto x0 = o.start == "steady" ? compass.steady_start(0)
                                       : compass.tilted_start(0, tilt * std::cos(az0), tilt * std::sin(az0));
 
-  gyro::cli::CsvWriter csv(
-      o.out, {"t", "tilt_n", "tilt_e", "azimuth_error", "latitude_deg", "longitude_deg", "norm_r_minus_1", "h_dot_r"});
+  // the navigation columns come after the original eight, so readers of those keep working (docs/navigation.md)
+  gyro::cli::CsvWriter csv(o.out, {"t", "tilt_n", "tilt_e", "azimuth_error", "latitude_deg", "longitude_deg",
+                                   "norm_r_minus_1", "h_dot_r", "indicated_heading_deg", "true_heading_deg",
+                                   "heading_error_deg", "speed_error_deg"});
   gyro::cli::Progress progress(0, o.t_end);
   const auto ship = [&](double t) {
     const auto b = compass.base().sample(t);
@@ -127,6 +130,10 @@ int run(const Options& o) {
                      std::remainder(lon, 2 * std::numbers::pi) * 180 / std::numbers::pi};
   };
   double max_tilt = 0, max_az = 0, max_norm = 0, max_hr = 0, t_last = 0;
+  // the heading of a ship at rest (no course over ground) is the --course-deg it is moored on
+  const double heading_at_rest = deg(o.course_deg);
+  double max_heading_error = 0, max_corrected = 0;
+  gyro::HeadingObservables<double> last_heading{};
   gyro::HorizonIntegrationOptions hopt;
   hopt.dt_out = o.dt_out;
   hopt.rtol = o.rtol;
@@ -135,10 +142,16 @@ int run(const Options& o) {
     gyro::integrate_horizon(
         compass, 0, x0, o.t_end,
         [&](double t, const auto& x) {
-          const auto ob = gyro::horizon_observables(compass.base().sample(t), x);
+          const auto b = compass.base().sample(t);
+          const auto ob = gyro::horizon_observables(b, x);
           const auto [m_norm, m_hr] = compass.monitors(x);
           const auto [lat, lon] = ship(t);
-          csv.row({t, ob.tilt_n, ob.tilt_e, ob.azimuth_error, lat, lon, m_norm, m_hr});
+          const auto hd = gyro::heading_observables(E, b, x, heading_at_rest);
+          csv.row({t, ob.tilt_n, ob.tilt_e, ob.azimuth_error, lat, lon, m_norm, m_hr, gyro::heading_deg(hd.indicated),
+                   gyro::heading_deg(hd.true_heading), gyro::signed_deg(hd.error), gyro::signed_deg(hd.speed_error)});
+          max_heading_error = std::max(max_heading_error, std::abs(hd.error));
+          max_corrected = std::max(max_corrected, std::abs(gyro::wrap_pi(hd.error - hd.speed_error)));
+          last_heading = hd;
           max_tilt = std::max(max_tilt, std::hypot(ob.tilt_n, ob.tilt_e));
           max_az = std::max(max_az, std::abs(ob.azimuth_error));
           max_norm = std::max(max_norm, std::abs(m_norm));
@@ -168,6 +181,12 @@ int run(const Options& o) {
   s.add("t_end [s]", t_last);
   s.add("max |tilt| [rad]", max_tilt);
   s.add("max |azimuth error| [rad]", max_az);
+  s.add("indicated heading at end [deg]", gyro::heading_deg(last_heading.indicated));
+  s.add("true heading at end [deg]", gyro::heading_deg(last_heading.true_heading));
+  s.add("heading error at end [deg]", gyro::signed_deg(last_heading.error));
+  s.add("speed error at end [deg]", gyro::signed_deg(last_heading.speed_error));
+  s.add("max |heading error| [deg]", gyro::signed_deg(max_heading_error));
+  s.add("max |heading error - speed error| [deg]", gyro::signed_deg(max_corrected));
   s.add("max ||r| - 1|", max_norm);
   s.add("max |H.r|/|H|", max_hr);
   s.add("schuler period [min]", gyro::schuler_period(E) / 60);
@@ -219,7 +238,8 @@ const bool registered = gyro::cli::register_command(
        sub.add_option("--t-end", o->t_end, "end time [s]")->capture_default_str();
        sub.add_option("--dt-out", o->dt_out, "output interval [s]")->capture_default_str();
        sub.add_option("--rtol", o->rtol, "relative tolerance of DOP853")->capture_default_str();
-       sub.add_option("--out", o->out, "CSV t,tilt_n,tilt_e,azimuth_error,... [s, rad] (- = stdout)")
+       sub.add_option("--out", o->out,
+                      "CSV t,tilt_n,tilt_e,azimuth_error,...,indicated_heading_deg,... [s, rad, deg] (- = stdout)")
            ->capture_default_str();
        sub.add_option("--summary", o->summary, "write the summary as JSON");
        sub.add_option("--estimate-delta", o->estimate_delta,

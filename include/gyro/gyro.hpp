@@ -18,6 +18,7 @@
 #include "gyro/models/cardan_gyro.hpp"
 #include "gyro/models/fluid_top.hpp"
 #include "gyro/models/gyrocompass.hpp"
+#include "gyro/models/heading.hpp"
 #include "gyro/models/helm.hpp"
 #include "gyro/models/horizon_compass.hpp"
 #include "gyro/models/horizon_observables.hpp"

@@ -8,8 +8,8 @@ file(WRITE ${OUT}/horizon_nocolumn.csv "t,tilt_n\n0,1e-3\n")
 
 # max |tilt| and max |azimuth error| below 1e-10 (printed as ...e-1x or smaller)
 set(HZ_TINY "[0-9.]+e-(1[0-9]|[2-9][0-9])")
-gyro_cli_test("horizon: a day at rest keeps the ideal property and writes 8 columns" 0 "max \\|tilt\\| \\[rad\\] +${HZ_TINY}"
-              --csv ${OUT}/hz1.csv 8 -- ${GYRO} horizon --latitude-deg 60 --t-end 86400 --out ${OUT}/hz1.csv)
+gyro_cli_test("horizon: a day at rest keeps the ideal property and writes 12 columns (8 + the 4 heading columns)" 0 "max \\|tilt\\| \\[rad\\] +${HZ_TINY}"
+              --csv ${OUT}/hz1.csv 12 -- ${GYRO} horizon --latitude-deg 60 --t-end 86400 --out ${OUT}/hz1.csv)
 gyro_cli_test("horizon: a turn on a great circle keeps the ideal property" 0 "max \\|azimuth error\\| \\[rad\\] +${HZ_TINY}"
               -- ${GYRO} horizon --latitude-deg 50 --speed 10 --route great-circle --manoeuvre turn --turn-angle-deg 120
                  --t-end 86400 --out ${OUT}/hz2.csv)
@@ -41,4 +41,4 @@ gyro_cli_test("horizon: a negative speed is rejected by name" 2 "speed: expected
 gyro_cli_test("horizon: an unknown manoeuvre is rejected" 2 "--manoeuvre: warp not in"
               -- ${GYRO} horizon --manoeuvre warp --out ${OUT}/x.csv)
 gyro_cli_test("horizon: SIGINT stops the run, exits 130 and leaves a valid CSV" 130 "interrupted at t ="
-              --csv ${OUT}/hz-int.csv 8 -- timeout --preserve-status -s INT 1 ${GYRO} horizon --t-end 1e9 --dt-out 1 --out ${OUT}/hz-int.csv)
+              --csv ${OUT}/hz-int.csv 12 -- timeout --preserve-status -s INT 1 ${GYRO} horizon --t-end 1e9 --dt-out 1 --out ${OUT}/hz-int.csv)
