@@ -23,6 +23,7 @@
 #include "gyro/models/horizon_compass.hpp"
 #include "gyro/models/horizon_observables.hpp"
 #include "gyro/models/linear_horizon_compass.hpp"
+#include "gyro/models/local_frames.hpp"
 #include "gyro/models/steered_horizon_compass.hpp"
 
 // the papers' analyses
