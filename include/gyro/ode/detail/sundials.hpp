@@ -165,6 +165,7 @@ struct SundialsJournal {
     std::size_t at = 0;
     const auto get = [&](void* p, std::size_t k) {
       if (k > bytes.size() - at) throw InvalidParameter("saved state", "bytes from save()", "a truncated buffer");
+      if (k == 0) return;  // p may be the null data() of an empty vector
       std::memcpy(p, bytes.data() + at, k);
       at += k;
     };
