@@ -21,30 +21,20 @@
 
 namespace {
 
+// the entry points the tests call, declared and looked up from one list
+#define GYRO_FMI2_FUNCTIONS(X)                                                                                     \
+  X(fmi2Instantiate) X(fmi2FreeInstance) X(fmi2SetupExperiment) X(fmi2EnterInitializationMode)                    \
+  X(fmi2ExitInitializationMode) X(fmi2Terminate) X(fmi2Reset) X(fmi2GetReal) X(fmi2SetReal) X(fmi2GetInteger)     \
+  X(fmi2SetInteger) X(fmi2DoStep) X(fmi2GetFMUstate) X(fmi2SetFMUstate) X(fmi2FreeFMUstate)                       \
+  X(fmi2SerializedFMUstateSize) X(fmi2SerializeFMUstate) X(fmi2DeSerializeFMUstate)
+
 /// One FMU's shared library and what its modelDescription.xml says.
 struct Library {
   void* handle = nullptr;
   std::string guid;
   std::map<std::string, fmi2ValueReference> vr;
 #define GYRO_FMI2(name) name##TYPE* name = nullptr;
-  GYRO_FMI2(fmi2Instantiate)
-  GYRO_FMI2(fmi2FreeInstance)
-  GYRO_FMI2(fmi2SetupExperiment)
-  GYRO_FMI2(fmi2EnterInitializationMode)
-  GYRO_FMI2(fmi2ExitInitializationMode)
-  GYRO_FMI2(fmi2Terminate)
-  GYRO_FMI2(fmi2Reset)
-  GYRO_FMI2(fmi2GetReal)
-  GYRO_FMI2(fmi2SetReal)
-  GYRO_FMI2(fmi2GetInteger)
-  GYRO_FMI2(fmi2SetInteger)
-  GYRO_FMI2(fmi2DoStep)
-  GYRO_FMI2(fmi2GetFMUstate)
-  GYRO_FMI2(fmi2SetFMUstate)
-  GYRO_FMI2(fmi2FreeFMUstate)
-  GYRO_FMI2(fmi2SerializedFMUstateSize)
-  GYRO_FMI2(fmi2SerializeFMUstate)
-  GYRO_FMI2(fmi2DeSerializeFMUstate)
+  GYRO_FMI2_FUNCTIONS(GYRO_FMI2)
 #undef GYRO_FMI2
 
   Library(const std::string& so, const std::string& xml_path) {
@@ -55,24 +45,7 @@ struct Library {
       if (!f) FAIL(so << " does not export " << name);
     };
 #define GYRO_FMI2(name) sym(name, #name);
-    GYRO_FMI2(fmi2Instantiate)
-    GYRO_FMI2(fmi2FreeInstance)
-    GYRO_FMI2(fmi2SetupExperiment)
-    GYRO_FMI2(fmi2EnterInitializationMode)
-    GYRO_FMI2(fmi2ExitInitializationMode)
-    GYRO_FMI2(fmi2Terminate)
-    GYRO_FMI2(fmi2Reset)
-    GYRO_FMI2(fmi2GetReal)
-    GYRO_FMI2(fmi2SetReal)
-    GYRO_FMI2(fmi2GetInteger)
-    GYRO_FMI2(fmi2SetInteger)
-    GYRO_FMI2(fmi2DoStep)
-    GYRO_FMI2(fmi2GetFMUstate)
-    GYRO_FMI2(fmi2SetFMUstate)
-    GYRO_FMI2(fmi2FreeFMUstate)
-    GYRO_FMI2(fmi2SerializedFMUstateSize)
-    GYRO_FMI2(fmi2SerializeFMUstate)
-    GYRO_FMI2(fmi2DeSerializeFMUstate)
+    GYRO_FMI2_FUNCTIONS(GYRO_FMI2)
 #undef GYRO_FMI2
     std::ifstream f(xml_path);
     std::stringstream ss;
