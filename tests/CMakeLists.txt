@@ -51,6 +51,7 @@ endforeach()
 
 include(${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_tests.cmake OPTIONAL)
 include(${CMAKE_CURRENT_SOURCE_DIR}/fmu/fmu_tests.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/nmea/nmea_tests.cmake)
 if(NOT GYRO_SANITIZE)
   include(${CMAKE_CURRENT_SOURCE_DIR}/golden/golden_tests.cmake)
 endif()

@@ -2,6 +2,7 @@
 // `gyro horizon --estimate-delta FILE`: the imbalance δ from a fixed-base azimuth record.
 
 #include <algorithm>
+#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <fstream>
@@ -13,6 +14,7 @@
 #include "cli/azimuth_record.hpp"
 #include "cli/command.hpp"
 #include "cli/csv.hpp"
+#include "cli/nmea.hpp"
 #include "cli/run_control.hpp"
 #include "cli/summary.hpp"
 #include "gyro/analysis/horizon_analysis.hpp"
@@ -41,7 +43,51 @@ struct Options {
   std::string start = "ideal";
   double t_end = 86400, dt_out = 60, rtol = 1e-11;
   std::string out = "-", summary, estimate_delta;
+  std::string nmea;        // NMEA 0183 output (- = stdout); empty: none
+  double nmea_rate = 1;    // [Hz]
+  bool nmea_rate_given = false;
 };
+
+/// A number as typed (the shortest text that reads back as it): 0.7, not 0.69999999999999996.
+std::string as_typed(double v) {
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
+}
+
+/// The output plan of a run with NMEA: the integration's outputs every `dt` seconds (t = k dt), a CSV row every
+/// `csv_every`-th and the NMEA sentences every `nmea_every`-th of them. Without NMEA: dt = dt-out, both 1.
+/// With it, dt-out and the sentence period 1/rate must be whole multiples of the shorter of the two, so that
+/// every CSV row and every sentence falls on the integration's outputs (no output cuts a step: the numbers of the
+/// CSV rows are those of a run without --nmea, to round-off in the times).
+struct OutputPlan {
+  double dt = 60;
+  long csv_every = 1, nmea_every = 1;
+};
+
+OutputPlan output_plan(const Options& o) {
+  if (o.nmea.empty()) {
+    if (o.nmea_rate_given)
+      throw gyro::InvalidParameter("nmea-rate", "--nmea FILE|- with it", as_typed(o.nmea_rate));
+    return {o.dt_out, 1, 1};
+  }
+  gyro::detail::require_positive("nmea-rate", o.nmea_rate);
+  if (o.nmea == "-" && o.out == "-")
+    throw gyro::InvalidParameter("nmea", "a file, or --out FILE, when the CSV goes to standard output (--out -)",
+                                 "'-'");
+  const double ratio = o.dt_out * o.nmea_rate;  // sentence periods per CSV row
+  const auto whole = [](double x, long& n) {
+    n = std::lround(x);
+    return n >= 1 && std::abs(x - double(n)) <= 1e-9 * x;
+  };
+  long n = 0;
+  if (ratio >= 1 && whole(ratio, n)) return {1 / o.nmea_rate, n, 1};
+  if (ratio < 1 && whole(1 / ratio, n)) return {o.dt_out, 1, n};
+  throw gyro::InvalidParameter("nmea-rate",
+                               "a rate with dt-out x rate or 1/(dt-out x rate) a whole number (dt-out = " +
+                                   as_typed(o.dt_out) + " s)",
+                               as_typed(o.nmea_rate));
+}
 
 void validate_latitude_deg(double lat) {
   gyro::detail::require_finite("latitude-deg", lat);
@@ -91,7 +137,10 @@ int estimate(const Options& o) {
 }
 
 int run(const Options& o) {
-  if (!o.estimate_delta.empty()) return estimate(o);
+  if (!o.estimate_delta.empty()) {
+    if (!o.nmea.empty()) throw gyro::InvalidParameter("nmea", "no NMEA output with --estimate-delta", "'" + o.nmea + "'");
+    return estimate(o);
+  }
   validate_latitude_deg(o.latitude_deg);
   gyro::detail::require_finite("longitude-deg", o.longitude_deg);
   gyro::detail::require_finite("course-deg", o.course_deg);
@@ -107,6 +156,8 @@ int run(const Options& o) {
   if (o.start == "steady" && o.tilt0_arcmin != 0)
     throw gyro::InvalidParameter("tilt0-arcmin", "0 with --start steady", gyro::detail::format_value(o.tilt0_arcmin));
 
+  const OutputPlan plan = output_plan(o);
+
   const gyro::EarthParameters E;
   gyro::HorizonCompassParameters p;
   p.earth = E;
@@ -121,6 +172,8 @@ int run(const Options& o) {
   gyro::cli::CsvWriter csv(o.out, {"t", "tilt_n", "tilt_e", "azimuth_error", "latitude_deg", "longitude_deg",
                                    "norm_r_minus_1", "h_dot_r", "indicated_heading_deg", "true_heading_deg",
                                    "heading_error_deg", "speed_error_deg"});
+  std::unique_ptr<gyro::cli::nmea::Writer> nmea;
+  if (!o.nmea.empty()) nmea = std::make_unique<gyro::cli::nmea::Writer>(o.nmea);
   gyro::cli::Progress progress(0, o.t_end);
   const auto ship = [&](double t) {
     const auto b = compass.base().sample(t);
@@ -135,18 +188,35 @@ int run(const Options& o) {
   double max_heading_error = 0, max_corrected = 0;
   gyro::HeadingObservables<double> last_heading{};
   gyro::HorizonIntegrationOptions hopt;
-  hopt.dt_out = o.dt_out;
+  hopt.dt_out = plan.dt;
   hopt.rtol = o.rtol;
   const auto wall0 = std::chrono::steady_clock::now();
   try {
     gyro::integrate_horizon(
         compass, 0, x0, o.t_end,
         [&](double t, const auto& x) {
+          t_last = t;
+          // the outputs come at t = k dt exactly (integrate_piecewise computes them so), then t_end
+          const long k = std::lround(t / plan.dt);
+          const bool on_grid = t == double(k) * plan.dt;
           const auto b = compass.base().sample(t);
+          const auto hd = gyro::heading_observables(E, b, x, heading_at_rest);
+          if (nmea && on_grid && k % plan.nmea_every == 0) {
+            gyro::HorizonCompass<double>::State dx;
+            compass.rhs(t, x, dx);
+            const double rot = gyro::indicated_heading_rate<double>(E, b, x.template head<3>(), dx.template head<3>());
+            const double heading = gyro::heading_deg(hd.indicated);  // what a gyrocompass reports as true heading
+            nmea->write(gyro::cli::nmea::hdt(heading));
+            nmea->write(gyro::cli::nmea::ths(heading, 'S'));
+            nmea->write(gyro::cli::nmea::rot(rot * 180 / std::numbers::pi * 60));
+          }
+          if (!((on_grid && k % plan.csv_every == 0) || t == o.t_end)) {
+            progress.update(t);
+            return !gyro::cli::interrupted();
+          }
           const auto ob = gyro::horizon_observables(b, x);
           const auto [m_norm, m_hr] = compass.monitors(x);
           const auto [lat, lon] = ship(t);
-          const auto hd = gyro::heading_observables(E, b, x, heading_at_rest);
           csv.row({t, ob.tilt_n, ob.tilt_e, ob.azimuth_error, lat, lon, m_norm, m_hr, gyro::heading_deg(hd.indicated),
                    gyro::heading_deg(hd.true_heading), gyro::signed_deg(hd.error), gyro::signed_deg(hd.speed_error)});
           max_heading_error = std::max(max_heading_error, std::abs(hd.error));
@@ -156,18 +226,19 @@ int run(const Options& o) {
           max_az = std::max(max_az, std::abs(ob.azimuth_error));
           max_norm = std::max(max_norm, std::abs(m_norm));
           max_hr = std::max(max_hr, std::abs(m_hr));
-          t_last = t;
           progress.update(t);
           return !gyro::cli::interrupted();
         },
         hopt);
   } catch (const gyro::SolverError&) {
     progress.finish();
+    if (nmea) nmea->flush();
     std::cerr << "gyro horizon: run stopped at t = " << t_last << " s; " << csv.rows() << " complete rows written\n";
     throw;
   }
   progress.finish();
   csv.flush();
+  if (nmea) nmea->flush();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   const bool stopped = gyro::cli::interrupted() && t_last < o.t_end;
 
@@ -193,6 +264,10 @@ int run(const Options& o) {
   if (std::sin(phi) != 0)
     s.add("pulsation period (6.6) at start [h]", gyro::imbalance_pulsation_period(E, phi, o.delta) / 3600);
   s.add("rows written", csv.rows());
+  if (nmea) {
+    s.add("nmea rate [Hz]", o.nmea_rate);
+    s.add("nmea sentences written", nmea->sentences());
+  }
   s.add("wall time [s]", wall);
   s.add("status", stopped ? "interrupted" : "completed");
   if (stopped) std::cerr << "gyro horizon: interrupted at t = " << t_last << " s\n";
@@ -242,10 +317,20 @@ const bool registered = gyro::cli::register_command(
                       "CSV t,tilt_n,tilt_e,azimuth_error,...,indicated_heading_deg,... [s, rad, deg] (- = stdout)")
            ->capture_default_str();
        sub.add_option("--summary", o->summary, "write the summary as JSON");
+       sub.add_option("--nmea", o->nmea,
+                      "write NMEA 0183 $HEHDT, $HETHS (mode S) and $HEROT of the indicated heading to FILE (- = stdout, "
+                      "then --out must be a file)");
+       auto* nmea_rate = sub.add_option("--nmea-rate", o->nmea_rate,
+                                        "NMEA sentences per second [Hz], at t = k/rate; 1/rate must divide --dt-out or "
+                                        "be a whole multiple of it")
+                             ->capture_default_str();
        sub.add_option("--estimate-delta", o->estimate_delta,
                       "estimate delta from a fixed-base CSV record with columns t, azimuth_error "
                       "(needs --latitude-deg); prints delta and its standard error");
-       return [o] { return run(*o); };
+       return [o, nmea_rate] {
+         o->nmea_rate_given = nmea_rate->count() > 0;
+         return run(*o);
+       };
      }});
 
 }  // namespace
