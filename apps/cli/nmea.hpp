@@ -49,24 +49,24 @@ inline std::string sentence(std::string_view body) {
   return s;
 }
 
-/// v with `decimals` decimals ("%.*f"), "-0.00" written as "0.00"; empty when v is not finite.
+/// v with `decimals` decimals ("%.*f"), a value that rounds to zero written without its sign ("0.00", not
+/// "-0.00"); empty when v is not finite.
 inline std::string fixed(double v, int decimals) {
   if (!std::isfinite(v)) return {};
+  if (std::round(std::abs(v) * std::pow(10.0, decimals)) == 0) v = 0.0;  // also turns -0.0 into 0.0
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
-  std::string s(buf);
-  if (s[0] == '-' && s.find_first_not_of("-0.") == std::string::npos) s.erase(0, 1);
-  return s;
+  return buf;
 }
 
-/// A heading [deg] with two decimals in [0.00, 360.00): wrapped, rounded, and 360.00 written as 0.00.
+/// A heading [deg] with two decimals in [0.00, 360.00): wrapped, rounded to 0.01, and a heading that rounds to
+/// 360.00 written as 0.00.
 inline std::string heading_field(double deg) {
   if (!std::isfinite(deg)) return {};
   double d = std::fmod(deg, 360.0);
   if (d < 0) d += 360;
-  std::string s = fixed(d, 2);
-  if (s == "360.00") s = "0.00";
-  return s;
+  d = std::round(d * 100) / 100;
+  return fixed(d >= 360 ? d - 360 : d, 2);
 }
 
 /// $HEHDT: heading, true.
