@@ -1,0 +1,41 @@
+"""gyro: classical gyroscopic instruments (the C++ library gyro, from Python).
+
+The functions mirror the CLI's subcommands: keyword arguments are the long options with '-' -> '_' and the same
+defaults and validation; each returns a Result with ``.columns`` (the CSV's column names -> numpy float64
+arrays, the numbers ``gyro <subcommand>`` writes) and ``.summary`` (the JSON summary's keys and values).
+
+    cardan(...)       the Cardan gyro on a rotating base (Smolitsky 1967)
+    horizon(...)      the gyrohorizoncompass on a manoeuvring ship
+    gyrocompass(...)  the double-rotor gyrocompass in a circulation: a trajectory (t_end=...) or Floquet stability
+
+A bad value raises ValueError with gyro's own message ("beta0: expected |beta0| < pi/2, got 1.7"); a solver
+failure raises gyro.SolverError (a RuntimeError). Runs release the GIL and answer Ctrl-C (KeyboardInterrupt)
+within about 0.1 s. Units: SI (s, rad, rad/s, m, m/s) unless a name ends in _deg, _arcmin, _kn or _min.
+The models are classes too: CardanParameters, CardanGyro, GyrocompassParams, Gyrocompass.
+"""
+
+from ._gyro import (
+    CardanGyro,
+    CardanParameters,
+    Gyrocompass,
+    GyrocompassParams,
+    Result,
+    SolverError,
+    cardan,
+    gyrocompass,
+    horizon,
+)
+
+__version__ = "0.1.0"
+
+__all__ = [
+    "CardanGyro",
+    "CardanParameters",
+    "Gyrocompass",
+    "GyrocompassParams",
+    "Result",
+    "SolverError",
+    "cardan",
+    "gyrocompass",
+    "horizon",
+]

@@ -1,0 +1,153 @@
+#pragma once
+// What the bindings share: columns and summaries as Python dicts, the GIL released around a run with Ctrl-C
+// polled every ~0.1 s of wall time, and a model wrapper that polls from inside the right-hand side (so a run whose
+// outputs are far apart still answers within a fraction of a second).
+
+#include <nanobind/nanobind.h>
+#include <nanobind/ndarray.h>
+#include <nanobind/stl/optional.h>
+#include <nanobind/stl/string.h>
+
+#include <chrono>
+#include <string>
+#include <utility>
+#include <variant>
+#include <vector>
+
+#include "gyro/ode/model.hpp"
+
+namespace gyro::py {
+
+namespace nb = nanobind;
+
+/// Thrown from inside a run (GIL held while it is created) when PyErr_CheckSignals reported a pending
+/// KeyboardInterrupt (or any exception a signal handler raised); the Python error stays set.
+struct Interrupted {};
+
+/// Polls for Ctrl-C while the GIL is released: at most every `period` of wall time it reacquires the GIL and
+/// runs the Python signal handlers (PyErr_CheckSignals); a raised exception becomes Interrupted.
+class SignalPoll {
+ public:
+  explicit SignalPoll(std::chrono::milliseconds period = std::chrono::milliseconds(100))
+      : period_(period), next_(std::chrono::steady_clock::now() + period) {}
+  /// Cheap: reads the clock every 64th call only.
+  void tick() {
+    if ((++count_ & 63u) == 0) poll();
+  }
+  /// Reads the clock; past the period, checks the signals.
+  void poll() {
+    const auto now = std::chrono::steady_clock::now();
+    if (now < next_) return;
+    next_ = now + period_;
+    nb::gil_scoped_acquire gil;
+    if (PyErr_CheckSignals() != 0) throw Interrupted{};
+  }
+
+ private:
+  std::chrono::milliseconds period_;
+  std::chrono::steady_clock::time_point next_;
+  unsigned count_ = 0;
+};
+
+/// A model that forwards to `M` and ticks a SignalPoll in every right-hand side (same arithmetic: the
+/// numbers are those of M itself).
+template <OdeModel M>
+class Polled {
+ public:
+  using Scalar = typename M::Scalar;
+  using State = typename M::State;
+  static constexpr int kStateSize = M::kStateSize;
+
+  Polled(const M& model, SignalPoll& poll) : model_(&model), poll_(&poll) {}
+  void rhs(Scalar t, const State& x, State& dx) const {
+    poll_->tick();
+    model_->rhs(t, x, dx);
+  }
+  Scalar first_integral(Scalar t, const State& x) const
+    requires HasFirstIntegral<M>
+  {
+    return model_->first_integral(t, x);
+  }
+  decltype(auto) base() const
+    requires requires(const M& m) { m.base(); }
+  {
+    return model_->base();
+  }
+  const M& model() const { return *model_; }
+
+ private:
+  const M* model_;
+  SignalPoll* poll_;
+};
+
+/// Runs `f` with the GIL released; Ctrl-C inside it (Interrupted) is raised as the pending Python exception.
+template <class F>
+decltype(auto) run_released(F&& f) {
+  try {
+    nb::gil_scoped_release release;
+    return f();
+  } catch (const Interrupted&) {
+    throw nb::python_error();  // the GIL is held again here; the error set by PyErr_CheckSignals
+  }
+}
+
+/// The CSV's columns, filled row by row during a run (no Python objects: the GIL is released then).
+class Columns {
+ public:
+  explicit Columns(std::vector<std::string> names) : names_(std::move(names)), data_(names_.size()) {}
+  void row(std::initializer_list<double> v) {
+    std::size_t i = 0;
+    for (double x : v) data_[i++].push_back(x);
+  }
+  void row(const std::vector<double>& v) {
+    for (std::size_t i = 0; i < v.size(); ++i) data_[i].push_back(v[i]);
+  }
+  long rows() const { return data_.empty() ? 0 : long(data_[0].size()); }
+  /// name -> 1-D float64 numpy array (owning its data), in the CSV's column order.
+  nb::dict to_dict() {
+    nb::dict d;
+    for (std::size_t i = 0; i < names_.size(); ++i) {
+      auto* v = new std::vector<double>(std::move(data_[i]));
+      nb::capsule owner(v, [](void* p) noexcept { delete static_cast<std::vector<double>*>(p); });
+      d[names_[i].c_str()] = nb::ndarray<nb::numpy, double, nb::ndim<1>>(v->data(), {v->size()}, owner);
+    }
+    return d;
+  }
+
+ private:
+  std::vector<std::string> names_;
+  std::vector<std::vector<double>> data_;
+};
+
+/// The JSON summary's content, in the CLI's order and with its keys.
+class Summary {
+ public:
+  using Value = std::variant<double, long, std::string>;
+  void add(std::string key, double v) { items_.emplace_back(std::move(key), v); }
+  void add(std::string key, long v) { items_.emplace_back(std::move(key), v); }
+  void add(std::string key, int v) { items_.emplace_back(std::move(key), long(v)); }
+  void add(std::string key, std::string v) { items_.emplace_back(std::move(key), std::move(v)); }
+  void add(std::string key, const char* v) { items_.emplace_back(std::move(key), std::string(v)); }
+  nb::dict to_dict() const {
+    nb::dict d;
+    for (const auto& [k, v] : items_)
+      std::visit([&, &k = k](const auto& x) { d[k.c_str()] = nb::cast(x); }, v);
+    return d;
+  }
+
+ private:
+  std::vector<std::pair<std::string, Value>> items_;
+};
+
+/// What every run function returns: the CSV's columns, the summary and (cardan with marks=True) the marked points.
+struct Result {
+  nb::dict columns;
+  nb::dict summary;
+  nb::object marks = nb::none();
+};
+
+void bind_cardan(nb::module_& m);
+void bind_horizon(nb::module_& m);
+void bind_gyrocompass(nb::module_& m);
+
+}  // namespace gyro::py

@@ -1,0 +1,294 @@
+// gyro.gyrocompass(...) and gyro.Gyrocompass: the double-rotor gyrocompass in a circulation (Vasilenko &
+// Yanishevsky 1968, seed 001) as `gyro gyrocompass` runs it (apps/commands/gyrocompass.cpp): with t_end one
+// trajectory of (2.1); without it, Floquet stability at the base point or on a grid. The same options, defaults,
+// validation, library calls, columns and summary keys. Not bound yet: --resonances.
+
+#include <nanobind/eigen/dense.h>
+
+#include <cmath>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "common.hpp"
+#include "gyro/analysis/grid_axis.hpp"
+#include "gyro/analysis/gyrocompass_series.hpp"
+#include "gyro/analysis/resonance.hpp"
+#include "gyro/models/gyrocompass.hpp"
+#include "gyro/ode/dop853.hpp"
+
+namespace gyro::py {
+namespace {
+
+using Model = Gyrocompass<double>;
+
+struct GyrocompassOptions {
+  double g, nu, mu, omega;
+  std::optional<double> p, speed_kn, circulation_min, latitude_deg;
+  double earth_radius, gravity;
+  std::string omega_range, mu_range, p_range;
+  bool series, resonances;
+  double rtol;
+  std::optional<double> t_end, dt_out, atol;
+  std::optional<double> x0[4];
+  unsigned threads;
+};
+
+/// "LO:HI:N" -> GridAxis, as the CLI reads its grid options (apps/cli/range.hpp).
+GridAxis parse_range(const std::string& option, const std::string& text) {
+  const auto bad = [&] { return InvalidParameter(option, "LO:HI:N with finite LO < HI and N >= 2", "'" + text + "'"); };
+  const auto c1 = text.find(':');
+  const auto c2 = c1 == std::string::npos ? c1 : text.find(':', c1 + 1);
+  if (c2 == std::string::npos) throw bad();
+  GridAxis g;
+  try {
+    std::size_t used = 0;
+    g.lo = std::stod(text.substr(0, c1), &used);
+    if (used != c1) throw bad();
+    g.hi = std::stod(text.substr(c1 + 1, c2 - c1 - 1), &used);
+    if (used != c2 - c1 - 1) throw bad();
+    g.n = std::stoi(text.substr(c2 + 1), &used);
+    if (used != text.size() - c2 - 1) throw bad();
+  } catch (const std::logic_error&) {
+    throw bad();
+  }
+  if (!(std::isfinite(g.lo) && std::isfinite(g.hi) && g.hi > g.lo && g.n >= 2)) throw bad();
+  return g;
+}
+
+Result trajectory(const GyrocompassOptions& o, const GyrocompassParams<double>& prm) {
+  std::string grid;
+  if (!o.omega_range.empty())
+    grid = "--omega-range " + o.omega_range;
+  else if (!o.mu_range.empty())
+    grid = "--mu-range " + o.mu_range;
+  else if (!o.p_range.empty())
+    grid = "--p-range " + o.p_range;
+  else if (o.series)
+    grid = "--series";
+  else if (o.resonances)
+    grid = "--resonances";
+  if (!grid.empty())
+    throw InvalidParameter(
+        "t-end", "no grid option with a trajectory (--omega-range, --mu-range, --p-range, --series, --resonances)",
+        grid);
+  const double t_end = *o.t_end;
+  detail::require_positive("t-end", t_end);
+  const double dt_out = o.dt_out.value_or(t_end / 1000);
+  detail::require_positive("dt-out", dt_out);
+  const Model model(prm);
+  constexpr double kDefaultX0[4] = {0, 0.01, 0.01, 0};
+  Model::State x0;
+  for (int i = 0; i < 4; ++i) {
+    x0[i] = o.x0[i].value_or(kDefaultX0[i]);
+    detail::require_finite(std::string{'x', char('1' + i)} + "-0", x0[i]);
+  }
+  Dop853Options d;
+  d.tolerances.rtol = o.rtol;
+  d.tolerances.atol = o.atol.value_or(1e-14);
+  d.tolerances.validate(4);
+  d.output = OutputSchedule::uniform(dt_out);
+
+  Columns csv({"t", "x1", "x2", "x3", "x4"});
+  SignalPoll poll;
+  const Polled<Model> polled(model, poll);
+  const auto res = run_released([&] {
+    return integrate_dop853(
+        polled, 0.0, x0, t_end,
+        [&](double t, const Model::State& x) {
+          csv.row({t, x[0], x[1], x[2], x[3]});
+          poll.poll();
+          return true;
+        },
+        d);
+  });
+  Summary s;
+  s.add("model", "double-rotor gyrocompass in a circulation (seed 001, eq. 2.1), trajectory");
+  s.add("g", prm.g);
+  s.add("nu [rad/s]", prm.nu);
+  s.add("p [rad/s]", prm.p);
+  s.add("mu", prm.mu);
+  s.add("omega [rad/s]", prm.omega);
+  s.add("t_end [s]", res.t);
+  for (int i = 0; i < 4; ++i) s.add("final x" + std::to_string(i + 1), res.x[i]);
+  s.add("steps", res.stats.steps);
+  s.add("rejected steps", res.stats.error_test_failures);
+  s.add("rows written", csv.rows());
+  s.add("status", "completed");
+  return Result{csv.to_dict(), s.to_dict()};
+}
+
+Result gyrocompass(const GyrocompassOptions& o) {
+  GyrocompassParams<double> base{o.g, o.nu, o.p.value_or(0.8), o.mu, o.omega};
+  const bool physical = o.speed_kn || o.circulation_min || o.latitude_deg;
+  if (physical) {
+    if (!(o.speed_kn && o.circulation_min && o.latitude_deg))
+      throw InvalidParameter("speed-kn", "--speed-kn, --circulation-min and --latitude-deg together",
+                             "only some of them");
+    if (!o.p && o.p_range.empty())
+      throw InvalidParameter("p", "--p [rad/s] (or --p-range) with the physical options", "none");
+    GyrocompassPhysical ph;
+    ph.speed_kn = *o.speed_kn;
+    ph.circulation_min = *o.circulation_min;
+    ph.latitude_deg = *o.latitude_deg;
+    ph.p = o.p.value_or(1.0);
+    ph.earth_radius = o.earth_radius;
+    ph.gravity = o.gravity;
+    base = Model::params_of(ph);
+  }
+  (void)Model(base);  // validates
+  detail::require_positive("rtol", o.rtol);
+  if (o.t_end) return trajectory(o, base);
+  const auto trajectory_only = [](const char* name, bool given) {
+    if (given) throw InvalidParameter(name, "--t-end with it (it belongs to a trajectory)", "no --t-end");
+  };
+  trajectory_only("dt-out", o.dt_out.has_value());
+  trajectory_only("atol", o.atol.has_value());
+  for (int i = 0; i < 4; ++i)
+    trajectory_only(i == 0 ? "x1-0" : i == 1 ? "x2-0" : i == 2 ? "x3-0" : "x4-0", o.x0[i].has_value());
+  if (o.resonances)
+    throw InvalidParameter("resonances", "no --resonances in the Python package yet (use the CLI)", "True");
+
+  std::vector<double> omegas{base.omega}, mus{base.mu}, ps{base.p};
+  const auto axis_values = [](const GridAxis& a) {
+    std::vector<double> v;
+    for (int i = 0; i < a.n; ++i) v.push_back(a[i]);
+    return v;
+  };
+  if (!o.omega_range.empty()) omegas = axis_values(parse_range("omega-range", o.omega_range));
+  if (!o.mu_range.empty()) mus = axis_values(parse_range("mu-range", o.mu_range));
+  if (!o.p_range.empty()) ps = axis_values(parse_range("p-range", o.p_range));
+  if (omegas.front() <= 0) throw InvalidParameter("omega-range", "LO > 0", detail::format_value(omegas.front()));
+  if (ps.front() <= 0) throw InvalidParameter("p-range", "LO > 0", detail::format_value(ps.front()));
+
+  std::vector<GyrocompassParams<double>> pts;
+  for (double p : ps)
+    for (double mu : mus)
+      for (double w : omegas) {
+        auto q = base;
+        q.p = p, q.mu = mu, q.omega = w;
+        pts.push_back(q);
+      }
+  FloquetOptions fopt;
+  Dop853Options d;
+  d.tolerances.rtol = o.rtol;
+  d.tolerances.atol = o.rtol * 1e-2;
+  fopt.driver = d;
+  // the worker threads of stability_points run without the GIL; Ctrl-C is answered when they finish
+  const auto results = run_released([&] { return stability_points(pts, o.threads, fopt); });
+
+  std::vector<std::string> cols{"omega", "mu", "a", "b", "abs_lambda_max", "stable"};
+  for (int i = 1; i <= 4; ++i) {
+    cols.push_back("lambda" + std::to_string(i) + "_re");
+    cols.push_back("lambda" + std::to_string(i) + "_im");
+  }
+  for (const char* c : {"p", "kind", "criterion_41"}) cols.emplace_back(c);
+  if (o.series)
+    for (const char* c : {"a_paper", "b_paper", "a_corrected", "b_corrected"}) cols.emplace_back(c);
+  Columns csv(cols);
+  long unstable = 0, missed_by_41 = 0;
+  for (const auto& r : results) {
+    const bool st = r.stability == Stability::stable;
+    unstable += !st;
+    missed_by_41 += !st && r.criterion_41;
+    std::vector<double> row{r.params.omega, r.params.mu,          r.invariants.a,
+                            r.invariants.b, r.max_abs_multiplier, st ? 1.0 : 0.0};
+    for (int i = 0; i < 4; ++i) row.push_back(r.multipliers[i].real()), row.push_back(r.multipliers[i].imag());
+    row.push_back(r.params.p);
+    row.push_back(double(static_cast<int>(r.stability)));
+    row.push_back(r.criterion_41 ? 1.0 : 0.0);
+    if (o.series) {
+      const auto pa = gyrocompass_invariants_paper(r.params).at(r.params.mu);
+      const auto co = gyrocompass_invariants_corrected(r.params).at(r.params.mu);
+      row.insert(row.end(), {pa.a, pa.b, co.a, co.b});
+    }
+    csv.row(row);
+  }
+  Summary s;
+  s.add("model", "double-rotor gyrocompass in a circulation (seed 001, eq. 2.1)");
+  s.add("g", base.g);
+  s.add("nu [rad/s]", base.nu);
+  s.add("points", long(results.size()));
+  if (results.size() == 1) {
+    s.add("p [rad/s]", base.p);
+    s.add("mu", base.mu);
+    s.add("omega [rad/s]", base.omega);
+    s.add("max |lambda|", results[0].max_abs_multiplier);
+    s.add("verdict", std::string(to_string(results[0].stability)));
+    s.add("criterion (4.1) (insufficient)", results[0].criterion_41 ? "stable" : "unstable");
+  }
+  s.add("unstable points", unstable);
+  s.add("unstable points that (4.1) calls stable", missed_by_41);
+  return Result{csv.to_dict(), s.to_dict()};
+}
+
+constexpr const char* kGyrocompassDoc = R"(The double-rotor gyrocompass in a circulation (seed 001), as `gyro gyrocompass`.
+
+With t_end: one trajectory of x' = A(t) x (2.1), x = (V alpha [m/s], beta [rad], gamma [rad],
+2 B sin(eps0) g delta/(P l) [m/s]) from x(0) = (x1_0, x2_0, x3_0, x4_0) (default (0, 0.01, 0.01, 0)), DOP853 at
+rtol/atol (atol default 1e-14), rows at t = k dt_out (default t_end/1000) and t_end: .columns t, x1..x4.
+Without t_end: Floquet stability at the base point, or on the grids omega_range/mu_range/p_range ('LO:HI:N'):
+.columns omega, mu, a, b, abs_lambda_max, stable, lambda1_re .. lambda4_im, p, kind, criterion_41
+[, a_paper, b_paper, a_corrected, b_corrected with series=True].
+
+Keyword arguments are the CLI's long options with '-' -> '_' and the same defaults:
+  g [m/s^2] (1: nondimensional), nu [rad/s], p [rad/s] (default 0.8), mu [-], omega [rad/s]
+  speed_kn, circulation_min, latitude_deg: the physical description (all three, with p), earth_radius [m],
+  gravity [m/s^2];  rtol;  threads (grids; 0: all cores).)";
+
+}  // namespace
+
+void bind_gyrocompass(nb::module_& m) {
+  using namespace nb::literals;
+  m.def(
+      "gyrocompass",
+      [](double g, double nu, std::optional<double> p, double mu, double omega, std::optional<double> speed_kn,
+         std::optional<double> circulation_min, std::optional<double> latitude_deg, double earth_radius,
+         double gravity, const std::string& omega_range, const std::string& mu_range, const std::string& p_range,
+         bool series, bool resonances, double rtol, std::optional<double> t_end, std::optional<double> dt_out,
+         std::optional<double> x1_0, std::optional<double> x2_0, std::optional<double> x3_0,
+         std::optional<double> x4_0, std::optional<double> atol, unsigned threads) {
+        GyrocompassOptions o{g,           nu,         mu,      omega,      p,    speed_kn, circulation_min,
+                             latitude_deg, earth_radius, gravity, omega_range, mu_range, p_range, series,
+                             resonances,   rtol,       t_end,   dt_out,     atol, {x1_0, x2_0, x3_0, x4_0},
+                             threads};
+        return gyrocompass(o);
+      },
+      nb::kw_only(), "g"_a = 1.0, "nu"_a = 0.3, "p"_a = nb::none(), "mu"_a = 0.1, "omega"_a = 1.0,
+      "speed_kn"_a = nb::none(), "circulation_min"_a = nb::none(), "latitude_deg"_a = nb::none(),
+      "earth_radius"_a = 6.371e6, "gravity"_a = 9.81, "omega_range"_a = "", "mu_range"_a = "", "p_range"_a = "",
+      "series"_a = false, "resonances"_a = false, "rtol"_a = 1e-12, "t_end"_a = nb::none(), "dt_out"_a = nb::none(),
+      "x1_0"_a = nb::none(), "x2_0"_a = nb::none(), "x3_0"_a = nb::none(), "x4_0"_a = nb::none(),
+      "atol"_a = nb::none(), "threads"_a = 0u, kGyrocompassDoc);
+
+  using P = GyrocompassParams<double>;
+  nb::class_<P>(m, "GyrocompassParams", "Parameters of (2.1): g [m/s^2], nu [rad/s], p [rad/s], mu [-], omega [rad/s]")
+      .def(
+          "__init__",
+          [](P* q, double g, double nu, double p, double mu, double omega) { new (q) P{g, nu, p, mu, omega}; },
+          nb::kw_only(), "g"_a = 1.0, "nu"_a = 0.3, "p"_a = 0.8, "mu"_a = 0.1, "omega"_a = 1.0)
+      .def_rw("g", &P::g, "gravity [m/s^2], g = nu^2 R (1: nondimensional)")
+      .def_rw("nu", &P::nu, "Schuler frequency [rad/s]")
+      .def_rw("p", &P::p, "compass frequency [rad/s]")
+      .def_rw("mu", &P::mu, "circulation parameter v/(R U cos phi) [-]")
+      .def_rw("omega", &P::omega, "circulation frequency 2 pi/T_c [rad/s]");
+
+  nb::class_<Model>(m, "Gyrocompass", "The model (2.1): x' = A(t) x, A(t) = A0 + mu omega sin(omega t) K")
+      .def(nb::init<const P&>(), "params"_a, "raises ValueError for bad parameters")
+      .def_prop_ro("params", &Model::params)
+      .def_prop_ro("A0", [](const Model& g) -> Eigen::Matrix4d { return g.A0(); }, "A0 [1/s]")
+      .def_prop_ro("K", [](const Model& g) -> Eigen::Matrix4d { return g.K(); }, "K [-]")
+      .def("A", [](const Model& g, double t) -> Eigen::Matrix4d { return g.A(t); }, "t"_a, "A(t) [1/s] at t [s]")
+      .def("period", &Model::period, "T = 2 pi/omega [s]")
+      .def(
+          "rhs",
+          [](const Model& g, double t, const Model::State& x) {
+            Model::State dx;
+            g.rhs(t, x, dx);
+            return dx;
+          },
+          "t"_a, "x"_a, "dx/dt = A(t) x");
+}
+
+}  // namespace gyro::py
