@@ -1,0 +1,119 @@
+"""gyro.cardan/horizon/gyrocompass return the numbers the CLI writes, bit for bit, for the same options.
+
+The CLI writes max_digits10 (17) significant digits, which read back as the same double; the columns are
+compared with np.array_equal (no tolerance), their names and order too, and the JSON summary's keys and values
+(but the wall time).
+"""
+
+import json
+import subprocess
+
+import numpy as np
+import pytest
+
+import gyro
+
+
+def run_cli(cli, tmp_path, sub, options, marks=False):
+    out, summary = tmp_path / "out.csv", tmp_path / "summary.json"
+    args = [cli, sub, "--out", str(out), "--summary", str(summary)]
+    for k, v in options.items():
+        args += [f"--{k.replace('_', '-')}", repr(v) if isinstance(v, float) else str(v)]
+    if marks:
+        args += ["--marks", str(tmp_path / "marks.csv")]
+    subprocess.run(args, check=True, capture_output=True)
+    read = lambda f: np.genfromtxt(f, delimiter=",", names=True, ndmin=1)
+    return read(out), json.loads(summary.read_text()), (read(tmp_path / "marks.csv") if marks else None)
+
+
+def assert_identical(cli_cols, columns):
+    assert list(cli_cols.dtype.names) == list(columns)
+    for name in cli_cols.dtype.names:
+        assert columns[name].dtype == np.float64
+        assert np.array_equal(cli_cols[name], columns[name], equal_nan=True), name  # the paper's series is nan at a pole
+
+
+def assert_summary(cli_summary, summary):
+    # the CLI's JSON wraps the summary in its version and options (a newer CLI; absent in older ones)
+    cli_summary = {k: v for k, v in cli_summary.items() if k not in ("gyro_version", "options")}
+    assert list(cli_summary) == list(summary)
+    for k, v in cli_summary.items():
+        if k != "wall time [s]":
+            assert summary[k] == v, k
+
+
+CARDAN = [
+    {},
+    {"push": "released", "t_end": 2.0, "dt_out": 1e-3},
+    {"chi1": 0.5, "chi2": -0.25, "revolutions": 0.5, "rtol": 1e-8, "atol": 1e-10, "Omega": -3000.0},
+    {"scenario": "earth", "t_end": 0.05},
+    {"P": 1.3, "Q": 1.7, "R": 0.9, "S": 0.1, "a": 0.05, "phi": 0.9, "omega": 2.0, "Omega": 500.0,
+     "alpha0": -0.4, "beta0": 0.6},
+]
+
+
+@pytest.mark.parametrize("options", CARDAN, ids=lambda o: ",".join(o) or "defaults")
+def test_cardan_identical(gyro_cli, tmp_path, options):
+    cols, summary, _ = run_cli(gyro_cli, tmp_path, "cardan", options)
+    r = gyro.cardan(**options)
+    assert_identical(cols, r.columns)
+    assert_summary(summary, r.summary)
+    assert r.marks is None
+
+
+def test_cardan_marks_identical(gyro_cli, tmp_path):
+    options = {"push": "released", "t_end": 1.0}
+    cols, summary, marks = run_cli(gyro_cli, tmp_path, "cardan", options, marks=True)
+    r = gyro.cardan(**options, marks=True)
+    assert_identical(cols, r.columns)
+    assert_identical(marks, r.marks)
+    assert_summary(summary, r.summary)
+    assert len(r.marks["t"]) > 100  # a released gyro nutates: ~1180 loops per second, two marks each
+
+
+HORIZON = [
+    {"t_end": 7200.0},
+    {"speed": 10.0, "course_deg": 30.0, "manoeuvre": "turn", "manoeuvre_start": 600.0, "t_end": 3600.0,
+     "dt_out": 30.0, "delta": 1e-4},
+    {"speed": 8.0, "manoeuvre": "speed-change", "route": "great-circle", "manoeuvre_start": 300.0,
+     "t_end": 2000.0, "tilt0_arcmin": 5.0, "tilt0_azimuth_deg": 45.0, "latitude_deg": -35.0},
+    {"speed": 5.0, "manoeuvre": "circulation", "turn_rate_deg_s": 0.5, "t_end": 1000.0, "dt_out": 7.0,
+     "start": "steady", "delta": 2e-4, "detuning": 0.01},
+]
+
+
+@pytest.mark.parametrize("options", HORIZON, ids=lambda o: o.get("manoeuvre", "rest"))
+def test_horizon_identical(gyro_cli, tmp_path, options):
+    cols, summary, _ = run_cli(gyro_cli, tmp_path, "horizon", options)
+    r = gyro.horizon(**options)
+    assert_identical(cols, r.columns)
+    assert_summary(summary, r.summary)
+
+
+GYROCOMPASS = [
+    {"t_end": 100.0},
+    {"t_end": 50.0, "dt_out": 0.3, "x1_0": 0.1, "x4_0": -0.02, "mu": 0.3, "omega": 1.7, "atol": 1e-12},
+    {},
+    {"omega_range": "0.5:2.5:7", "mu": 0.2, "series": "", "threads": 1},
+    {"speed_kn": 30.0, "circulation_min": 4.0, "latitude_deg": 70.0, "p": 0.02, "g": 9.81},
+]
+
+
+@pytest.mark.parametrize("options", GYROCOMPASS, ids=lambda o: ",".join(o) or "defaults")
+def test_gyrocompass_identical(gyro_cli, tmp_path, options):
+    cli_options = {k: v for k, v in options.items() if k != "series"}
+    cols, summary, _ = run_cli(gyro_cli, tmp_path, "gyrocompass", cli_options)
+    if "series" in options:  # a flag: run again with it
+        out = tmp_path / "series.csv"
+        args = [gyro_cli, "gyrocompass", "--out", str(out), "--series"]
+        for k, v in cli_options.items():
+            args += [f"--{k.replace('_', '-')}", str(v)]
+        subprocess.run(args, check=True, capture_output=True)
+        cols = np.genfromtxt(out, delimiter=",", names=True, ndmin=1)
+    py_options = dict(options)
+    if "series" in py_options:
+        py_options["series"] = True
+    r = gyro.gyrocompass(**py_options)
+    assert_identical(cols, r.columns)
+    if "series" not in options:
+        assert_summary(summary, r.summary)
