@@ -1,17 +1,79 @@
 // The gyro command-line tool: one subcommand per model (apps/commands/*.cpp).
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <cerrno>
 #include <iostream>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include "cli/command.hpp"
 #include "cli/config.hpp"
+#include "cli/output.hpp"
 #include "cli/run_control.hpp"
+#include "cli/summary.hpp"
 #include "gyro/errors.hpp"
 #include "gyro/version.hpp"
 
+namespace {
+
+/// A closed standard stream (`2>&-`) would hand its descriptor to the next file opened (the CSV, whose
+/// rows would then mix with the messages): keep 0, 1 and 2 open, on /dev/null if need be.
+void keep_standard_descriptors_open() {
+  for (int fd = 0; fd <= 2; ++fd) {
+    if (::fcntl(fd, F_GETFD) != -1 || errno != EBADF) continue;
+    const int n = ::open("/dev/null", fd == 0 ? O_RDONLY : O_WRONLY);
+    if (n >= 0 && n != fd) {
+      ::dup2(n, fd);
+      ::close(n);
+    }
+  }
+}
+
+/// After parsing, before the run: refuses an option given an empty value (`--beta0 ''`, `--beta0 "$UNSET"`:
+/// CLI11 would read 0 or "not given"), records every option's effective value for the JSON summary, checks
+/// every output path and their collisions (cli/output.hpp) and removes the previous summary.
+/// @throws gyro::InvalidParameter naming the option as typed; gyro::cli::IoError.
+void prepare_run(CLI::App& sub) {
+  using namespace gyro::cli;
+  auto& inputs = run_inputs();
+  inputs.clear();
+  std::vector<OutputPath> outputs;
+  std::string summary;
+  for (const CLI::Option* opt : sub.get_options()) {
+    const std::string name = opt->get_name();
+    if (name.rfind("--", 0) != 0 || name == "--help") continue;
+    const bool flag = opt->get_expected_min() == 0;
+    const auto& results = opt->results();
+    if (!flag)
+      for (const auto& r : results)
+        if (r.empty()) throw gyro::InvalidParameter(name.substr(2), "a value (an empty string is none)", "''");
+    std::optional<std::string> value;
+    if (flag)
+      value = opt->count() > 0 ? "true" : "false";
+    else if (!results.empty())
+      value = results.back();
+    else if (!opt->get_default_str().empty())
+      value = opt->get_default_str();
+    inputs.push_back({name, value});
+    if (std::find(kOutputOptions.begin(), kOutputOptions.end(), name) != kOutputOptions.end() && value &&
+        !value->empty()) {
+      outputs.push_back({name.substr(2), *value});
+      if (name == "--summary") summary = *value;
+    }
+  }
+  validate_outputs(outputs);
+  remove_previous_output(summary);
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   using namespace gyro::cli;
+  keep_standard_descriptors_open();
   CLI::App app{"gyro: simulation and analysis of classical gyroscopic instruments"};
   app.set_version_flag("--version", std::string("gyro ") + gyro::kVersion);
   app.require_subcommand(1, 1);
@@ -56,7 +118,20 @@ int main(int argc, char** argv) {
     if (!sub->parsed()) continue;
     const std::string who = "gyro " + sub->get_name();
     try {
-      return run();
+      prepare_run(*sub);
+      const int status = run();
+      // an output whose last write or close failed in a destructor (cli/output.hpp)
+      if (!pending_io_error().empty()) {
+        std::cerr << who << ": I/O error: " << pending_io_error() << "\n";
+        return kExitIoError;
+      }
+      return status;
+    } catch (const IoError& e) {
+      std::cerr << who << ": I/O error: " << e.what() << "\n";
+      return kExitIoError;
+    } catch (const Interrupted&) {
+      std::cerr << who << ": interrupted\n";
+      return kExitInterrupted;
     } catch (const gyro::InvalidParameter& e) {
       std::cerr << who << ": error: " << e.what() << "\n";
       return kExitBadInput;

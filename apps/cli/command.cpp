@@ -1,5 +1,7 @@
 #include "cli/command.hpp"
 
+#include <signal.h>
+
 #include <csignal>
 
 #include "cli/run_control.hpp"
@@ -22,8 +24,13 @@ extern "C" void on_signal(int) { g_interrupted = 1; }
 }  // namespace
 
 void install_signal_handlers() {
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
+  struct sigaction sa {};
+  sa.sa_handler = on_signal;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = SA_RESTART;  // a write in progress completes; the run stops at its next poll
+  for (int sig : {SIGINT, SIGTERM, SIGHUP}) ::sigaction(sig, &sa, nullptr);
+  // a file-size limit (ulimit -f) fails the write with EFBIG, reported with the file's name (exit 4)
+  std::signal(SIGXFSZ, SIG_IGN);
 }
 bool interrupted() { return g_interrupted != 0; }
 

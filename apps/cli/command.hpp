@@ -10,7 +10,12 @@
 //
 // A run function returns the exit status (0 on success). Bad input is reported by throwing
 // gyro::InvalidParameter (exit 2, message printed by main), a solver failure by letting
-// gyro::SolverError escape (exit 3). `--config FILE` (TOML, keys = option names) is handled by main.
+// gyro::SolverError escape (exit 3), an output that cannot be written by gyro::cli::IoError (exit 4), an
+// interrupt by returning kExitInterrupted (or letting gyro::cli::Interrupted escape: exit 130).
+// `--config FILE` (TOML, keys = option names) is handled by main, and so are the checks before the run:
+// an empty value for any option is refused, every output path (--out, --marks, --summary) is
+// checked and no two may collide, and a previous --summary file is removed (cli/output.hpp). So a run
+// function validates all its options first and writes its outputs (lazily opened) last.
 
 #include <CLI/CLI.hpp>
 #include <functional>
@@ -36,6 +41,7 @@ std::vector<Command>& commands();
 inline constexpr int kExitOk = 0;
 inline constexpr int kExitBadInput = 2;
 inline constexpr int kExitSolverFailure = 3;
+inline constexpr int kExitIoError = 4;  ///< an output could not be written or closed (cli/output.hpp)
 inline constexpr int kExitInterrupted = 130;
 
 }  // namespace gyro::cli

@@ -1,50 +1,35 @@
 #pragma once
 // Streaming CSV output for long runs: a header row, numbers at full precision (max_digits10), and only
-// whole rows ever reach the file, so a run that fails or is interrupted leaves a valid CSV.
+// whole rows ever reach the file, so a run that fails or is interrupted leaves a valid CSV. The file is
+// a RecordFile (cli/output.hpp): opened at its first block (a run refused before its first row leaves an
+// existing file untouched), flushed by whole rows at least once a second, every write and close checked.
 
-#include <fcntl.h>
-#include <unistd.h>
-
-#include <cerrno>
 #include <charconv>
-#include <cstring>
 #include <initializer_list>
 #include <limits>
 #include <span>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
-#include "gyro/errors.hpp"
+#include "cli/output.hpp"
 
 namespace gyro::cli {
 
 class CsvWriter {
  public:
-  /// Opens `path` ("-" = standard output) and writes the header row.
-  /// @throws InvalidParameter naming the path when it cannot be opened.
+  /// The CSV at `path` ("-" = standard output) with its header row; nothing is opened yet (the path was
+  /// checked by main, see cli/output.hpp). `option_name` is kept for the old callers' sake.
   CsvWriter(const std::string& path, std::vector<std::string> columns, std::string option_name = "out")
-      : columns_(std::move(columns)) {
-    if (path == "-") {
-      fd_ = STDOUT_FILENO;
-    } else {
-      fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-      if (fd_ < 0)
-        throw InvalidParameter(option_name, "a writable file", "'" + path + "' (" + std::strerror(errno) + ")");
-      owned_ = true;
-    }
-    for (std::size_t i = 0; i < columns_.size(); ++i) buffer_ += (i ? "," : "") + columns_[i];
-    buffer_ += '\n';
-    flush();
+      : columns_(std::move(columns)), file_(path) {
+    (void)option_name;
+    std::string header;
+    for (std::size_t i = 0; i < columns_.size(); ++i) header += (i ? "," : "") + columns_[i];
+    header += '\n';
+    file_.preamble(header);
   }
   CsvWriter(const CsvWriter&) = delete;
   CsvWriter& operator=(const CsvWriter&) = delete;
-  ~CsvWriter() {
-    try {
-      flush();
-    } catch (...) {
-    }
-    if (owned_) ::close(fd_);
-  }
 
   void row(std::initializer_list<double> values) { row(std::span<const double>(values.begin(), values.size())); }
   void row(const std::vector<double>& values) { row(std::span<const double>(values)); }
@@ -53,39 +38,28 @@ class CsvWriter {
     if (values.size() != columns_.size())
       throw std::logic_error("CsvWriter: row of " + std::to_string(values.size()) + " values for " +
                              std::to_string(columns_.size()) + " columns");
+    line_.clear();
     char num[32];
     for (std::size_t i = 0; i < values.size(); ++i) {
-      if (i) buffer_ += ',';
+      if (i) line_ += ',';
       const auto r = std::to_chars(num, num + sizeof num, values[i], std::chars_format::general,
                                    std::numeric_limits<double>::max_digits10);
-      buffer_.append(num, r.ptr);
+      line_.append(num, r.ptr);
     }
-    buffer_ += '\n';
-    ++rows_;
-    if (buffer_.size() >= kBlock) flush();
+    line_ += '\n';
+    file_.append(line_);
   }
-  /// Writes the buffered rows.
-  void flush() {
-    std::size_t done = 0;
-    while (done < buffer_.size()) {
-      const ssize_t n = ::write(fd_, buffer_.data() + done, buffer_.size() - done);
-      if (n < 0) {
-        if (errno == EINTR) continue;
-        throw std::runtime_error(std::string("writing CSV output failed: ") + std::strerror(errno));
-      }
-      done += static_cast<std::size_t>(n);
-    }
-    buffer_.clear();
-  }
-  long rows() const { return rows_; }
+  /// Writes the buffered rows. @throws IoError naming the file.
+  void flush() { file_.flush(); }
+  /// Writes the buffered rows and closes the file, both checked. @throws IoError naming the file.
+  void close() { file_.close(); }
+  long rows() const { return file_.records(); }
+  std::size_t columns() const { return columns_.size(); }
 
  private:
-  static constexpr std::size_t kBlock = 1 << 16;
   std::vector<std::string> columns_;
-  std::string buffer_;
-  int fd_ = -1;
-  bool owned_ = false;
-  long rows_ = 0;
+  RecordFile file_;
+  std::string line_;
 };
 
 }  // namespace gyro::cli

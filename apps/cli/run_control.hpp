@@ -1,18 +1,107 @@
 #pragma once
-// Interruption (SIGINT / SIGTERM) and the progress bar of long runs.
+// The run-control layer: interruption (SIGINT, SIGTERM, SIGHUP) polled by every long loop, and the progress
+// bar of long runs.
+//
+// A loop that can return stops at its next poll of interrupted() (a solver's observer returns false). Where
+// the loop belongs to the library and offers no stop of its own (the averaged driver's micro-integrations,
+// the Floquet integrations of a grid), InterruptibleDop853Options is given as its driver options: the same
+// DOP853 run, which throws Interrupted at its next output or event once the flag is set. The command catches
+// Interrupted, writes the rows it has, a summary whose status is "interrupted", and exits 130.
 
 #include <unistd.h>
 
 #include <atomic>
 #include <chrono>
 #include <cstdio>
+#include <exception>
+#include <utility>
+
+#include "gyro/ode/dop853.hpp"
 
 namespace gyro::cli {
 
-/// Installs handlers that turn SIGINT/SIGTERM into a flag the run loop polls (called by main).
+/// Installs handlers that turn SIGINT/SIGTERM/SIGHUP into a flag the run loops poll, and ignores SIGXFSZ (a
+/// file-size limit then fails the write, which is reported, instead of killing the run) (called by main).
 void install_signal_handlers();
-/// True once SIGINT or SIGTERM arrived: stop the run at the next output, keep what was written.
+/// True once SIGINT, SIGTERM or SIGHUP arrived: stop the run at the next poll, keep what was written.
 bool interrupted();
+
+/// Thrown by a poll inside a loop that cannot return early; the command catches it (exit 130).
+class Interrupted : public std::exception {
+ public:
+  const char* what() const noexcept override { return "interrupted"; }
+};
+/// Throws Interrupted once the flag is set (grid loops, between macro steps).
+inline void throw_if_interrupted() {
+  if (interrupted()) throw Interrupted();
+}
+
+/// DOP853 options that make a library loop interruptible: `integrate` with them (found by argument-dependent
+/// lookup from the library's generic `integrate(model, t0, x0, t_end, observer, options)` calls) runs
+/// integrate_dop853 unchanged, bit for bit, and throws Interrupted at its start, at each output and at each
+/// event once the flag is set.
+struct InterruptibleDop853Options : Dop853Options {
+  InterruptibleDop853Options() = default;
+  explicit InterruptibleDop853Options(const Dop853Options& o) : Dop853Options(o) {}
+};
+
+namespace detail {
+template <class Observer>
+struct InterruptingObserver {
+  Observer& inner;
+  template <class Scalar, class State>
+  bool operator()(Scalar t, const State& x) {
+    throw_if_interrupted();
+    return gyro::detail::notify_sample(inner, t, x);
+  }
+  template <class E>
+  bool on_event(const E& e) {
+    throw_if_interrupted();
+    return gyro::detail::notify_event(inner, e);
+  }
+};
+}  // namespace detail
+
+template <OdeModel M, class Observer = NoObserver>
+SolveResult<typename M::Scalar, M::kStateSize> integrate(const M& model, typename M::Scalar t0,
+                                                         const typename M::State& x0, typename M::Scalar t_end,
+                                                         Observer&& observer, const InterruptibleDop853Options& opt) {
+  throw_if_interrupted();
+  detail::InterruptingObserver<std::remove_reference_t<Observer>> w{observer};
+  return integrate_dop853(model, t0, x0, t_end, w, static_cast<const Dop853Options&>(opt));
+}
+
+/// A model whose right-hand side polls the interrupt flag and throws Interrupted: a DOP853 run of it stops
+/// within a step even when its steps get tiny between two outputs (a stalled run). DOP853 only: an exception
+/// must not cross the SUNDIALS drivers' C frames. The same arithmetic as the model's, bit for bit.
+template <OdeModel M>
+class InterruptibleModel {
+ public:
+  using Scalar = typename M::Scalar;
+  using State = typename M::State;
+  static constexpr int kStateSize = M::kStateSize;
+  static constexpr int kEventCount = event_count<M>();
+
+  explicit InterruptibleModel(const M& model) : m_(&model) {}
+  void rhs(Scalar t, const State& x, State& dxdt) const {
+    throw_if_interrupted();
+    m_->rhs(t, x, dxdt);
+  }
+  void events(Scalar t, const State& x, Eigen::Matrix<Scalar, kEventCount, 1>& g) const
+    requires HasEvents<M>
+  {
+    m_->events(t, x, g);
+  }
+  int event_direction(int i) const
+    requires HasEvents<M>
+  {
+    return m_->event_direction(i);
+  }
+  const M& model() const { return *m_; }
+
+ private:
+  const M* m_;
+};
 
 /// A progress bar on stderr, drawn only when stderr is a terminal, redrawn at most 5 times a second.
 class Progress {

@@ -1,9 +1,11 @@
 #pragma once
-// The one-screen summary printed at the end of a run, also written as JSON (`--summary FILE`).
+// The one-screen summary printed at the end of a run, also written as JSON (`--summary FILE`): written
+// atomically (cli/output.hpp; main removes any previous file at that path before the run), with the gyro
+// version and the effective value of every option of the run (run_inputs(), filled by main).
 
 #include <cmath>
-#include <fstream>
 #include <iomanip>
+#include <iostream>
 #include <limits>
 #include <ostream>
 #include <sstream>
@@ -12,9 +14,25 @@
 #include <variant>
 #include <vector>
 
+#include <optional>
+
+#include "cli/output.hpp"
 #include "gyro/errors.hpp"
+#include "gyro/version.hpp"
 
 namespace gyro::cli {
+
+/// One option of the run as the JSON summary records it: its name as typed ("--beta0") and its effective
+/// value as text (given on the command line or in --config, else its default; nullopt: no default, not given).
+struct RunInput {
+  std::string option;
+  std::optional<std::string> value;
+};
+/// The run's options (set by main after parsing, before the run).
+inline std::vector<RunInput>& run_inputs() {
+  static std::vector<RunInput> inputs;
+  return inputs;
+}
 
 class Summary {
  public:
@@ -35,12 +53,13 @@ class Summary {
       os << '\n';
     }
   }
-  /// A flat JSON object; non-finite numbers become null.
+  /// A JSON object: "gyro_version", the summary's items (non-finite numbers become null) and "options", an
+  /// object of every option's effective value as text (null: not given, no default).
   std::string json() const {
     std::ostringstream os;
-    os << "{";
+    os << "{\n  \"gyro_version\": " << quote(gyro::kVersion);
     for (std::size_t i = 0; i < items_.size(); ++i) {
-      os << (i ? ",\n  " : "\n  ") << quote(items_[i].first) << ": ";
+      os << ",\n  " << quote(items_[i].first) << ": ";
       std::visit(
           [&](const auto& x) {
             using T = std::decay_t<decltype(x)>;
@@ -57,13 +76,21 @@ class Summary {
           },
           items_[i].second);
     }
-    os << "\n}\n";
+    os << ",\n  \"options\": {";
+    const auto& in = run_inputs();
+    for (std::size_t i = 0; i < in.size(); ++i)
+      os << (i ? ",\n    " : "\n    ") << quote(in[i].option) << ": " << (in[i].value ? quote(*in[i].value) : "null");
+    os << (in.empty() ? "}" : "\n  }") << "\n}\n";
     return os.str();
   }
-  void write_json(const std::string& path) const {
-    std::ofstream f(path);
-    if (!f) throw InvalidParameter("summary", "a writable file", "'" + path + "'");
-    f << json();
+  /// Writes json() to `path` atomically (temporary file + rename; "-": standard output).
+  /// @throws IoError naming the path and the errno text.
+  void write_json(const std::string& path) const { write_file_atomically(path, json()); }
+  /// The value of `key`, if added as a string (the run's "status").
+  std::optional<std::string> text(const std::string& key) const {
+    for (const auto& [k, v] : items_)
+      if (k == key && std::holds_alternative<std::string>(v)) return std::get<std::string>(v);
+    return std::nullopt;
   }
 
  private:
@@ -88,5 +115,26 @@ class Summary {
   }
   std::vector<std::pair<std::string, Value>> items_;
 };
+
+/// A tolerance option: finite, in (0, 1) (with lowest_exclusive false: in [0, 1), an absolute tolerance may be 0).
+/// @throws InvalidParameter naming the option as typed.
+inline void require_tolerance(const std::string& option, double v, bool lowest_exclusive = true) {
+  if (lowest_exclusive)
+    gyro::detail::require_positive(option, v);
+  else
+    gyro::detail::require_non_negative(option, v);
+  if (!(v < 1)) throw InvalidParameter(option, "a tolerance < 1", gyro::detail::format_value(v));
+}
+
+/// The end of a run: the summary's "status" (completed or interrupted), printed on stderr under
+/// "gyro COMMAND summary:", written as JSON to `json_path` (if not empty). Returns the exit status: 0, or 130
+/// when `stopped`. @throws IoError when the JSON cannot be written.
+inline int finish_run(const std::string& command, Summary& s, bool stopped, const std::string& json_path) {
+  s.add("status", stopped ? "interrupted" : "completed");
+  std::cerr << "gyro " << command << " summary:\n";
+  s.print(std::cerr);
+  if (!json_path.empty()) s.write_json(json_path);
+  return stopped ? 130 : 0;
+}
 
 }  // namespace gyro::cli

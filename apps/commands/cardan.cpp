@@ -33,7 +33,7 @@ struct Options {
   std::string push;  // default: compensating (direct), released (averaged)
   std::optional<double> chi1, chi2;
   std::optional<double> t_end, revolutions;
-  double dt_out = 0;  // 0: chosen from the span
+  std::optional<double> dt_out;  // not given: chosen from the span
   double rtol = 1e-10, atol = 1e-12;
   std::string driver = "auto";
   std::string out = "-", marks, summary;
@@ -45,6 +45,16 @@ struct Options {
   int micro_cycles = 3;
   std::string curve;  // --curve: kinematic, potential or energy (empty: a run of the equations of motion)
 };
+
+/// Stops a run whose state stopped being finite (DOP853 accepts NaN steps: its error test is false for NaN),
+/// as a solver failure naming the time (exit 3).
+template <class State>
+void require_finite_state(double t, const State& x) {
+  if (!x.allFinite())
+    throw gyro::SolverError("the run", "a non-finite state", t,
+                            "the state is not finite at this output (tolerances too loose, or the parameters "
+                            "beyond the model's range)");
+}
 
 /// A number as the user would type it: the shortest decimal that reads back as the same double.
 std::string typed(double v) {
@@ -73,13 +83,14 @@ int run_curve(const Options& o, const CardanGyro<double>& gyro, const CardanInit
   s.add("beta0 [rad]", o.beta0);
   s.add("return time T = 2pi/(omega Phi0) [s]", gyro.return_time());
   long rows = 0;
+  bool stopped = false;
   if (o.curve == "kinematic" || o.curve == "potential") {
     // the span: --t-end or --revolutions as given, else one return time T of the kinematic trajectory
     const double span = o.t_end ? *o.t_end
                         : o.revolutions ? *o.revolutions * 2 * std::numbers::pi / par.omega
                                         : gyro.return_time();
     gyro::detail::require_positive("t-end", span);
-    const double dt_out = o.dt_out > 0 ? o.dt_out : span / 1000;
+    const double dt_out = o.dt_out.value_or(span / 1000);
     gyro::detail::require_positive("dt-out", dt_out);
     gyro::Dop853Options dop;
     dop.tolerances = tol;
@@ -93,10 +104,13 @@ int run_curve(const Options& o, const CardanGyro<double>& gyro, const CardanInit
       const auto r = gyro::integrate_dop853(
           model, 0.0, x0, span,
           [&](double t, const Eigen::Vector2d& x) {
+            require_finite_state(t, x);
             csv.row({t, x[0], x[1]});
             drift = std::max(drift, std::abs(model.first_integral(t, x) - I0));
+            return !gyro::cli::interrupted();
           },
           dop);
+      stopped = r.termination != gyro::Termination::reached_end;
       s.add("t_end [s]", r.t);
       s.add(std::string("max |") + invariant + " - its start value|", drift);
       s.add("steps", r.stats.steps);
@@ -108,6 +122,7 @@ int run_curve(const Options& o, const CardanGyro<double>& gyro, const CardanInit
       s.add("schedule", "alpha_dot = omega F_beta/(Omega D), beta_dot = -omega F_alpha/(Omega D), D = cos beta + mu p/2");
       trace(pot, "F/Omega");
     }
+    csv.close();
     rows = csv.rows();
   } else if (o.curve == "energy") {
     std::vector<gyro::Point2> pts;
@@ -129,42 +144,57 @@ int run_curve(const Options& o, const CardanGyro<double>& gyro, const CardanInit
     }
     gyro::cli::CsvWriter csv(o.out, {"alpha", "beta"});
     for (const auto& q : pts) csv.row({q[0], q[1]});
+    csv.close();
     rows = csv.rows();
     s.add("points", static_cast<long>(pts.size()));
   } else {
     throw gyro::InvalidParameter("curve", "kinematic, potential or energy", "'" + o.curve + "'");
   }
   s.add("rows written", rows);
-  s.add("status", "completed");
-  std::cerr << "gyro cardan summary:\n";
-  s.print(std::cerr);
-  if (!o.summary.empty()) s.write_json(o.summary);
-  return gyro::cli::kExitOk;
+  return gyro::cli::finish_run("cardan", s, stopped, o.summary);
 }
 
 /// `--driver averaged`: the marked-point averaging driver (include/gyro/analysis/marked_point_averaging.hpp).
 int run_averaged(const Options& o, const CardanGyro<double>& gyro, const CardanInitial& ic, double t_end) {
-  gyro::AveragingOptions ao;
+  // the micro-integrations poll the interrupt flag (cli/run_control.hpp): Interrupted escapes the driver
+  gyro::BasicAveragingOptions<gyro::cli::InterruptibleDop853Options> ao;
   if (o.macro == "paper")
-    ao.macro = gyro::AveragingOptions::Macro::paper;
+    ao.macro = gyro::AveragingMacro::paper;
   else if (o.macro != "adaptive")
     throw gyro::InvalidParameter("macro", "paper or adaptive", "'" + o.macro + "'");
   ao.t1_periods = o.t1_periods;
   ao.micro_cycles = o.micro_cycles;
+  gyro::cli::require_tolerance("macro-tol", o.macro_tol);
   ao.macro_tol = o.macro_tol;
   ao.fit_degree = std::min(3, o.micro_cycles);
-  gyro::Dop853Options micro;
-  gyro::detail::require_positive("micro-tol", o.micro_tol);
+  gyro::cli::InterruptibleDop853Options micro;
+  gyro::cli::require_tolerance("micro-tol", o.micro_tol);
   micro.tolerances.rtol = micro.tolerances.atol = o.micro_tol;
   micro.max_steps = o.max_steps;
   ao.micro = micro;
-  // open the outputs before the run, so a bad path fails first
+  ao.validate();  // every option before any output (the outputs open at their first row)
   gyro::cli::CsvWriter csv(o.out, {"t", "alpha", "beta", "alpha_dot", "beta_dot", "first_integral_residual"});
   std::unique_ptr<gyro::cli::CsvWriter> marks;
   if (!o.marks.empty())
     marks = std::make_unique<gyro::cli::CsvWriter>(o.marks, std::vector<std::string>{"t", "alpha", "beta", "kind", "F"},
                                                    "marks");
-  const auto res = gyro::marked_point_average(gyro, ic, t_end, ao);
+  gyro::AveragingResult res;
+  try {
+    res = gyro::marked_point_average(gyro, ic, t_end, ao);
+  } catch (const gyro::cli::Interrupted&) {
+    // marked_point_average returns its macro points only when it completes (it has no hook to stream them):
+    // an interrupted run keeps the CSV headers and reports where it was
+    csv.close();
+    if (marks) marks->close();
+    std::cerr << "gyro cardan: interrupted (the averaged driver's rows are written when it completes)\n";
+    gyro::cli::Summary s;
+    s.add("model", "cardan gyro (seed 000), marked-point averaging (section 5)");
+    s.add("scenario", o.scenario);
+    s.add("driver", "averaged (" + o.macro + " macro step; micro: dop853)");
+    s.add("t_end [s]", t_end);
+    s.add("rows written", csv.rows());
+    return gyro::cli::finish_run("cardan", s, true, o.summary);
+  }
   const double E0 = gyro.first_integral(0, ic.state(gyro));
   const auto row = [&](double t, double a, double b, double ad, double bd) {
     csv.row({t, a, b, ad, bd, gyro.first_integral(t, CardanGyro<double>::State(a, b, ad, bd)) - E0});
@@ -177,7 +207,9 @@ int run_averaged(const Options& o, const CardanGyro<double>& gyro, const CardanI
     all.insert(all.end(), res.second_kind.begin(), res.second_kind.end());
     std::sort(all.begin(), all.end(), [](const auto& x, const auto& y) { return x.t < y.t; });
     for (const auto& m : all) marks->row({m.t, m.alpha, m.beta, static_cast<double>(static_cast<int>(m.kind)), m.F});
+    marks->close();
   }
+  csv.close();
   gyro::cli::Summary s;
   s.add("model", "cardan gyro (seed 000), marked-point averaging (section 5)");
   s.add("scenario", o.scenario);
@@ -202,11 +234,7 @@ int run_averaged(const Options& o, const CardanGyro<double>& gyro, const CardanI
   s.add("fallback", res.fallback.empty() ? "none" : res.fallback);
   s.add("rows written", csv.rows());
   s.add("wall time [s]", res.wall_seconds);
-  s.add("status", "completed");
-  std::cerr << "gyro cardan summary:\n";
-  s.print(std::cerr);
-  if (!o.summary.empty()) s.write_json(o.summary);
-  return gyro::cli::kExitOk;
+  return gyro::cli::finish_run("cardan", s, false, o.summary);
 }
 
 int run(const Options& o) {
@@ -235,10 +263,14 @@ int run(const Options& o) {
     t_end = *o.revolutions * 2 * std::numbers::pi / par.omega;
   }
   gyro::detail::require_positive("t-end", t_end);
-  const double dt_out = o.dt_out > 0 ? o.dt_out : t_end / 1000;
+  if (o.dt_out) gyro::detail::require_positive("dt-out", *o.dt_out);  // nan, -1, 0 are refused, not the default
+  const double dt_out = o.dt_out.value_or(t_end / 1000);
   gyro::detail::require_positive("dt-out", dt_out);
+  if (o.max_steps < 1) throw gyro::InvalidParameter("max-steps", "an integer >= 1", std::to_string(o.max_steps));
 
   gyro::Tolerances tol;
+  gyro::cli::require_tolerance("rtol", o.rtol);
+  gyro::cli::require_tolerance("atol", o.atol, false);
   tol.rtol = o.rtol;
   tol.atol = o.atol;
   tol.validate(4);
@@ -248,7 +280,10 @@ int run(const Options& o) {
   const std::string driver = o.driver == "auto" ? "dop853" : o.driver;
   gyro::cli::DriverOptions dopt = gyro::cli::driver_options(driver, tol);
   gyro::cli::set_output(dopt, gyro::OutputSchedule::uniform(dt_out));
-  std::visit([&](auto& d) { d.max_steps = o.max_steps; }, dopt);
+  std::visit([&](auto& d) {
+    d.max_steps = o.max_steps;
+    d.validate(4);  // every option before any output
+  }, dopt);
 
   const double E0 = gyro.first_integral(0, x0);
   gyro::cli::CsvWriter csv(o.out, {"t", "alpha", "beta", "alpha_dot", "beta_dot", "first_integral_residual"});
@@ -259,10 +294,13 @@ int run(const Options& o) {
   gyro::cli::Progress progress(0, t_end);
   long n_first = 0, n_second = 0;
   double t_last = 0;
+  CardanGyro<double>::State x_last = x0;
   auto observer = gyro::observe(
       [&](double t, const CardanGyro<double>::State& x) {
+        require_finite_state(t, x);
         csv.row({t, x[0], x[1], x[2], x[3], gyro.first_integral(t, x) - E0});
         t_last = t;
+        x_last = x;
         progress.update(t);
         return !gyro::cli::interrupted();
       },
@@ -275,16 +313,33 @@ int run(const Options& o) {
 
   gyro::SolveResult<double, 4> res{};
   try {
-    if (marks)
-      res = gyro::cli::integrate(gyro::marked_point_events(gyro), 0.0, x0, t_end, observer, dopt);
-    else
-      res = gyro::cli::integrate(gyro, 0.0, x0, t_end, observer, dopt);
+    // DOP853 polls the interrupt flag at every right-hand side (a run whose steps stall between outputs
+    // stops too); the SUNDIALS drivers at every output
+    const auto* dop = std::get_if<gyro::Dop853Options>(&dopt);
+    if (marks) {
+      const auto model = gyro::marked_point_events(gyro);
+      res = dop ? gyro::integrate_dop853(gyro::cli::InterruptibleModel(model), 0.0, x0, t_end, observer, *dop)
+                : gyro::cli::integrate(model, 0.0, x0, t_end, observer, dopt);
+    } else {
+      res = dop ? gyro::integrate_dop853(gyro::cli::InterruptibleModel(gyro), 0.0, x0, t_end, observer, *dop)
+                : gyro::cli::integrate(gyro, 0.0, x0, t_end, observer, dopt);
+    }
+  } catch (const gyro::cli::Interrupted&) {
+    // stopped inside a step: the rows up to the last output are kept
+    progress.finish();
+    res.t = t_last;
+    res.x = x_last;
+    res.termination = gyro::Termination::observer_stop;
   } catch (const gyro::SolverError&) {
     progress.finish();
+    csv.close();
+    if (marks) marks->close();
     std::cerr << "gyro cardan: run stopped at t = " << t_last << " s; " << csv.rows() << " complete rows written\n";
     throw;
   }
   progress.finish();
+  csv.close();
+  if (marks) marks->close();
 
   const double A = gyro.nutation_frequency(par.Omega > 0 ? o.beta0 : o.beta0);
   gyro::cli::Summary s;
@@ -309,12 +364,8 @@ int run(const Options& o) {
   s.add("rows written", csv.rows());
   s.add("wall time [s]", res.stats.wall_seconds);
   const bool stopped = res.termination != gyro::Termination::reached_end;
-  s.add("status", stopped ? "interrupted" : "completed");
   std::cerr << (stopped ? "gyro cardan: interrupted at t = " + std::to_string(res.t) + " s\n" : "");
-  std::cerr << "gyro cardan summary:\n";
-  s.print(std::cerr);
-  if (!o.summary.empty()) s.write_json(o.summary);
-  return stopped ? gyro::cli::kExitInterrupted : gyro::cli::kExitOk;
+  return gyro::cli::finish_run("cardan", s, stopped, o.summary);
 }
 
 const bool registered = gyro::cli::register_command(
