@@ -16,6 +16,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "cli/command.hpp"
@@ -74,33 +75,45 @@ int run_trajectory(const Options& o, const gyro::GyrocompassParams<double>& prm)
     gyro::detail::require_finite("x" + std::to_string(i + 1) + "-0", x0[i]);
   }
   gyro::Dop853Options d;
+  if (o.atol) gyro::cli::require_tolerance("atol", *o.atol, false);
   d.tolerances.rtol = o.rtol;
   d.tolerances.atol = o.atol.value_or(1e-14);
   d.tolerances.validate(4);
   d.output = gyro::OutputSchedule::uniform(dt_out);
+  d.validate(4);  // every option before any output
 
   gyro::cli::CsvWriter csv(o.out, {"t", "x1", "x2", "x3", "x4"});
   gyro::cli::Progress progress(0, t_end);
   double t_last = 0;
+  gyro::Gyrocompass<double>::State x_last = x0;
   gyro::SolveResult<double, 4> res{};
   try {
+    // the right-hand side polls the interrupt flag: a run whose steps stall between outputs stops too
     res = gyro::integrate_dop853(
-        model, 0.0, x0, t_end,
+        gyro::cli::InterruptibleModel(model), 0.0, x0, t_end,
         [&](double t, const gyro::Gyrocompass<double>::State& x) {
+          if (!x.allFinite())
+            throw gyro::SolverError("the run", "a non-finite state", t, "the state is not finite at this output");
           csv.row({t, x[0], x[1], x[2], x[3]});
           t_last = t;
+          x_last = x;
           progress.update(t);
           return !gyro::cli::interrupted();
         },
         d);
+  } catch (const gyro::cli::Interrupted&) {
+    res.t = t_last;
+    res.x = x_last;
+    res.termination = gyro::Termination::observer_stop;
   } catch (const gyro::SolverError&) {
     progress.finish();
+    csv.close();
     std::cerr << "gyro gyrocompass: run stopped at t = " << t_last << " s; " << csv.rows()
               << " complete rows written\n";
     throw;
   }
   progress.finish();
-  csv.flush();
+  csv.close();
   gyro::cli::Summary s;
   s.add("model", "double-rotor gyrocompass in a circulation (seed 001, eq. 2.1), trajectory");
   s.add("g", prm.g);
@@ -114,12 +127,8 @@ int run_trajectory(const Options& o, const gyro::GyrocompassParams<double>& prm)
   s.add("rejected steps", res.stats.error_test_failures);
   s.add("rows written", csv.rows());
   const bool stopped = res.termination != gyro::Termination::reached_end;
-  s.add("status", stopped ? "interrupted" : "completed");
   std::cerr << (stopped ? "gyro gyrocompass: interrupted at t = " + std::to_string(res.t) + " s\n" : "");
-  std::cerr << "gyro gyrocompass summary:\n";
-  s.print(std::cerr);
-  if (!o.summary.empty()) s.write_json(o.summary);
-  return stopped ? gyro::cli::kExitInterrupted : gyro::cli::kExitOk;
+  return gyro::cli::finish_run("gyrocompass", s, stopped, o.summary);
 }
 
 int run_gyrocompass(const Options& o) {
@@ -142,7 +151,7 @@ int run_gyrocompass(const Options& o) {
     base = gyro::Gyrocompass<double>::params_of(ph);
   }
   (void)gyro::Gyrocompass<double>(base);  // validates before anything is written
-  gyro::detail::require_positive("rtol", o.rtol);
+  gyro::cli::require_tolerance("rtol", o.rtol);
   if (o.t_end) return run_trajectory(o, base);
   // the trajectory's own options, named as typed, mean nothing to the stability analysis
   const auto trajectory_only = [](const char* name, bool given) {
@@ -175,12 +184,13 @@ int run_gyrocompass(const Options& o) {
         q.p = p, q.mu = mu, q.omega = w;
         pts.push_back(q);
       }
-  gyro::FloquetOptions fopt;
-  gyro::Dop853Options d;
+  // the Floquet integrations poll the interrupt flag (cli/run_control.hpp): Interrupted escapes the library
+  gyro::BasicFloquetOptions<gyro::cli::InterruptibleDop853Options> fopt;
+  gyro::cli::InterruptibleDop853Options d;
   d.tolerances.rtol = o.rtol;
   d.tolerances.atol = o.rtol * 1e-2;
+  d.validate(16);
   fopt.driver = d;
-  const auto results = gyro::stability_points(pts, o.threads, fopt);
 
   std::vector<std::string> cols{"omega", "mu", "a", "b", "abs_lambda_max", "stable"};
   for (int i = 1; i <= 4; ++i) {
@@ -192,7 +202,25 @@ int run_gyrocompass(const Options& o) {
     for (const char* c : {"a_paper", "b_paper", "a_corrected", "b_corrected"}) cols.emplace_back(c);
   gyro::cli::CsvWriter csv(o.out, cols);
   long unstable = 0, missed_by_41 = 0;
-  for (const auto& r : results) {
+  // the grid in chunks of a few points per thread, streamed: rows reach the CSV as the grid goes, and an
+  // interrupt stops it after the chunk in progress's integrations (each polls the flag)
+  const unsigned threads = o.threads ? o.threads : std::max(1u, std::thread::hardware_concurrency());
+  const std::size_t chunk = 4 * static_cast<std::size_t>(threads);
+  std::vector<gyro::StabilityPoint> results;
+  bool stopped = false;
+  for (std::size_t k0 = 0; k0 < pts.size() && !stopped; k0 += chunk) {
+    std::vector<gyro::StabilityPoint> part;
+    try {
+      gyro::cli::throw_if_interrupted();
+      const std::vector<gyro::GyrocompassParams<double>> sub(
+          pts.begin() + static_cast<std::ptrdiff_t>(k0),
+          pts.begin() + static_cast<std::ptrdiff_t>(std::min(pts.size(), k0 + chunk)));
+      part = gyro::stability_points(sub, o.threads, fopt);
+    } catch (const gyro::cli::Interrupted&) {
+      stopped = true;
+      break;
+    }
+  for (const auto& r : part) {
     const bool st = r.stability == gyro::Stability::stable;
     unstable += !st;
     missed_by_41 += !st && r.criterion_41;
@@ -208,15 +236,17 @@ int run_gyrocompass(const Options& o) {
       row.insert(row.end(), {pa.a, pa.b, co.a, co.b});
     }
     csv.row(row);
+    results.push_back(r);
   }
-  csv.flush();
+  }
+  csv.close();
 
   gyro::cli::Summary s;
   s.add("model", "double-rotor gyrocompass in a circulation (seed 001, eq. 2.1)");
   s.add("g", base.g);
   s.add("nu [rad/s]", base.nu);
   s.add("points", long(results.size()));
-  if (results.size() == 1) {
+  if (results.size() == 1 && pts.size() == 1) {
     s.add("p [rad/s]", base.p);
     s.add("mu", base.mu);
     s.add("omega [rad/s]", base.omega);
@@ -227,11 +257,12 @@ int run_gyrocompass(const Options& o) {
   s.add("unstable points", unstable);
   s.add("unstable points that (4.1) calls stable", missed_by_41);
 
-  if (o.resonances) {
+  if (o.resonances && !stopped) {
     // tongues along the scanned axis (omega-range, else p-range, else omega in [0.2, 3] x the base omega)
     const double xtol = 1e-10;
     std::vector<gyro::UnstableInterval> t;
     std::string axis = "omega";
+    try {
     if (p_axis && !omega_axis) {
       axis = "p";
       t = gyro::tongues_in_p(base, *p_axis, xtol * base.omega, fopt);
@@ -249,11 +280,19 @@ int run_gyrocompass(const Options& o) {
       std::cerr << "  [" << x.lo << ", " << x.hi << "]  width " << x.width() << "  " << gyro::to_string(x.kind)
                 << "  max|lambda| " << x.max_abs_multiplier << " at " << x.at << "\n";
     s.add("tongues found", long(t.size()));
+    } catch (const gyro::cli::Interrupted&) {
+      stopped = true;
+    }
   }
+  if (stopped) std::cerr << "gyro gyrocompass: interrupted after " << results.size() << " of " << pts.size()
+                         << " points\n";
+  // a completed grid's summary has no "status" (python/src/gyrocompass.cpp reproduces its keys); an
+  // interrupted one says so
+  if (stopped) s.add("status", "interrupted");
   std::cerr << "gyro gyrocompass summary:\n";
   s.print(std::cerr);
   if (!o.summary.empty()) s.write_json(o.summary);
-  return gyro::cli::kExitOk;
+  return stopped ? gyro::cli::kExitInterrupted : gyro::cli::kExitOk;
 }
 
 const bool registered_gyrocompass = gyro::cli::register_command(
