@@ -151,8 +151,9 @@ inline int write_all(int fd, const char* data, std::size_t size, std::size_t& wr
 /// An output file of whole records (CSV rows, NMEA sentences). Not opened until its first block is written
 /// (or close()), so a run that fails before its first record leaves an existing file as it was. Records are
 /// buffered and written in blocks of whole records, at least once a second while records come; a write that
-/// fails part-way is rolled back to the last whole block (truncated, for a regular file), so the file holds
-/// whole records only. Every write and the close are checked (IoError). Not thread-safe.
+/// fails part-way is rolled back to the last whole record it wrote (a regular file is truncated there; a pipe
+/// or a terminal cannot be), so the file holds whole records only. Every write and the close are checked
+/// (IoError). Not thread-safe.
 class RecordFile {
  public:
   explicit RecordFile(std::string path) : path_(std::move(path)), exceptions_(std::uncaught_exceptions()) {}
@@ -192,9 +193,13 @@ class RecordFile {
     const int err = detail::write_all(fd_, buffer_.data(), buffer_.size(), written);
     if (err != 0) {
       failed_ = true;
-      // roll back the part of the block that did reach the file (a file-size limit, a full disk)
-      if (written > 0 && owned_ && ::ftruncate(fd_, static_cast<off_t>(committed_)) == 0)
-        (void)::lseek(fd_, static_cast<off_t>(committed_), SEEK_SET);
+      // roll back the part of a record that did reach the file (a file-size limit, a full disk): the file
+      // ends with the last whole record written
+      if (written > 0 && owned_) {
+        const auto nl = std::string_view(buffer_.data(), written).rfind('\n');
+        const std::size_t keep = nl == std::string_view::npos ? 0 : nl + 1;
+        if (::ftruncate(fd_, static_cast<off_t>(committed_ + keep)) == 0) committed_ += keep;
+      }
       if (owned_) ::close(fd_);
       fd_ = -1;
       throw IoError(path_, "writing", err);
