@@ -77,6 +77,7 @@ OutputPlan output_plan(const Options& o) {
                                  "'-'");
   const double ratio = o.dt_out * o.nmea_rate;  // sentence periods per CSV row
   const auto whole = [](double x, long& n) {
+    if (!(x < 1e12)) return false;  // lround's range; no run has that many outputs per row or rows per output
     n = std::lround(x);
     return n >= 1 && std::abs(x - double(n)) <= 1e-9 * x;
   };

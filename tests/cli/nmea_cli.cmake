@@ -34,3 +34,5 @@ gyro_cli_test("nmea: --nmea with --estimate-delta is rejected" 2 "nmea: expected
               -- ${GYRO} horizon --estimate-delta ${OUT}/horizon_malformed.csv --latitude-deg 60 --nmea ${OUT}/x.nmea)
 gyro_cli_test("nmea: a malformed rate names the option" 2 "--nmea-rate = abc"
               -- ${GYRO} horizon --nmea ${OUT}/x.nmea --nmea-rate abc)
+gyro_cli_test("nmea: an absurd rate is refused, not overflowed" 2 "nmea-rate: expected a rate with dt-out x rate .*, got 1e\\+300"
+              -- ${GYRO} horizon --t-end 10 --nmea ${OUT}/x.nmea --nmea-rate 1e300 --out ${OUT}/x.csv)
