@@ -36,10 +36,43 @@ inline void throw_if_interrupted() {
   if (interrupted()) throw Interrupted();
 }
 
+/// A model whose right-hand side polls the interrupt flag and throws Interrupted: a DOP853 run of it stops
+/// within a step even when its steps get tiny between two outputs (a stalled run). DOP853 only: an exception
+/// must not cross the SUNDIALS drivers' C frames. The same arithmetic as the model's, bit for bit.
+template <OdeModel M>
+class InterruptibleModel {
+ public:
+  using Scalar = typename M::Scalar;
+  using State = typename M::State;
+  static constexpr int kStateSize = M::kStateSize;
+  static constexpr int kEventCount = event_count<M>();
+  static constexpr bool kExpensiveRhs = requires { requires M::kExpensiveRhs; };
+
+  explicit InterruptibleModel(const M& model) : m_(&model) {}
+  void rhs(Scalar t, const State& x, State& dxdt) const {
+    throw_if_interrupted();
+    m_->rhs(t, x, dxdt);
+  }
+  void events(Scalar t, const State& x, Eigen::Matrix<Scalar, kEventCount, 1>& g) const
+    requires HasEvents<M>
+  {
+    m_->events(t, x, g);
+  }
+  int event_direction(int i) const
+    requires HasEvents<M>
+  {
+    return m_->event_direction(i);
+  }
+  const M& model() const { return *m_; }
+
+ private:
+  const M* m_;
+};
+
 /// DOP853 options that make a library loop interruptible: `integrate` with them (found by argument-dependent
 /// lookup from the library's generic `integrate(model, t0, x0, t_end, observer, options)` calls) runs
-/// integrate_dop853 unchanged, bit for bit, and throws Interrupted at its start, at each output and at each
-/// event once the flag is set.
+/// integrate_dop853 unchanged, bit for bit, on InterruptibleModel(model): it throws Interrupted at its start,
+/// at each right-hand side, output and event once the flag is set.
 struct InterruptibleDop853Options : Dop853Options {
   InterruptibleDop853Options() = default;
   explicit InterruptibleDop853Options(const Dop853Options& o) : Dop853Options(o) {}
@@ -68,40 +101,8 @@ SolveResult<typename M::Scalar, M::kStateSize> integrate(const M& model, typenam
                                                          Observer&& observer, const InterruptibleDop853Options& opt) {
   throw_if_interrupted();
   detail::InterruptingObserver<std::remove_reference_t<Observer>> w{observer};
-  return integrate_dop853(model, t0, x0, t_end, w, static_cast<const Dop853Options&>(opt));
+  return integrate_dop853(InterruptibleModel<M>(model), t0, x0, t_end, w, static_cast<const Dop853Options&>(opt));
 }
-
-/// A model whose right-hand side polls the interrupt flag and throws Interrupted: a DOP853 run of it stops
-/// within a step even when its steps get tiny between two outputs (a stalled run). DOP853 only: an exception
-/// must not cross the SUNDIALS drivers' C frames. The same arithmetic as the model's, bit for bit.
-template <OdeModel M>
-class InterruptibleModel {
- public:
-  using Scalar = typename M::Scalar;
-  using State = typename M::State;
-  static constexpr int kStateSize = M::kStateSize;
-  static constexpr int kEventCount = event_count<M>();
-
-  explicit InterruptibleModel(const M& model) : m_(&model) {}
-  void rhs(Scalar t, const State& x, State& dxdt) const {
-    throw_if_interrupted();
-    m_->rhs(t, x, dxdt);
-  }
-  void events(Scalar t, const State& x, Eigen::Matrix<Scalar, kEventCount, 1>& g) const
-    requires HasEvents<M>
-  {
-    m_->events(t, x, g);
-  }
-  int event_direction(int i) const
-    requires HasEvents<M>
-  {
-    return m_->event_direction(i);
-  }
-  const M& model() const { return *m_; }
-
- private:
-  const M* m_;
-};
 
 /// A progress bar on stderr, drawn only when stderr is a terminal, redrawn at most 5 times a second.
 class Progress {
