@@ -83,7 +83,7 @@ gyro_interrupt_test("interrupt: cardan with --marks, a CVODE run" INT 1.2 6 ${OU
 # the flag at every right-hand side)
 gyro_interrupt_test("interrupt: cardan, a run stalled between outputs" INT 1.0 6 ${OUT}/int-stall.csv ${OUT}/int-stall.json
                     ${GYRO} cardan --beta0 1.5707963267948963 --out ${OUT}/int-stall.csv --summary ${OUT}/int-stall.json)
-# the README's issue command: 100 sidereal days averaged (15 s uninterrupted)
+# the issue's command: 100 sidereal days averaged (15 s uninterrupted)
 gyro_interrupt_test("interrupt: cardan --driver averaged" INT 0.7 6 ${OUT}/int-avg.csv ${OUT}/int-avg.json
                     ${GYRO} cardan --scenario earth --driver averaged --t-end 8616400 --out ${OUT}/int-avg.csv
                     --summary ${OUT}/int-avg.json)
