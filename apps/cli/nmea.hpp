@@ -11,19 +11,13 @@
 // and marks the sentence not valid (THS mode V, ROT status V; HDT has no status and only the empty field).
 // These sentences carry no time: the writer emits them at the simulation times the caller chooses.
 
-#include <fcntl.h>
-#include <unistd.h>
-
-#include <cerrno>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
-#include <cstring>
-#include <stdexcept>
 #include <string>
 #include <string_view>
 
-#include "gyro/errors.hpp"
+#include "cli/output.hpp"
 
 namespace gyro::cli::nmea {
 
@@ -84,55 +78,21 @@ inline std::string rot(double deg_per_min) {
   return sentence("HEROT," + r + "," + (r.empty() ? "V" : "A"));
 }
 
-/// Writes sentences to a file or standard output ("-"), whole sentences only (buffered, written in blocks of
-/// whole sentences and on flush), so a run that fails or is interrupted leaves only complete sentences.
+/// Sentences to a file or standard output ("-"), through the CLI's output layer (cli/output.hpp: opened at the
+/// first block, whole sentences only, flushed at least once a second, every write and close checked: IoError).
+/// The path is checked before the run by the caller (validate_outputs).
 class Writer {
  public:
-  /// @throws InvalidParameter naming `option_name` when the file cannot be opened.
-  explicit Writer(const std::string& path, std::string_view option_name = "nmea") {
-    if (path == "-") {
-      fd_ = STDOUT_FILENO;
-    } else {
-      fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-      if (fd_ < 0)
-        throw InvalidParameter(option_name, "a writable file", "'" + path + "' (" + std::strerror(errno) + ")");
-      owned_ = true;
-    }
-  }
-  Writer(const Writer&) = delete;
-  Writer& operator=(const Writer&) = delete;
-  ~Writer() {
-    try {
-      flush();
-    } catch (...) {
-    }
-    if (owned_) ::close(fd_);
-  }
-  void write(const std::string& s) {
-    buffer_ += s;
-    ++sentences_;
-    if (buffer_.size() >= kBlock) flush();
-  }
-  void flush() {
-    std::size_t done = 0;
-    while (done < buffer_.size()) {
-      const ssize_t n = ::write(fd_, buffer_.data() + done, buffer_.size() - done);
-      if (n < 0) {
-        if (errno == EINTR) continue;
-        throw std::runtime_error(std::string("writing NMEA output failed: ") + std::strerror(errno));
-      }
-      done += static_cast<std::size_t>(n);
-    }
-    buffer_.clear();
-  }
-  long sentences() const { return sentences_; }
+  explicit Writer(const std::string& path) : file_(path) {}
+  void write(const std::string& sentence) { file_.append(sentence); }
+  /// Writes the buffered sentences. @throws IoError naming the file.
+  void flush() { file_.flush(); }
+  /// Writes the buffered sentences and closes the file, both checked. @throws IoError naming the file.
+  void close() { file_.close(); }
+  long sentences() const { return file_.records(); }
 
  private:
-  static constexpr std::size_t kBlock = 1 << 16;
-  int fd_ = -1;
-  bool owned_ = false;
-  std::string buffer_;
-  long sentences_ = 0;
+  RecordFile file_;
 };
 
 }  // namespace gyro::cli::nmea

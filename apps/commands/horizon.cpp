@@ -10,11 +10,13 @@
 #include <memory>
 #include <numbers>
 #include <string>
+#include <vector>
 
 #include "cli/azimuth_record.hpp"
 #include "cli/command.hpp"
 #include "cli/csv.hpp"
 #include "cli/nmea.hpp"
+#include "cli/output.hpp"
 #include "cli/run_control.hpp"
 #include "cli/summary.hpp"
 #include "gyro/analysis/horizon_analysis.hpp"
@@ -75,6 +77,11 @@ OutputPlan output_plan(const Options& o) {
   if (o.nmea == "-" && o.out == "-")
     throw gyro::InvalidParameter("nmea", "a file, or --out FILE, when the CSV goes to standard output (--out -)",
                                  "'-'");
+  // main checks --out and --summary (cli/output.hpp kOutputOptions); --nmea here, with its collisions
+  std::vector<gyro::cli::OutputPath> outs{{"out", o.out}};
+  if (!o.summary.empty()) outs.push_back({"summary", o.summary});
+  outs.push_back({"nmea", o.nmea});
+  gyro::cli::validate_outputs(outs);
   const double ratio = o.dt_out * o.nmea_rate;  // sentence periods per CSV row
   const auto whole = [](double x, long& n) {
     if (!(x < 1e12)) return false;  // lround's range; no run has that many outputs per row or rows per output
@@ -239,7 +246,7 @@ int run(const Options& o) {
   }
   progress.finish();
   csv.flush();
-  if (nmea) nmea->flush();
+  if (nmea) nmea->close();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   const bool stopped = gyro::cli::interrupted() && t_last < o.t_end;
 

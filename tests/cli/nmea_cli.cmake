@@ -36,3 +36,10 @@ gyro_cli_test("nmea: a malformed rate names the option" 2 "--nmea-rate = abc"
               -- ${GYRO} horizon --nmea ${OUT}/x.nmea --nmea-rate abc)
 gyro_cli_test("nmea: an absurd rate is refused, not overflowed" 2 "nmea-rate: expected a rate with dt-out x rate .*, got 1e\\+300"
               -- ${GYRO} horizon --t-end 10 --nmea ${OUT}/x.nmea --nmea-rate 1e300 --out ${OUT}/x.csv)
+gyro_cli_test("nmea: --nmea on the --out file is refused" 2 "nmea: expected an output of its own \\(--out already writes '${OUT}/nmea5.csv'\\)"
+              -- ${GYRO} horizon --t-end 10 --nmea ${OUT}/nmea5.csv --out ${OUT}/nmea5.csv)
+# a run refused once the outputs exist (the rhumb line due north reaches the pole before t-end) leaves an
+# earlier NMEA file as it was: files are opened at their first sentence
+file(WRITE ${OUT}/nmea6.nmea "earlier\n")
+gyro_cli_test("nmea: a refused run leaves an existing NMEA file untouched" 2 "t_end: expected a time before the rhumb line reaches a pole"
+              -- sh -c "${GYRO} horizon --speed 30 --t-end 1e9 --nmea ${OUT}/nmea6.nmea --out ${OUT}/nmea6.csv; s=$?; grep -qx earlier ${OUT}/nmea6.nmea && exit $s")
