@@ -177,11 +177,8 @@ class RecordFile {
   void append(std::string_view record) {
     buffer_.append(record);
     ++records_;
-    if (buffer_.size() >= kBlock) {
-      flush();
-    } else if ((records_ & 63) == 0 || buffer_.size() >= 4096) {
-      if (std::chrono::steady_clock::now() - last_flush_ >= std::chrono::seconds(1)) flush();
-    }
+    // a clock read per record (tens of ns, against hundreds to format a row): slow runs' rows reach the file
+    if (buffer_.size() >= kBlock || std::chrono::steady_clock::now() - last_flush_ >= std::chrono::seconds(1)) flush();
   }
   /// Writes the buffered records. @throws IoError (the file keeps its whole records).
   void flush() {

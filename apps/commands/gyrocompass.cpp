@@ -11,7 +11,9 @@
 // kind: 0 stable, 1 real pair (parametric), 2 complex quadruplet (combination); criterion_41: the paper's
 // insufficient test |Re lambda| < 1.
 
+#include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <iostream>
 #include <memory>
 #include <optional>
@@ -175,6 +177,11 @@ int run_gyrocompass(const Options& o) {
   if (omegas.front() <= 0)
     throw gyro::InvalidParameter("omega-range", "LO > 0", gyro::detail::format_value(omegas.front()));
   if (ps.front() <= 0) throw gyro::InvalidParameter("p-range", "LO > 0", gyro::detail::format_value(ps.front()));
+  // the Floquet analysis integrates over the period 2 pi/omega: name the option it came from, not "period"
+  if (const double w = *std::min_element(omegas.begin(), omegas.end()); !std::isfinite(2 * std::numbers::pi / w))
+    throw gyro::InvalidParameter(!o.omega_range.empty() ? "omega-range" : physical ? "circulation-min" : "omega",
+                                 "a circulation frequency whose period 2 pi/omega is finite",
+                                 gyro::detail::format_value(w));
 
   std::vector<gyro::GyrocompassParams<double>> pts;
   for (double p : ps)

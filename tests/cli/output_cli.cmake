@@ -84,3 +84,15 @@ gyro_cli_test("output: a failed run leaves no previous summary" 0 "^removed$"
                         [ $? = 3 ] && [ ! -e ${O}/stale.json ] && echo removed 1>&2")
 gyro_cli_test("output: the summary is written atomically (no temporary file left)" 0 "^clean$"
               -- sh -c "mkdir -p ${O}/atomic && rm -f ${O}/atomic/* ${O}/atomic/.s* && ${GYRO} fluid-top --out ${O}/atomic/f.csv --summary ${O}/atomic/s.json 2>/dev/null && [ \"$(ls -A ${O}/atomic | tr '\\n' ' ')\" = 'f.csv s.json ' ] && echo clean 1>&2")
+# horizon's CSV, written through the same layer (its destructor's error reaches main's exit status)
+gyro_cli_test("output: horizon --out /dev/full exits 4 naming the file" 4 "I/O error: writing '/dev/full' failed: No space left on device"
+              -- ${GYRO} horizon --t-end 600 --out /dev/full)
+# a slow run's first rows reach the file within a second or so, long before a block is full
+gyro_cli_test("output: a slow run's rows reach the file within seconds" 0 "^flushed$"
+              -- sh -c "rm -f ${O}/slower.csv
+                        ${GYRO} cardan --Omega 1e5 --revolutions 100000 --dt-out 10 --out ${O}/slower.csv 2>/dev/null &
+                        sleep 3.5
+                        n=$(awk -F, 'NF == 6' ${O}/slower.csv 2>/dev/null | wc -l)
+                        kill -INT $!
+                        wait $!
+                        [ $n -ge 2 ] && echo flushed 1>&2")

@@ -56,3 +56,8 @@ gyro_cli_test("values: a non-finite state exits 3 naming the time" 3
 gyro_cli_test("values: no NaN row reaches the CSV" 0 "^clean$"
               -- sh -c "${GYRO} cardan --rtol 0.9 --atol 0.9 --out ${OUT}/nan-state2.csv 2>/dev/null
                         [ $? = 3 ] && ! grep -qi nan ${OUT}/nan-state2.csv && echo clean 1>&2")
+
+# gyrocompass: a frequency whose period overflows is named as typed (the library's message said "period")
+gyro_cli_test("values: gyrocompass --omega 1e-308 is named --omega" 2
+              "^gyro gyrocompass: error: omega: expected a circulation frequency whose period 2 pi/omega is finite"
+              -- ${GYRO} gyrocompass --omega 1e-308 --out ${OUT}/w.csv)
