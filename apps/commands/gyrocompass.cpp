@@ -227,24 +227,24 @@ int run_gyrocompass(const Options& o) {
       stopped = true;
       break;
     }
-  for (const auto& r : part) {
-    const bool st = r.stability == gyro::Stability::stable;
-    unstable += !st;
-    missed_by_41 += !st && r.criterion_41;
-    std::vector<double> row{r.params.omega, r.params.mu,          r.invariants.a,
-                            r.invariants.b, r.max_abs_multiplier, st ? 1.0 : 0.0};
-    for (int i = 0; i < 4; ++i) row.push_back(r.multipliers[i].real()), row.push_back(r.multipliers[i].imag());
-    row.push_back(r.params.p);
-    row.push_back(double(static_cast<int>(r.stability)));
-    row.push_back(r.criterion_41 ? 1.0 : 0.0);
-    if (o.series) {
-      const auto pa = gyro::gyrocompass_invariants_paper(r.params).at(r.params.mu);
-      const auto co = gyro::gyrocompass_invariants_corrected(r.params).at(r.params.mu);
-      row.insert(row.end(), {pa.a, pa.b, co.a, co.b});
+    for (const auto& r : part) {
+      const bool st = r.stability == gyro::Stability::stable;
+      unstable += !st;
+      missed_by_41 += !st && r.criterion_41;
+      std::vector<double> row{r.params.omega, r.params.mu,          r.invariants.a,
+                              r.invariants.b, r.max_abs_multiplier, st ? 1.0 : 0.0};
+      for (int i = 0; i < 4; ++i) row.push_back(r.multipliers[i].real()), row.push_back(r.multipliers[i].imag());
+      row.push_back(r.params.p);
+      row.push_back(double(static_cast<int>(r.stability)));
+      row.push_back(r.criterion_41 ? 1.0 : 0.0);
+      if (o.series) {
+        const auto pa = gyro::gyrocompass_invariants_paper(r.params).at(r.params.mu);
+        const auto co = gyro::gyrocompass_invariants_corrected(r.params).at(r.params.mu);
+        row.insert(row.end(), {pa.a, pa.b, co.a, co.b});
+      }
+      csv.row(row);
+      results.push_back(r);
     }
-    csv.row(row);
-    results.push_back(r);
-  }
   }
   csv.close();
 
@@ -270,29 +270,29 @@ int run_gyrocompass(const Options& o) {
     std::vector<gyro::UnstableInterval> t;
     std::string axis = "omega";
     try {
-    if (p_axis && !omega_axis) {
-      axis = "p";
-      t = gyro::tongues_in_p(base, *p_axis, xtol * base.omega, fopt);
-    } else {
-      const gyro::GridAxis ax = omega_axis ? *omega_axis : gyro::GridAxis{0.2 * base.omega, 3 * base.omega, 2000};
-      t = gyro::tongues_in_omega(base, ax, xtol * base.omega, fopt);
-      const auto cand = gyro::resonance_candidates(base.nu, base.p, ax.lo, ax.hi, 6);
-      std::cerr << "gyro gyrocompass: candidate resonances in omega (theory: destabilises?):\n";
-      for (const auto& c : cand)
-        std::cerr << "  " << c.family << "  k=" << c.k << "  omega=" << c.omega << "  "
-                  << (c.destabilises ? "yes, width O(" + c.order + ")" : "no") << "\n";
-    }
-    std::cerr << "gyro gyrocompass: instability tongues in " << axis << " (mu = " << base.mu << "):\n";
-    for (const auto& x : t)
-      std::cerr << "  [" << x.lo << ", " << x.hi << "]  width " << x.width() << "  " << gyro::to_string(x.kind)
-                << "  max|lambda| " << x.max_abs_multiplier << " at " << x.at << "\n";
-    s.add("tongues found", long(t.size()));
+      if (p_axis && !omega_axis) {
+        axis = "p";
+        t = gyro::tongues_in_p(base, *p_axis, xtol * base.omega, fopt);
+      } else {
+        const gyro::GridAxis ax = omega_axis ? *omega_axis : gyro::GridAxis{0.2 * base.omega, 3 * base.omega, 2000};
+        t = gyro::tongues_in_omega(base, ax, xtol * base.omega, fopt);
+        const auto cand = gyro::resonance_candidates(base.nu, base.p, ax.lo, ax.hi, 6);
+        std::cerr << "gyro gyrocompass: candidate resonances in omega (theory: destabilises?):\n";
+        for (const auto& c : cand)
+          std::cerr << "  " << c.family << "  k=" << c.k << "  omega=" << c.omega << "  "
+                    << (c.destabilises ? "yes, width O(" + c.order + ")" : "no") << "\n";
+      }
+      std::cerr << "gyro gyrocompass: instability tongues in " << axis << " (mu = " << base.mu << "):\n";
+      for (const auto& x : t)
+        std::cerr << "  [" << x.lo << ", " << x.hi << "]  width " << x.width() << "  " << gyro::to_string(x.kind)
+                  << "  max|lambda| " << x.max_abs_multiplier << " at " << x.at << "\n";
+      s.add("tongues found", long(t.size()));
     } catch (const gyro::cli::Interrupted&) {
       stopped = true;
     }
   }
-  if (stopped) std::cerr << "gyro gyrocompass: interrupted after " << results.size() << " of " << pts.size()
-                         << " points\n";
+  if (stopped)
+    std::cerr << "gyro gyrocompass: interrupted after " << results.size() << " of " << pts.size() << " points\n";
   // a completed grid's summary has no "status" (python/src/gyrocompass.cpp reproduces its keys); an
   // interrupted one says so
   if (stopped) s.add("status", "interrupted");
