@@ -1,0 +1,62 @@
+"""Bad values raise ValueError with gyro's own message (gyro::InvalidParameter's what(): the field, what it
+expects, what it got); a solver failure raises gyro.SolverError."""
+
+import re
+
+import pytest
+
+import gyro
+
+
+@pytest.mark.parametrize(
+    "call, message",
+    [
+        (lambda: gyro.cardan(beta0=1.7), "beta0: expected |beta0| < pi/2, got 1.7"),
+        (lambda: gyro.cardan(t_end=-1.0), "t-end: expected a finite value > 0, got -1"),
+        (lambda: gyro.cardan(t_end=1.0, revolutions=2.0), "t-end: expected either --t-end or --revolutions, got both"),
+        (lambda: gyro.cardan(chi1=0.5), "chi1/chi2: expected both --chi1 and --chi2, got only one"),
+        (lambda: gyro.cardan(push="hard"), "push: expected compensating or released, got 'hard'"),
+        (lambda: gyro.cardan(omega=0.0), "omega: expected a finite value > 0, got 0"),
+        (lambda: gyro.cardan(Omega=0.0), "Omega: expected a rotor rate != 0, got 0"),
+        (lambda: gyro.cardan(rtol=-1e-3), "rtol"),
+        (lambda: gyro.cardan(dt_out=-1.0, t_end=1.0), None),  # <= 0 means "span/1000", as in the CLI: no error
+        (lambda: gyro.cardan(driver="cvode-bdf"),
+         "driver: expected auto or dop853 (the Python package integrates with DOP853 only), got 'cvode-bdf'"),
+        (lambda: gyro.cardan(scenario="moon"), "scenario: expected none or earth, got 'moon'"),
+        (lambda: gyro.horizon(latitude_deg=95.0), "latitude-deg: expected |latitude-deg| < 90, got 95"),
+        (lambda: gyro.horizon(speed=-1.0), "speed: expected a finite value >= 0, got -1"),
+        (lambda: gyro.horizon(manoeuvre="loop"), "manoeuvre: expected none, speed-change, turn or circulation, got 'loop'"),
+        (lambda: gyro.horizon(route="zigzag"), "route: expected rhumb or great-circle, got 'zigzag'"),
+        (lambda: gyro.horizon(start="steady", tilt0_arcmin=3.0), "tilt0-arcmin: expected 0 with --start steady, got 3"),
+        (lambda: gyro.gyrocompass(t_end=10.0, omega_range="0.5:2:5"),
+         "t-end: expected no grid option with a trajectory (--omega-range, --mu-range, --p-range, --series, "
+         "--resonances), got --omega-range 0.5:2:5"),
+        (lambda: gyro.gyrocompass(dt_out=1.0), "dt-out: expected --t-end with it (it belongs to a trajectory), got no --t-end"),
+        (lambda: gyro.gyrocompass(omega_range="2:1:5"), "omega-range: expected LO:HI:N with finite LO < HI and N >= 2, got '2:1:5'"),
+        (lambda: gyro.gyrocompass(speed_kn=30.0), "speed-kn: expected --speed-kn, --circulation-min and --latitude-deg together, got only some of them"),
+        (lambda: gyro.gyrocompass(t_end=10.0, x3_0=float("nan")), "x3-0: expected a finite value, got nan"),
+    ],
+)
+def test_value_error_message(call, message):
+    if message is None:
+        call()
+        return
+    with pytest.raises(ValueError) as e:
+        call()
+    if ":" in message:
+        assert str(e.value) == message
+    else:
+        assert str(e.value).startswith(message + ": expected")
+
+
+def test_classes_validate():
+    with pytest.raises(ValueError, match=re.escape("Q: expected f(beta) = Q - R sin^2(beta) > 0")):
+        gyro.CardanGyro(gyro.CardanParameters(Q=1.0, R=1.1))
+    with pytest.raises(ValueError, match="^P: expected a value > 0, got -1$"):
+        gyro.CardanParameters(P=-1.0).validate()
+
+
+def test_solver_error():
+    assert issubclass(gyro.SolverError, RuntimeError)
+    with pytest.raises(gyro.SolverError, match=r"^integrate_dop853 failed with too many steps \(max_steps = 10\) at t = "):
+        gyro.cardan(max_steps=10)

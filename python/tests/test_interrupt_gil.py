@@ -1,0 +1,114 @@
+"""Long runs release the GIL and answer Ctrl-C.
+
+Ctrl-C: a timer thread sends SIGINT to this process during a run that would last ~100 s; the run must raise
+KeyboardInterrupt within 1 s of the signal (the bindings poll every ~0.1 s of wall time, from the right-hand side,
+so also when no output falls in that time: dt_out = t_end).
+
+The GIL: while one thread runs an integration, the main thread must keep running Python code. With the GIL held
+for the whole call, not one of the main thread's loop iterations could fall inside the call (minus 0.1 s margins),
+so the test counts them there (not a timing ratio, which a loaded machine could spoil). A second test runs two
+integrations in two threads at once and requires them to end together.
+"""
+
+import os
+import signal
+import threading
+import time
+
+import pytest
+
+import gyro
+
+# each about 100 s on this machine (cardan 300 s: 0.7 s; horizon 3e8 s: 1.1 s; gyrocompass 1e6 s: 1.3 s)
+LONG = [
+    ("cardan", lambda dt_out: gyro.cardan(t_end=4e4, **({"dt_out": 4e4} if dt_out else {}))),
+    ("horizon", lambda dt_out: gyro.horizon(t_end=3e10, dt_out=3e10 if dt_out else 1e8)),
+    ("gyrocompass", lambda dt_out: gyro.gyrocompass(t_end=1e8, dt_out=1e8 if dt_out else 1e5)),
+]
+# about 1 s each
+SHORT = {
+    "cardan": lambda: gyro.cardan(t_end=400.0),
+    "horizon": lambda: gyro.horizon(t_end=3e8, dt_out=1e8),
+    "gyrocompass": lambda: gyro.gyrocompass(t_end=1e6, dt_out=2.5e5),
+}
+
+
+@pytest.mark.skipif(threading.current_thread() is not threading.main_thread(), reason="signals need the main thread")
+@pytest.mark.parametrize("sparse", [False, True], ids=["outputs", "no-outputs"])
+@pytest.mark.parametrize("name, run", LONG, ids=[n for n, _ in LONG])
+def test_ctrl_c(name, run, sparse):
+    sent = []
+
+    def send():
+        sent.append(time.perf_counter())
+        os.kill(os.getpid(), signal.SIGINT)
+
+    timer = threading.Timer(0.3, send)
+    start = time.perf_counter()
+    timer.start()
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            run(sparse)
+        caught = time.perf_counter()
+    finally:
+        timer.cancel()
+        timer.join()
+    assert sent, "the run ended before the signal was sent"
+    assert caught - sent[0] < 1.0, f"{name}: KeyboardInterrupt {caught - sent[0]:.2f} s after SIGINT"
+    assert caught - start < 5.0
+    # and the module still works afterwards
+    assert len(gyro.cardan(t_end=0.01).columns["t"]) == 1001
+
+
+@pytest.mark.parametrize("name", list(SHORT))
+def test_gil_released_during_run(name):
+    window = {}
+
+    def worker():
+        window["start"] = time.perf_counter()
+        SHORT[name]()
+        window["end"] = time.perf_counter()
+
+    th = threading.Thread(target=worker)
+    stamps = []
+    th.start()
+    while th.is_alive():
+        stamps.append(time.perf_counter())
+    th.join()
+    lo, hi = window["start"] + 0.1, window["end"] - 0.1
+    assert hi - lo > 0.3, "the run was too short to tell"
+    inside = sum(lo < s < hi for s in stamps)
+    # the main thread's loop runs ~1e6 times a second while the GIL is free; held, it could not run at all
+    assert inside > 1000, f"{name}: the main thread ran {inside} times during a {hi - lo:.2f} s call"
+
+
+def test_two_threads_run_concurrently():
+    """Two threads start a run each at once (a barrier). Serialised by the GIL, the second would start only when
+    the first ended, so they would end a whole run's time apart; run concurrently they end together, whether on
+    two free cores or time-sliced on one (so a busy machine cannot fail this, as a wall-time ratio could).
+    The results are those of a run alone (no shared state between concurrent runs)."""
+    run = SHORT["gyrocompass"]
+    t = time.perf_counter()
+    alone = run()
+    single = time.perf_counter() - t
+    gaps = []
+    for _ in range(3):
+        barrier = threading.Barrier(2)
+        ends, results = [0.0, 0.0], [None, None]
+
+        def worker(i):
+            barrier.wait()
+            results[i] = run()
+            ends[i] = time.perf_counter()
+
+        ths = [threading.Thread(target=worker, args=(i,)) for i in range(2)]
+        for th in ths:
+            th.start()
+        for th in ths:
+            th.join()
+        for r in results:
+            assert all((r.columns[k] == alone.columns[k]).all() for k in alone.columns)
+        gaps.append(abs(ends[0] - ends[1]) / single)
+        if gaps[-1] < 0.3:
+            break
+    assert min(gaps) < 0.3, f"the two runs ended {gaps} run-times apart (serialised: ~1)"
