@@ -23,7 +23,7 @@ using State = CardanGyro<double>::State;
 Result cardan(const std::string& scenario, double P, double Q, double R, double S, double a, double phi, double omega,
               double Omega, double alpha0, double beta0, const std::string& push, std::optional<double> chi1,
               std::optional<double> chi2, std::optional<double> t_end_opt, std::optional<double> revolutions,
-              double dt_out_opt, double rtol, double atol, const std::string& driver, long max_steps, bool marks) {
+              std::optional<double> dt_out_opt, double rtol, double atol, const std::string& driver, long max_steps, bool marks) {
   if (scenario != "none" && scenario != "earth")
     throw InvalidParameter("scenario", "none or earth", "'" + scenario + "'");
   CardanParameters par{P, Q, R, S, a, phi, omega, Omega};
@@ -51,10 +51,14 @@ Result cardan(const std::string& scenario, double P, double Q, double R, double 
     t_end = *revolutions * 2 * std::numbers::pi / par.omega;
   }
   detail::require_positive("t-end", t_end);
-  const double dt_out = dt_out_opt > 0 ? dt_out_opt : t_end / 1000;
+  if (dt_out_opt) detail::require_positive("dt-out", *dt_out_opt);  // nan, -1, 0 are refused, not the default
+  const double dt_out = dt_out_opt.value_or(t_end / 1000);
   detail::require_positive("dt-out", dt_out);
+  if (max_steps < 1) throw InvalidParameter("max-steps", "an integer >= 1", std::to_string(max_steps));
 
   Tolerances tol;
+  require_tolerance("rtol", rtol);
+  require_tolerance("atol", atol, false);
   tol.rtol = rtol;
   tol.atol = atol;
   tol.validate(4);
@@ -65,6 +69,7 @@ Result cardan(const std::string& scenario, double P, double Q, double R, double 
   dop.tolerances = tol;
   dop.output = OutputSchedule::uniform(dt_out);
   dop.max_steps = max_steps;
+  dop.validate(4);
 
   const double E0 = gyro.first_integral(0, x0);
   Columns csv({"t", "alpha", "beta", "alpha_dot", "beta_dot", "first_integral_residual"});
@@ -73,6 +78,9 @@ Result cardan(const std::string& scenario, double P, double Q, double R, double 
   SignalPoll poll;
   auto observer = observe(
       [&](double t, const State& x) {
+        require_finite_state(t, x,
+                             "the state is not finite at this output (tolerances too loose, or the parameters "
+                             "beyond the model's range)");
         csv.row({t, x[0], x[1], x[2], x[3], gyro.first_integral(t, x) - E0});
         poll.poll();
         return true;
@@ -131,7 +139,7 @@ Keyword arguments are the CLI's long options with '-' -> '_' and the same defaul
   alpha0, beta0  initial angles [rad], |beta0| < pi/2
   push         'compensating' (default) or 'released';  chi1, chi2: alpha_dot(0)/omega, beta_dot(0)/omega (both)
   t_end [s]    (default one base revolution 2 pi/omega; earth: 600 s) or revolutions (in 2 pi/omega)
-  dt_out [s]   output interval (0: t_end/1000);  rtol, atol: DOP853 tolerances;  max_steps: step limit
+  dt_out [s]   output interval (None: t_end/1000);  rtol, atol: DOP853 tolerances;  max_steps: step limit
   driver       'auto' or 'dop853' (the package integrates with DOP853 only)
   marks        True: also the marked points (zeros of dF/dt) in .marks: t, alpha, beta, kind (1 min, 2 max of F), F
 
@@ -148,7 +156,7 @@ void bind_cardan(nb::module_& m) {
   m.def("cardan", &cardan, nb::kw_only(), "scenario"_a = "none", "P"_a = d.P, "Q"_a = d.Q, "R"_a = d.R, "S"_a = d.S,
         "a"_a = d.a, "phi"_a = d.phi, "omega"_a = d.omega, "Omega"_a = d.Omega, "alpha0"_a = ic0.alpha0,
         "beta0"_a = ic0.beta0, "push"_a = "", "chi1"_a = nb::none(), "chi2"_a = nb::none(), "t_end"_a = nb::none(),
-        "revolutions"_a = nb::none(), "dt_out"_a = 0.0, "rtol"_a = 1e-10, "atol"_a = 1e-12, "driver"_a = "auto",
+        "revolutions"_a = nb::none(), "dt_out"_a = nb::none(), "rtol"_a = 1e-10, "atol"_a = 1e-12, "driver"_a = "auto",
         "max_steps"_a = 1'000'000'000L, "marks"_a = false, kCardanDoc);
 
   nb::class_<CardanParameters>(m, "CardanParameters",

@@ -14,6 +14,7 @@
 #include <variant>
 #include <vector>
 
+#include "gyro/errors.hpp"
 #include "gyro/ode/model.hpp"
 
 namespace gyro::py {
@@ -138,6 +139,21 @@ class Summary {
  private:
   std::vector<std::pair<std::string, Value>> items_;
 };
+
+/// A tolerance as the CLI requires it (apps/cli/summary.hpp require_tolerance): finite, > 0 (or >= 0), < 1.
+inline void require_tolerance(const std::string& option, double v, bool lowest_exclusive = true) {
+  if (lowest_exclusive)
+    detail::require_positive(option, v);
+  else
+    detail::require_non_negative(option, v);
+  if (!(v < 1)) throw InvalidParameter(option, "a tolerance < 1", detail::format_value(v));
+}
+
+/// A state that stopped being finite ends the run as a solver failure, as in the CLI.
+template <class State>
+void require_finite_state(double t, const State& x, const char* detail) {
+  if (!x.allFinite()) throw SolverError("the run", "a non-finite state", t, detail);
+}
 
 /// What every run function returns: the CSV's columns, the summary and (cardan with marks=True) the marked points.
 struct Result {

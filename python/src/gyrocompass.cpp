@@ -5,7 +5,9 @@
 
 #include <nanobind/eigen/dense.h>
 
+#include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -85,10 +87,12 @@ Result trajectory(const GyrocompassOptions& o, const GyrocompassParams<double>& 
     detail::require_finite(std::string{'x', char('1' + i)} + "-0", x0[i]);
   }
   Dop853Options d;
+  if (o.atol) require_tolerance("atol", *o.atol, false);
   d.tolerances.rtol = o.rtol;
   d.tolerances.atol = o.atol.value_or(1e-14);
   d.tolerances.validate(4);
   d.output = OutputSchedule::uniform(dt_out);
+  d.validate(4);
 
   Columns csv({"t", "x1", "x2", "x3", "x4"});
   SignalPoll poll;
@@ -97,6 +101,7 @@ Result trajectory(const GyrocompassOptions& o, const GyrocompassParams<double>& 
     return integrate_dop853(
         polled, 0.0, x0, t_end,
         [&](double t, const Model::State& x) {
+          require_finite_state(t, x, "the state is not finite at this output");
           csv.row({t, x[0], x[1], x[2], x[3]});
           poll.poll();
           return true;
@@ -138,7 +143,7 @@ Result gyrocompass(const GyrocompassOptions& o) {
     base = Model::params_of(ph);
   }
   (void)Model(base);  // validates
-  detail::require_positive("rtol", o.rtol);
+  require_tolerance("rtol", o.rtol);
   if (o.t_end) return trajectory(o, base);
   const auto trajectory_only = [](const char* name, bool given) {
     if (given) throw InvalidParameter(name, "--t-end with it (it belongs to a trajectory)", "no --t-end");
@@ -161,6 +166,9 @@ Result gyrocompass(const GyrocompassOptions& o) {
   if (!o.p_range.empty()) ps = axis_values(parse_range("p-range", o.p_range));
   if (omegas.front() <= 0) throw InvalidParameter("omega-range", "LO > 0", detail::format_value(omegas.front()));
   if (ps.front() <= 0) throw InvalidParameter("p-range", "LO > 0", detail::format_value(ps.front()));
+  if (const double w = *std::min_element(omegas.begin(), omegas.end()); !std::isfinite(2 * std::numbers::pi / w))
+    throw InvalidParameter(!o.omega_range.empty() ? "omega-range" : physical ? "circulation-min" : "omega",
+                           "a circulation frequency whose period 2 pi/omega is finite", detail::format_value(w));
 
   std::vector<GyrocompassParams<double>> pts;
   for (double p : ps)
@@ -174,6 +182,7 @@ Result gyrocompass(const GyrocompassOptions& o) {
   Dop853Options d;
   d.tolerances.rtol = o.rtol;
   d.tolerances.atol = o.rtol * 1e-2;
+  d.validate(16);
   fopt.driver = d;
   // the worker threads of stability_points run without the GIL; Ctrl-C is answered when they finish
   const auto results = run_released([&] { return stability_points(pts, o.threads, fopt); });

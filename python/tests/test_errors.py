@@ -18,8 +18,15 @@ import gyro
         (lambda: gyro.cardan(push="hard"), "push: expected compensating or released, got 'hard'"),
         (lambda: gyro.cardan(omega=0.0), "omega: expected a finite value > 0, got 0"),
         (lambda: gyro.cardan(Omega=0.0), "Omega: expected a rotor rate != 0, got 0"),
-        (lambda: gyro.cardan(rtol=-1e-3), "rtol"),
-        (lambda: gyro.cardan(dt_out=-1.0, t_end=1.0), None),  # <= 0 means "span/1000", as in the CLI: no error
+        (lambda: gyro.cardan(rtol=-1e-3), "rtol: expected a finite value > 0, got -0.001"),
+        (lambda: gyro.cardan(rtol=1.0), "rtol: expected a tolerance < 1, got 1"),
+        (lambda: gyro.cardan(atol=-1.0), "atol: expected a finite value >= 0, got -1"),
+        (lambda: gyro.cardan(dt_out=0.0, t_end=1.0), "dt-out: expected a finite value > 0, got 0"),
+        (lambda: gyro.cardan(max_steps=0), "max-steps: expected an integer >= 1, got 0"),
+        (lambda: gyro.gyrocompass(rtol=2.0), "rtol: expected a tolerance < 1, got 2"),
+        (lambda: gyro.gyrocompass(t_end=1.0, atol=1.5), "atol: expected a tolerance < 1, got 1.5"),
+        (lambda: gyro.gyrocompass(omega=1e-308),
+         "omega: expected a circulation frequency whose period 2 pi/omega is finite, got 9.9999999999999991e-309"),
         (lambda: gyro.cardan(driver="cvode-bdf"),
          "driver: expected auto or dop853 (the Python package integrates with DOP853 only), got 'cvode-bdf'"),
         (lambda: gyro.cardan(scenario="moon"), "scenario: expected none or earth, got 'moon'"),
@@ -38,15 +45,9 @@ import gyro
     ],
 )
 def test_value_error_message(call, message):
-    if message is None:
-        call()
-        return
     with pytest.raises(ValueError) as e:
         call()
-    if ":" in message:
-        assert str(e.value) == message
-    else:
-        assert str(e.value).startswith(message + ": expected")
+    assert str(e.value) == message
 
 
 def test_classes_validate():
@@ -54,6 +55,12 @@ def test_classes_validate():
         gyro.CardanGyro(gyro.CardanParameters(Q=1.0, R=1.1))
     with pytest.raises(ValueError, match="^P: expected a value > 0, got -1$"):
         gyro.CardanParameters(P=-1.0).validate()
+
+
+def test_non_finite_state_is_a_solver_error():
+    # tolerances of 0.9 let DOP853 step the nutating gyro into a non-finite state (as the CLI's test does)
+    with pytest.raises(gyro.SolverError, match=r"^the run failed with a non-finite state at t = 0\.00628"):
+        gyro.cardan(rtol=0.9, atol=0.9)
 
 
 def test_solver_error():
