@@ -1,0 +1,12 @@
+# ctest's Python test (GYRO_BUILD_PYTHON, top-level CMakeLists.txt): `pip install .` into a build-local target and
+# pytest on python/tests, with the project's .venv (scripts/setup.sh); it fails, never skips, without that venv.
+# With the CLI built (GYRO_BUILD_APPS), the tests that compare with its CSV run against it.
+set(GYRO_PYTHON_VENV ${PROJECT_SOURCE_DIR}/.venv/bin/python CACHE FILEPATH "The python of the venv that runs the Python tests")
+set(cli_arg "")
+if(TARGET gyro_cli)
+  set(cli_arg $<TARGET_FILE:gyro_cli>)
+endif()
+add_test(NAME "python: pip install . and pytest python/tests"
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_pytest.sh ${GYRO_PYTHON_VENV} ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/work ${cli_arg})
+set_tests_properties("python: pip install . and pytest python/tests" PROPERTIES LABELS unit TIMEOUT 900)

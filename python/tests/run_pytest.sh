@@ -1,0 +1,23 @@
+#!/bin/sh
+# run_pytest.sh PYTHON SOURCE_DIR WORK_DIR [GYRO_CLI]: ctest's Python test (python/tests/CMakeLists.txt).
+# Builds and installs the package from SOURCE_DIR (pip install ., the venv's nanobind and scikit-build-core, no
+# build isolation, so no network) into WORK_DIR/site, a build-local target that leaves .venv as it is, then runs
+# pytest on python/tests with that site first on the path and GYRO_CLI set. Fails (never skips) when the venv's
+# python is missing.
+set -eu
+py=$1
+src=$2
+work=$3
+cli=${4:-}
+if [ ! -x "$py" ]; then
+  echo "$py is missing: run scripts/setup.sh (it creates .venv with numpy, scipy, pytest, nanobind and" \
+       "scikit-build-core, which the Python tests need)" >&2
+  exit 1
+fi
+mkdir -p "$work"
+"$py" -m pip install --quiet --disable-pip-version-check --no-build-isolation --no-deps --upgrade \
+  --target "$work/site" --config-settings=build-dir="$work/build" "$src"
+export PYTHONPATH="$work/site${PYTHONPATH:+:$PYTHONPATH}"
+if [ -n "$cli" ]; then export GYRO_CLI="$cli"; fi
+cd "$work"
+exec "$py" -m pytest -q -p no:cacheprovider "$src/python/tests"
