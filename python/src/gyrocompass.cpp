@@ -1,12 +1,16 @@
 // gyro.gyrocompass(...) and gyro.Gyrocompass: the double-rotor gyrocompass in a circulation (Vasilenko &
 // Yanishevsky 1968, seed 001) as `gyro gyrocompass` runs it (apps/commands/gyrocompass.cpp): with t_end one
 // trajectory of (2.1); without it, Floquet stability at the base point or on a grid. The same options, defaults,
-// validation, library calls, columns and summary keys. Not bound yet: --resonances.
+// validation, library calls, columns and summary keys; Ctrl-C stops a Floquet grid too. Not bound yet: --resonances.
 
 #include <nanobind/eigen/dense.h>
 
 #include <algorithm>
+#include <atomic>
+#include <chrono>
 #include <cmath>
+#include <exception>
+#include <future>
 #include <numbers>
 #include <optional>
 #include <stdexcept>
@@ -36,6 +40,69 @@ struct GyrocompassOptions {
   std::optional<double> x0[4];
   unsigned threads;
 };
+
+/// DOP853 options for the Floquet grid's worker threads, which cannot check for signals themselves (only the
+/// main thread runs Python's handlers): `integrate` with them (found by argument-dependent lookup from the
+/// library's generic call in floquet.hpp) runs integrate_dop853 unchanged on Flagged(model), which throws
+/// Interrupted at its next right-hand side once the caller set `stop`. The same arithmetic, bit for bit.
+struct FlaggedDop853Options : Dop853Options {
+  const std::atomic<bool>* stop = nullptr;
+};
+
+template <OdeModel M>
+class Flagged {
+ public:
+  using Scalar = typename M::Scalar;
+  using State = typename M::State;
+  static constexpr int kStateSize = M::kStateSize;
+  Flagged(const M& model, const std::atomic<bool>* stop) : model_(&model), stop_(stop) {}
+  void rhs(Scalar t, const State& x, State& dx) const {
+    if (stop_->load(std::memory_order_relaxed)) throw Interrupted{};
+    model_->rhs(t, x, dx);
+  }
+
+ private:
+  const M* model_;
+  const std::atomic<bool>* stop_;
+};
+
+template <OdeModel M, class Observer>
+SolveResult<typename M::Scalar, M::kStateSize> integrate(const M& model, typename M::Scalar t0,
+                                                         const typename M::State& x0, typename M::Scalar t_end,
+                                                         Observer&& observer, const FlaggedDop853Options& opt) {
+  if (opt.stop->load()) throw Interrupted{};
+  return integrate_dop853(Flagged<M>(model, opt.stop), t0, x0, t_end, std::forward<Observer>(observer),
+                          static_cast<const Dop853Options&>(opt));
+}
+
+/// stability_points on a thread of its own, while this (the calling) thread checks for Ctrl-C every 0.1 s with
+/// the GIL; a signal stops the workers at their next right-hand side and raises the Python exception.
+std::vector<StabilityPoint> stability_points_polled(const std::vector<GyrocompassParams<double>>& pts,
+                                                    unsigned threads, const Dop853Options& driver) {
+  std::atomic<bool> stop{false};
+  BasicFloquetOptions<FlaggedDop853Options> fopt;
+  fopt.driver = FlaggedDop853Options{driver, &stop};
+  bool interrupted = false;
+  std::vector<StabilityPoint> results;
+  std::exception_ptr error;
+  {
+    nb::gil_scoped_release release;
+    auto done = std::async(std::launch::async, [&] { return stability_points(pts, threads, fopt); });
+    while (done.wait_for(std::chrono::milliseconds(100)) != std::future_status::ready) {
+      if (interrupted) continue;
+      nb::gil_scoped_acquire gil;
+      if (PyErr_CheckSignals() != 0) interrupted = true, stop = true;
+    }
+    try {
+      results = done.get();
+    } catch (...) {
+      error = std::current_exception();
+    }
+  }
+  if (interrupted) throw nb::python_error();
+  if (error) std::rethrow_exception(error);
+  return results;
+}
 
 /// "LO:HI:N" -> GridAxis, as the CLI reads its grid options (apps/cli/range.hpp).
 GridAxis parse_range(const std::string& option, const std::string& text) {
@@ -178,14 +245,11 @@ Result gyrocompass(const GyrocompassOptions& o) {
         q.p = p, q.mu = mu, q.omega = w;
         pts.push_back(q);
       }
-  FloquetOptions fopt;
   Dop853Options d;
   d.tolerances.rtol = o.rtol;
   d.tolerances.atol = o.rtol * 1e-2;
   d.validate(16);
-  fopt.driver = d;
-  // the worker threads of stability_points run without the GIL; Ctrl-C is answered when they finish
-  const auto results = run_released([&] { return stability_points(pts, o.threads, fopt); });
+  const auto results = stability_points_polled(pts, o.threads, d);
 
   std::vector<std::string> cols{"omega", "mu", "a", "b", "abs_lambda_max", "stable"};
   for (int i = 1; i <= 4; ++i) {

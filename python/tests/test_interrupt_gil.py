@@ -24,6 +24,8 @@ LONG = [
     ("cardan", lambda dt_out: gyro.cardan(t_end=4e4, **({"dt_out": 4e4} if dt_out else {}))),
     ("horizon", lambda dt_out: gyro.horizon(t_end=3e10, dt_out=3e10 if dt_out else 1e8)),
     ("gyrocompass", lambda dt_out: gyro.gyrocompass(t_end=1e8, dt_out=1e8 if dt_out else 1e5)),
+    # a Floquet grid on worker threads (0.3 ms a point): stopped through a flag the calling thread sets
+    ("floquet-grid", lambda threads: gyro.gyrocompass(omega_range="0.2:3:300000", threads=1 if threads else 0)),
 ]
 # about 1 s each
 SHORT = {
@@ -34,7 +36,7 @@ SHORT = {
 
 
 @pytest.mark.skipif(threading.current_thread() is not threading.main_thread(), reason="signals need the main thread")
-@pytest.mark.parametrize("sparse", [False, True], ids=["outputs", "no-outputs"])
+@pytest.mark.parametrize("sparse", [False, True], ids=["outputs", "no-outputs"])  # grid: all threads, one
 @pytest.mark.parametrize("name, run", LONG, ids=[n for n, _ in LONG])
 def test_ctrl_c(name, run, sparse):
     sent = []
