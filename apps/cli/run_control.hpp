@@ -78,6 +78,16 @@ struct InterruptibleDop853Options : Dop853Options {
   explicit InterruptibleDop853Options(const Dop853Options& o) : Dop853Options(o) {}
 };
 
+/// Stops a run whose state stopped being finite (DOP853 accepts NaN steps: its error test is false for NaN),
+/// as a solver failure naming the time (exit 3).
+template <class State>
+void require_finite_state(double t, const State& x) {
+  if (!x.allFinite())
+    throw gyro::SolverError("the run", "a non-finite state", t,
+                            "the state is not finite at this output (tolerances too loose, or the parameters "
+                            "beyond the model's range)");
+}
+
 namespace detail {
 template <class Observer>
 struct InterruptingObserver {

@@ -46,15 +46,7 @@ struct Options {
   std::string curve;  // --curve: kinematic, potential or energy (empty: a run of the equations of motion)
 };
 
-/// Stops a run whose state stopped being finite (DOP853 accepts NaN steps: its error test is false for NaN),
-/// as a solver failure naming the time (exit 3).
-template <class State>
-void require_finite_state(double t, const State& x) {
-  if (!x.allFinite())
-    throw gyro::SolverError("the run", "a non-finite state", t,
-                            "the state is not finite at this output (tolerances too loose, or the parameters "
-                            "beyond the model's range)");
-}
+using gyro::cli::require_finite_state;
 
 /// A number as the user would type it: the shortest decimal that reads back as the same double.
 std::string typed(double v) {

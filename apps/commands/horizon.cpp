@@ -9,6 +9,7 @@
 #include <iostream>
 #include <memory>
 #include <numbers>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -138,8 +139,11 @@ int estimate(const Options& o) {
   s.add("samples", est.samples);
   s.add("record duration [h]", est.duration / 3600);
   s.add("latitude [deg]", o.latitude_deg);
-  std::cout << "gyro horizon: imbalance estimate from " << o.estimate_delta << "\n";
-  s.print(std::cout);
+  // the report is the result: written whole and checked (a full standard output is an I/O error, exit 4)
+  std::ostringstream report;
+  report << "gyro horizon: imbalance estimate from " << o.estimate_delta << "\n";
+  s.print(report);
+  gyro::cli::write_file_atomically("-", report.str());
   if (!o.summary.empty()) s.write_json(o.summary);
   return gyro::cli::kExitOk;
 }
@@ -155,7 +159,7 @@ int run(const Options& o) {
   gyro::detail::require_non_negative("speed", o.speed);
   gyro::detail::require_positive("t-end", o.t_end);
   gyro::detail::require_positive("dt-out", o.dt_out);
-  gyro::detail::require_positive("rtol", o.rtol);
+  gyro::cli::require_tolerance("rtol", o.rtol);
   gyro::detail::require_finite("tilt0-arcmin", o.tilt0_arcmin);
   gyro::detail::require_finite("tilt0-azimuth-deg", o.tilt0_azimuth_deg);
   if (o.start != "ideal" && o.start != "steady")
@@ -203,6 +207,7 @@ int run(const Options& o) {
     gyro::integrate_horizon(
         compass, 0, x0, o.t_end,
         [&](double t, const auto& x) {
+          gyro::cli::require_finite_state(t, x);
           t_last = t;
           // the outputs come at t = k dt exactly (integrate_piecewise computes them so), then t_end
           const long k = std::lround(t / plan.dt);
@@ -245,7 +250,7 @@ int run(const Options& o) {
     throw;
   }
   progress.finish();
-  csv.flush();
+  csv.close();  // checked before the summary: an I/O error is exit 4, never a "completed" summary
   if (nmea) nmea->close();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   const bool stopped = gyro::cli::interrupted() && t_last < o.t_end;
@@ -277,12 +282,8 @@ int run(const Options& o) {
     s.add("nmea sentences written", nmea->sentences());
   }
   s.add("wall time [s]", wall);
-  s.add("status", stopped ? "interrupted" : "completed");
   if (stopped) std::cerr << "gyro horizon: interrupted at t = " << t_last << " s\n";
-  std::cerr << "gyro horizon summary:\n";
-  s.print(std::cerr);
-  if (!o.summary.empty()) s.write_json(o.summary);
-  return stopped ? gyro::cli::kExitInterrupted : gyro::cli::kExitOk;
+  return gyro::cli::finish_run("horizon", s, stopped, o.summary);
 }
 
 const bool registered = gyro::cli::register_command(
