@@ -6,8 +6,9 @@ so also when no output falls in that time: dt_out = t_end).
 
 The GIL: while one thread runs an integration, the main thread must keep running Python code. With the GIL held
 for the whole call, not one of the main thread's loop iterations could fall inside the call (minus 0.1 s margins),
-so the test counts them there (not a timing ratio, which a loaded machine could spoil). A second test runs two
-integrations in two threads at once and requires them to end together.
+so the test counts them there (not a timing ratio, which a loaded machine could spoil); a build without the
+release fails it for all three runs. A second test runs two integrations in two threads at once and requires
+them to end together with the results of one alone.
 """
 
 import os
@@ -62,6 +63,17 @@ def test_ctrl_c(name, run, sparse):
     assert len(gyro.cardan(t_end=0.01).columns["t"]) == 1001
 
 
+@pytest.fixture(scope="module", autouse=True)
+def warm_up():
+    """One short run of each kind in a thread first, so that no one-time initialisation (the thread's GIL state
+    when the run first polls for signals) falls inside a measured call."""
+    for run in (lambda: gyro.cardan(t_end=1.0), lambda: gyro.horizon(t_end=3e4),
+                lambda: gyro.gyrocompass(t_end=1e3)):
+        th = threading.Thread(target=run)
+        th.start()
+        th.join()
+
+
 @pytest.mark.parametrize("name", list(SHORT))
 def test_gil_released_during_run(name):
     window = {}
@@ -85,10 +97,12 @@ def test_gil_released_during_run(name):
 
 
 def test_two_threads_run_concurrently():
-    """Two threads start a run each at once (a barrier). Serialised by the GIL, the second would start only when
-    the first ended, so they would end a whole run's time apart; run concurrently they end together, whether on
-    two free cores or time-sliced on one (so a busy machine cannot fail this, as a wall-time ratio could).
-    The results are those of a run alone (no shared state between concurrent runs)."""
+    """Two threads start a run each at once (a barrier) and must end together, with the results of a run alone
+    (no shared state between concurrent runs). A whole-run serialisation would end them a run's time apart.
+    (This alone does not prove the GIL released: with it held, the runs would still take turns at each 0.1 s
+    signal check, as a build without the release showed. test_gil_released_during_run proves it: that build
+    fails it.) Not a wall-time ratio against one run, which a busy machine spoils: on this 2-core machine with
+    another build running it was 1.9 with the GIL released."""
     run = SHORT["gyrocompass"]
     t = time.perf_counter()
     alone = run()
