@@ -57,7 +57,7 @@ Result horizon(const HorizonOptions& o) {
   detail::require_non_negative("speed", o.speed);
   detail::require_positive("t-end", o.t_end);
   detail::require_positive("dt-out", o.dt_out);
-  detail::require_positive("rtol", o.rtol);
+  require_tolerance("rtol", o.rtol);
   detail::require_finite("tilt0-arcmin", o.tilt0_arcmin);
   detail::require_finite("tilt0-azimuth-deg", o.tilt0_azimuth_deg);
   if (o.start != "ideal" && o.start != "steady")
@@ -98,6 +98,9 @@ Result horizon(const HorizonOptions& o) {
     return integrate_horizon(
         polled, 0, x0, o.t_end,
         [&](double t, const auto& x) {
+          require_finite_state(t, x,
+                               "the state is not finite at this output (tolerances too loose, or the parameters "
+                               "beyond the model's range)");
           t_last = t;
           const auto b = compass.base().sample(t);
           const auto hd = heading_observables(E, b, x, heading_at_rest);

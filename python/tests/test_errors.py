@@ -31,6 +31,7 @@ import gyro
          "driver: expected auto or dop853 (the Python package integrates with DOP853 only), got 'cvode-bdf'"),
         (lambda: gyro.cardan(scenario="moon"), "scenario: expected none or earth, got 'moon'"),
         (lambda: gyro.horizon(latitude_deg=95.0), "latitude-deg: expected |latitude-deg| < 90, got 95"),
+        (lambda: gyro.horizon(rtol=1.0), "rtol: expected a tolerance < 1, got 1"),
         (lambda: gyro.horizon(speed=-1.0), "speed: expected a finite value >= 0, got -1"),
         (lambda: gyro.horizon(manoeuvre="loop"), "manoeuvre: expected none, speed-change, turn or circulation, got 'loop'"),
         (lambda: gyro.horizon(route="zigzag"), "route: expected rhumb or great-circle, got 'zigzag'"),
