@@ -9,8 +9,8 @@
 #include <vector>
 
 #include "cli/command.hpp"
+#include "gyro/analysis/grid_axis.hpp"
 #include "cli/csv.hpp"
-#include "cli/range.hpp"
 #include "cli/run_control.hpp"
 #include "cli/summary.hpp"
 #include "gyro/models/fluid_top.hpp"
@@ -28,7 +28,7 @@ int run_fluid_top(const FluidOptions& o) {
   // anything is written, the second writes the rows as it goes; both poll the interrupt flag
   gyro::GridAxis ax{o.q.omega, o.q.omega, 1};
   const bool grid = !o.omega_range.empty();
-  if (grid) ax = gyro::cli::parse_range("omega-range", o.omega_range);
+  if (grid) ax = gyro::parse_grid_axis("omega-range", o.omega_range);
   const auto omega_at = [&](int i) { return grid ? ax[i] : o.q.omega; };
   const auto top_at = [&](int i) {
     auto q = o.q;

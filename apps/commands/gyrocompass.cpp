@@ -22,8 +22,8 @@
 #include <vector>
 
 #include "cli/command.hpp"
+#include "gyro/analysis/grid_axis.hpp"
 #include "cli/csv.hpp"
-#include "cli/range.hpp"
 #include "cli/run_control.hpp"
 #include "cli/summary.hpp"
 #include "gyro/analysis/gyrocompass_series.hpp"
@@ -171,9 +171,9 @@ int run_gyrocompass(const Options& o) {
     return v;
   };
   std::optional<gyro::GridAxis> omega_axis, p_axis;
-  if (!o.omega_range.empty()) omega_axis = gyro::cli::parse_range("omega-range", o.omega_range), omegas = axis_values(*omega_axis);
-  if (!o.mu_range.empty()) mus = axis_values(gyro::cli::parse_range("mu-range", o.mu_range));
-  if (!o.p_range.empty()) p_axis = gyro::cli::parse_range("p-range", o.p_range), ps = axis_values(*p_axis);
+  if (!o.omega_range.empty()) omega_axis = gyro::parse_grid_axis("omega-range", o.omega_range), omegas = axis_values(*omega_axis);
+  if (!o.mu_range.empty()) mus = axis_values(gyro::parse_grid_axis("mu-range", o.mu_range));
+  if (!o.p_range.empty()) p_axis = gyro::parse_grid_axis("p-range", o.p_range), ps = axis_values(*p_axis);
   if (omegas.front() <= 0)
     throw gyro::InvalidParameter("omega-range", "LO > 0", gyro::detail::format_value(omegas.front()));
   if (ps.front() <= 0) throw gyro::InvalidParameter("p-range", "LO > 0", gyro::detail::format_value(ps.front()));

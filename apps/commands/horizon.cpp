@@ -187,13 +187,6 @@ int run(const Options& o) {
   std::unique_ptr<gyro::cli::nmea::Writer> nmea;
   if (!o.nmea.empty()) nmea = std::make_unique<gyro::cli::nmea::Writer>(o.nmea);
   gyro::cli::Progress progress(0, o.t_end);
-  const auto ship = [&](double t) {
-    const auto b = compass.base().sample(t);
-    // geographic position from the inertial r1 and the Earth's rotation angle U t
-    const double lon = std::atan2(b.r1.y(), b.r1.x()) - E.rotation_rate * t;
-    return std::pair{std::asin(std::clamp(b.r1.z(), -1.0, 1.0)) * 180 / std::numbers::pi,
-                     std::remainder(lon, 2 * std::numbers::pi) * 180 / std::numbers::pi};
-  };
   double max_tilt = 0, max_az = 0, max_norm = 0, max_hr = 0, t_last = 0;
   // the heading of a ship at rest (no course over ground) is the --course-deg it is moored on
   const double heading_at_rest = deg(o.course_deg);
@@ -229,7 +222,8 @@ int run(const Options& o) {
           }
           const auto ob = gyro::horizon_observables(b, x);
           const auto [m_norm, m_hr] = compass.monitors(x);
-          const auto [lat, lon] = ship(t);
+          const gyro::GeoPoint where = gyro::geographic_position(E, t, b.r1);
+          const double lat = where.latitude * 180 / std::numbers::pi, lon = where.longitude * 180 / std::numbers::pi;
           csv.row({t, ob.tilt_n, ob.tilt_e, ob.azimuth_error, lat, lon, m_norm, m_hr, gyro::heading_deg(hd.indicated),
                    gyro::heading_deg(hd.true_heading), gyro::signed_deg(hd.error), gyro::signed_deg(hd.speed_error)});
           max_heading_error = std::max(max_heading_error, std::abs(hd.error));

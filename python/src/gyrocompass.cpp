@@ -104,28 +104,6 @@ std::vector<StabilityPoint> stability_points_polled(const std::vector<Gyrocompas
   return results;
 }
 
-/// "LO:HI:N" -> GridAxis, as the CLI reads its grid options (apps/cli/range.hpp).
-GridAxis parse_range(const std::string& option, const std::string& text) {
-  const auto bad = [&] { return InvalidParameter(option, "LO:HI:N with finite LO < HI and N >= 2", "'" + text + "'"); };
-  const auto c1 = text.find(':');
-  const auto c2 = c1 == std::string::npos ? c1 : text.find(':', c1 + 1);
-  if (c2 == std::string::npos) throw bad();
-  GridAxis g;
-  try {
-    std::size_t used = 0;
-    g.lo = std::stod(text.substr(0, c1), &used);
-    if (used != c1) throw bad();
-    g.hi = std::stod(text.substr(c1 + 1, c2 - c1 - 1), &used);
-    if (used != c2 - c1 - 1) throw bad();
-    g.n = std::stoi(text.substr(c2 + 1), &used);
-    if (used != text.size() - c2 - 1) throw bad();
-  } catch (const std::logic_error&) {
-    throw bad();
-  }
-  if (!(std::isfinite(g.lo) && std::isfinite(g.hi) && g.hi > g.lo && g.n >= 2)) throw bad();
-  return g;
-}
-
 Result trajectory(const GyrocompassOptions& o, const GyrocompassParams<double>& prm) {
   std::string grid;
   if (!o.omega_range.empty())
@@ -228,9 +206,9 @@ Result gyrocompass(const GyrocompassOptions& o) {
     for (int i = 0; i < a.n; ++i) v.push_back(a[i]);
     return v;
   };
-  if (!o.omega_range.empty()) omegas = axis_values(parse_range("omega-range", o.omega_range));
-  if (!o.mu_range.empty()) mus = axis_values(parse_range("mu-range", o.mu_range));
-  if (!o.p_range.empty()) ps = axis_values(parse_range("p-range", o.p_range));
+  if (!o.omega_range.empty()) omegas = axis_values(parse_grid_axis("omega-range", o.omega_range));
+  if (!o.mu_range.empty()) mus = axis_values(parse_grid_axis("mu-range", o.mu_range));
+  if (!o.p_range.empty()) ps = axis_values(parse_grid_axis("p-range", o.p_range));
   if (omegas.front() <= 0) throw InvalidParameter("omega-range", "LO > 0", detail::format_value(omegas.front()));
   if (ps.front() <= 0) throw InvalidParameter("p-range", "LO > 0", detail::format_value(ps.front()));
   if (const double w = *std::min_element(omegas.begin(), omegas.end()); !std::isfinite(2 * std::numbers::pi / w))

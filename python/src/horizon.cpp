@@ -78,12 +78,6 @@ Result horizon(const HorizonOptions& o) {
 
   Columns csv({"t", "tilt_n", "tilt_e", "azimuth_error", "latitude_deg", "longitude_deg", "norm_r_minus_1", "h_dot_r",
                "indicated_heading_deg", "true_heading_deg", "heading_error_deg", "speed_error_deg"});
-  const auto ship = [&](double t) {
-    const auto b = compass.base().sample(t);
-    const double lon = std::atan2(b.r1.y(), b.r1.x()) - E.rotation_rate * t;
-    return std::pair{std::asin(std::clamp(b.r1.z(), -1.0, 1.0)) * 180 / std::numbers::pi,
-                     std::remainder(lon, 2 * std::numbers::pi) * 180 / std::numbers::pi};
-  };
   double max_tilt = 0, max_az = 0, max_norm = 0, max_hr = 0, t_last = 0;
   const double heading_at_rest = deg(o.course_deg);
   double max_heading_error = 0, max_corrected = 0;
@@ -106,7 +100,8 @@ Result horizon(const HorizonOptions& o) {
           const auto hd = heading_observables(E, b, x, heading_at_rest);
           const auto ob = horizon_observables(b, x);
           const auto [m_norm, m_hr] = compass.monitors(x);
-          const auto [lat, lon] = ship(t);
+          const GeoPoint where = geographic_position(E, t, b.r1);
+          const double lat = where.latitude * 180 / std::numbers::pi, lon = where.longitude * 180 / std::numbers::pi;
           csv.row({t, ob.tilt_n, ob.tilt_e, ob.azimuth_error, lat, lon, m_norm, m_hr, heading_deg(hd.indicated),
                    heading_deg(hd.true_heading), signed_deg(hd.error), signed_deg(hd.speed_error)});
           max_heading_error = std::max(max_heading_error, std::abs(hd.error));

@@ -2,6 +2,8 @@
 /// @file
 /// A uniform grid of a scanned parameter (stability charts, resonance scans, the CLI's LO:HI:N ranges).
 
+#include <cmath>
+#include <stdexcept>
 #include <string>
 
 #include "gyro/errors.hpp"
@@ -22,5 +24,28 @@ struct GridAxis {
                              detail::format_value(hi));
   }
 };
+
+/// "LO:HI:N" (the CLI's and the Python functions' grid options) -> GridAxis.
+/// @throws InvalidParameter naming `option` unless LO < HI are finite and N >= 2 is an integer.
+inline GridAxis parse_grid_axis(const std::string& option, const std::string& text) {
+  const auto bad = [&] { return InvalidParameter(option, "LO:HI:N with finite LO < HI and N >= 2", "'" + text + "'"); };
+  const auto c1 = text.find(':');
+  const auto c2 = c1 == std::string::npos ? c1 : text.find(':', c1 + 1);
+  if (c2 == std::string::npos) throw bad();
+  GridAxis g;
+  try {
+    std::size_t used = 0;
+    g.lo = std::stod(text.substr(0, c1), &used);
+    if (used != c1) throw bad();
+    g.hi = std::stod(text.substr(c1 + 1, c2 - c1 - 1), &used);
+    if (used != c2 - c1 - 1) throw bad();
+    g.n = std::stoi(text.substr(c2 + 1), &used);
+    if (used != text.size() - c2 - 1) throw bad();
+  } catch (const std::logic_error&) {
+    throw bad();
+  }
+  if (!(std::isfinite(g.lo) && std::isfinite(g.hi) && g.hi > g.lo && g.n >= 2)) throw bad();
+  return g;
+}
 
 }  // namespace gyro

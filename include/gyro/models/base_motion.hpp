@@ -96,6 +96,14 @@ std::pair<Vector3<S>, Vector3<S>> local_east_north(const Vector3<S>& r1) {
   return {east, r1.cross(east)};
 }
 
+/// The geographic position of the inertial unit vertical r1 at t, the Earth having turned by U t: latitude and
+/// longitude in [-π, π] [rad].
+template <class S>
+GeoPoint geographic_position(const EarthParameters& earth, S t, const Vector3<S>& r1) {
+  const double lon = static_cast<double>(std::atan2(r1.y(), r1.x())) - earth.rotation_rate * static_cast<double>(t);
+  return {static_cast<double>(std::asin(std::clamp(r1.z(), S(-1), S(1)))), std::remainder(lon, 2 * std::numbers::pi)};
+}
+
 namespace detail {
 
 /// The base sample of an Earth-fixed motion q(t), q̇, q̈ (unit vector and its derivatives, Earth-fixed axes)
