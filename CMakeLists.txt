@@ -9,6 +9,12 @@ option(GYRO_BUILD_BENCH "Build the benchmarks (ctest -L bench)" ${GYRO_TOP_LEVEL
 option(GYRO_WERROR "Treat warnings as errors" OFF)
 option(GYRO_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(GYRO_BUILD_FMUS "Build the FMI 2.0 Co-Simulation FMUs (target fmus; needs scripts/setup.sh's .venv)" OFF)
+if(GYRO_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  set(GYRO_FUZZ_DEFAULT ON)
+else()
+  set(GYRO_FUZZ_DEFAULT OFF)
+endif()
+option(GYRO_FUZZ "Build the libFuzzer targets (tests/fuzz; clang with GYRO_SANITIZE)" ${GYRO_FUZZ_DEFAULT})
 option(GYRO_BUILD_PYTHON "Test the Python package (ctest: pip install . and pytest python/tests; needs .venv)" OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
@@ -31,6 +37,9 @@ if(GYRO_SANITIZE)
   target_compile_options(gyro_warnings INTERFACE -O1 -g1 -fsanitize=address,undefined -fno-omit-frame-pointer
                                                  -fno-sanitize-recover=undefined)
   target_link_options(gyro_warnings INTERFACE -fsanitize=address,undefined)
+endif()
+if(GYRO_FUZZ AND NOT (GYRO_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "Clang"))
+  message(FATAL_ERROR "GYRO_FUZZ needs clang (libFuzzer) and GYRO_SANITIZE=ON; the sanitize preset has both")
 endif()
 
 # --- gyro::core: the header library on Eigen alone (models, DOP853, analyses) ---

@@ -77,16 +77,7 @@ int main(int argc, char** argv) {
   CLI::App app{"gyro: simulation and analysis of classical gyroscopic instruments"};
   app.set_version_flag("--version", std::string("gyro ") + gyro::kVersion);
   app.require_subcommand(1, 1);
-  std::vector<std::pair<CLI::App*, RunFn>> runs;
-  for (auto& c : commands()) {
-    CLI::App* sub = app.add_subcommand(c.name, c.description);
-    // a repeated option takes its last value, so the command line overrides --config
-    sub->option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
-    sub->add_option("--config",
-                    "read options from a TOML file whose keys are the option names without -- "
-                    "(flags: true/false); the command line wins");
-    runs.emplace_back(sub, c.setup(*sub));
-  }
+  const std::vector<std::pair<CLI::App*, RunFn>> runs = add_subcommands(app);
   try {
     // CLI11 parses a reversed argument vector; --config is expanded first, by toml++, strictly (cli/config.cpp)
     std::vector<std::string> args(argv + 1, argv + argc);

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Installs the Debian packages gyro needs, if any is missing (run as root, or with sudo available).
 set -euo pipefail
-packages=(cmake ninja-build g++ libeigen3-dev libsundials-dev catch2 libcli11-dev libtomlplusplus-dev libboost-dev)
+packages=(cmake ninja-build g++ libeigen3-dev libsundials-dev catch2 libcli11-dev libtomlplusplus-dev libboost-dev
+          clang-14 libclang-rt-14-dev libomp-14-dev)  # the sanitizer build (clang; SUNDIALS wants OpenMP) and its fuzzers
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -12,6 +12,8 @@ include(Catch)
 # memory the drivers' tests do not.
 add_library(gyro_catch_main OBJECT catch_main.cpp)
 target_link_libraries(gyro_catch_main PUBLIC Catch2::Catch2)
+# the tests' standard, so Catch2 sees the same library features (std::string_view's StringMaker) on both sides
+target_compile_features(gyro_catch_main PUBLIC cxx_std_20)
 add_custom_target(gyro_tests)
 # The umbrella header compiles on its own (nothing else includes all of it).
 if(NOT GYRO_SANITIZE)
@@ -54,6 +56,9 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/fmu/fmu_tests.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/nmea/nmea_tests.cmake)
 if(NOT GYRO_SANITIZE)
   include(${CMAKE_CURRENT_SOURCE_DIR}/golden/golden_tests.cmake)
+endif()
+if(GYRO_FUZZ)
+  include(${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fuzz_tests.cmake)
 endif()
 if(GYRO_SANITIZE)
   include(${CMAKE_CURRENT_SOURCE_DIR}/sanitizer/canary_tests.cmake)

@@ -18,6 +18,20 @@ bool register_command(Command command) {
   return true;
 }
 
+std::vector<std::pair<CLI::App*, RunFn>> add_subcommands(CLI::App& app) {
+  std::vector<std::pair<CLI::App*, RunFn>> runs;
+  for (auto& c : commands()) {
+    CLI::App* sub = app.add_subcommand(c.name, c.description);
+    // a repeated option takes its last value, so the command line overrides --config
+    sub->option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
+    sub->add_option("--config",
+                    "read options from a TOML file whose keys are the option names without -- "
+                    "(flags: true/false); the command line wins");
+    runs.emplace_back(sub, c.setup(*sub));
+  }
+  return runs;
+}
+
 namespace {
 volatile std::sig_atomic_t g_interrupted = 0;
 extern "C" void on_signal(int) { g_interrupted = 1; }

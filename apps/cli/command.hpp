@@ -20,6 +20,7 @@
 #include <CLI/CLI.hpp>
 #include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace gyro::cli {
@@ -36,6 +37,10 @@ struct Command {
 bool register_command(Command command);
 /// All registered subcommands, in registration order.
 std::vector<Command>& commands();
+
+/// Adds every registered subcommand to `app` as `gyro` has them (options, --config, a repeated option taking
+/// its last value); returns each with its run function, in registration order.
+std::vector<std::pair<CLI::App*, RunFn>> add_subcommands(CLI::App& app);
 
 /// Exit statuses of the gyro executable.
 inline constexpr int kExitOk = 0;

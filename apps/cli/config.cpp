@@ -89,7 +89,10 @@ std::string float_text(std::string_view typed, double v) {
 }  // namespace
 
 std::vector<std::string> config_arguments(const std::string& path, const CLI::App& sub) {
-  std::string text = read_file(path);
+  return config_arguments_from_text(read_file(path), path, sub);
+}
+
+std::vector<std::string> config_arguments_from_text(std::string text, const std::string& path, const CLI::App& sub) {
   if (text.rfind("\xEF\xBB\xBF", 0) == 0) text.erase(0, 3);  // toml++ skips it too; columns stay in step
   toml::table table;
   try {

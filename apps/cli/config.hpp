@@ -26,6 +26,8 @@ namespace gyro::cli {
 /// `sub`, in the order of the file.
 /// @throws gyro::InvalidParameter naming `config`, the file and the line.
 std::vector<std::string> config_arguments(const std::string& path, const CLI::App& sub);
+/// The same for a document already read; `path` names it in the messages (the fuzz target's entry).
+std::vector<std::string> config_arguments_from_text(std::string text, const std::string& path, const CLI::App& sub);
 
 /// Splits `--config FILE` / `--config=FILE` out of args (after the subcommand name) and splices the
 /// files' arguments (several --config: in their order) in front of the remaining ones.

@@ -26,7 +26,7 @@ using Osc = gyro::testing::HarmonicOscillator<>;
 /// Each integrator with rtol 1e-10, atol 1e-12, and its event-location accuracy: DOP853 locates on its
 /// 7th-order dense output (~ the solution's error), CVODE on its Nordsieck interpolant of the current order,
 /// ERKStep on an interpolant of degree <= 5, far below the table's order (~1e-6 at this tolerance).
-template <template <class> class I, class Options, double EventTolerance>
+template <template <class> class I, class Options>
 struct Traits {
   template <class M>
   using Integrator = I<M>;
@@ -35,11 +35,17 @@ struct Traits {
     o.tolerances = {1e-10, 1e-12, {}};
     return o;
   }
-  static constexpr double kEventTolerance = EventTolerance;
 };
-using Dop853 = Traits<gyro::Dop853Integrator, gyro::Dop853Options, 1e-8>;
-using Cvode = Traits<gyro::CvodeIntegrator, gyro::CvodeOptions, 1e-8>;
-using Arkode = Traits<gyro::ArkodeIntegrator, gyro::ArkodeOptions, 1e-6>;
+// (the event tolerance is a member, not a template argument: clang 14 has no floating-point ones)
+struct Dop853 : Traits<gyro::Dop853Integrator, gyro::Dop853Options> {
+  static constexpr double kEventTolerance = 1e-8;
+};
+struct Cvode : Traits<gyro::CvodeIntegrator, gyro::CvodeOptions> {
+  static constexpr double kEventTolerance = 1e-8;
+};
+struct Arkode : Traits<gyro::ArkodeIntegrator, gyro::ArkodeOptions> {
+  static constexpr double kEventTolerance = 1e-6;
+};
 
 // global error of these methods on the non-damping oscillator ~ K rtol t with K of order 1..10 (the driver
 // conformance suite's bounds): 2e-8 covers t <= 20 at rtol 1e-10
