@@ -8,6 +8,7 @@
 #include <numbers>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "cli/command.hpp"
 #include "cli/csv.hpp"
@@ -44,6 +45,7 @@ struct Options {
   double micro_tol = gyro::AveragingOptions::kMicroTolerance;  // the micro-integrations' rtol = atol, not --rtol
   int micro_cycles = 3;
   std::string curve;  // --curve: kinematic, potential or energy (empty: a run of the equations of motion)
+  std::vector<const CLI::Option*> instrument;  // --P ... --Omega, which --scenario earth sets
 };
 
 using gyro::cli::require_finite_state;
@@ -231,7 +233,14 @@ int run_averaged(const Options& o, const CardanGyro<double>& gyro, const CardanI
 
 int run(const Options& o) {
   CardanParameters par = o.par;
-  if (o.scenario == "earth") par = gyro::CardanInertias::earth_instrument().parameters();
+  if (o.scenario == "earth") {
+    // the scenario is the instrument: an option it would override silently is an error
+    for (const CLI::Option* opt : o.instrument)
+      if (opt->count() > 0)
+        throw gyro::InvalidParameter("scenario", "no " + opt->get_name() + " with --scenario earth (it sets the instrument)",
+                                     "earth and " + opt->get_name() + " " + opt->results().back());
+    par = gyro::CardanInertias::earth_instrument().parameters();
+  }
   const CardanGyro<double> gyro(par);
 
   CardanInitial ic;
@@ -367,14 +376,14 @@ const bool registered = gyro::cli::register_command(
        sub.add_option("--scenario", o->scenario, "named scenario: none or earth (Earth rate, 1000 rev/s, phi 60 deg)")
            ->check(CLI::IsMember({"none", "earth"}))
            ->capture_default_str();
-       sub.add_option("--P", o->par.P, "(I0 + I1y)/I")->capture_default_str();
-       sub.add_option("--Q", o->par.Q, "(I0 + I1z + I2z)/I")->capture_default_str();
-       sub.add_option("--R", o->par.R, "(I0 + I1z - I1x)/I")->capture_default_str();
-       sub.add_option("--S", o->par.S, "(I1z - I1y + I2x - I2y)/I")->capture_default_str();
-       sub.add_option("--a", o->par.a, "imbalance m g lambda/(I Omega)")->capture_default_str();
-       sub.add_option("--phi", o->par.phi, "phi [rad]")->capture_default_str();
-       sub.add_option("--omega", o->par.omega, "base rate omega [rad/s] > 0")->capture_default_str();
-       sub.add_option("--Omega", o->par.Omega, "rotor axial rate Omega [rad/s], != 0")->capture_default_str();
+       o->instrument.push_back(sub.add_option("--P", o->par.P, "(I0 + I1y)/I")->capture_default_str());
+       o->instrument.push_back(sub.add_option("--Q", o->par.Q, "(I0 + I1z + I2z)/I")->capture_default_str());
+       o->instrument.push_back(sub.add_option("--R", o->par.R, "(I0 + I1z - I1x)/I")->capture_default_str());
+       o->instrument.push_back(sub.add_option("--S", o->par.S, "(I1z - I1y + I2x - I2y)/I")->capture_default_str());
+       o->instrument.push_back(sub.add_option("--a", o->par.a, "imbalance m g lambda/(I Omega)")->capture_default_str());
+       o->instrument.push_back(sub.add_option("--phi", o->par.phi, "phi [rad]")->capture_default_str());
+       o->instrument.push_back(sub.add_option("--omega", o->par.omega, "base rate omega [rad/s] > 0")->capture_default_str());
+       o->instrument.push_back(sub.add_option("--Omega", o->par.Omega, "rotor axial rate Omega [rad/s], != 0")->capture_default_str());
        sub.add_option("--alpha0", o->alpha0, "alpha(0) [rad]")->capture_default_str();
        sub.add_option("--beta0", o->beta0, "beta(0) [rad], |beta0| < pi/2")->capture_default_str();
        sub.add_option("--push", o->push,

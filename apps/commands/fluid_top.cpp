@@ -76,8 +76,8 @@ const bool registered_fluid_top = gyro::cli::register_command(
        sub.add_option("--C2", o->q.C2, "polar moment of the fluid")->capture_default_str();
        sub.add_option("--mu", o->q.mu, "cavity parameter mu >= 0")->capture_default_str();
        sub.add_option("--R", o->q.R, "gravity-moment parameter")->capture_default_str();
-       sub.add_option("--omega", o->q.omega, "spin rate [rad/s]")->capture_default_str();
-       sub.add_option("--omega-range", o->omega_range, "grid in omega: LO:HI:N");
+       auto* omega = sub.add_option("--omega", o->q.omega, "spin rate [rad/s]")->capture_default_str();
+       sub.add_option("--omega-range", o->omega_range, "grid in omega: LO:HI:N")->excludes(omega);
        sub.add_option("--out", o->out, "CSV output (- = stdout)")->capture_default_str();
        sub.add_option("--summary", o->summary, "write the summary as JSON");
        return [o] { return run_fluid_top(*o); };

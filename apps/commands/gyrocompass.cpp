@@ -306,19 +306,21 @@ const bool registered_gyrocompass = gyro::cli::register_command(
     {"gyrocompass", "Floquet stability of the double-rotor gyrocompass in a circulation (seed 001), or a trajectory",
      [](CLI::App& sub) -> gyro::cli::RunFn {
        auto o = std::make_shared<Options>();
-       sub.add_option("--g", o->g, "g [m/s^2] (g = nu^2 R), or 1 for nondimensional")->capture_default_str();
-       sub.add_option("--nu", o->nu, "Schuler frequency nu [rad/s]")->capture_default_str();
-       sub.add_option("--p", o->p, "compass frequency p [rad/s] (default 0.8; required with the physical options)");
-       sub.add_option("--mu", o->mu, "circulation parameter mu = v/(R U cos phi)")->capture_default_str();
-       sub.add_option("--omega", o->omega, "circulation frequency omega = 2 pi/T_c [rad/s]")->capture_default_str();
-       sub.add_option("--speed-kn", o->speed_kn, "ship speed [kn] (physical: sets mu, omega, nu; with the next two)");
-       sub.add_option("--circulation-min", o->circulation_min, "circulation period T_c [min]");
-       sub.add_option("--latitude-deg", o->latitude_deg, "latitude [deg], |phi| < 90");
+       auto* g = sub.add_option("--g", o->g, "g [m/s^2] (g = nu^2 R), or 1 for nondimensional")->capture_default_str();
+       auto* nu = sub.add_option("--nu", o->nu, "Schuler frequency nu [rad/s]")->capture_default_str();
+       auto* p = sub.add_option("--p", o->p, "compass frequency p [rad/s] (default 0.8; required with the physical options)");
+       auto* mu = sub.add_option("--mu", o->mu, "circulation parameter mu = v/(R U cos phi)")->capture_default_str();
+       auto* omega = sub.add_option("--omega", o->omega, "circulation frequency omega = 2 pi/T_c [rad/s]")->capture_default_str();
+       auto* speed = sub.add_option("--speed-kn", o->speed_kn, "ship speed [kn] (physical: sets mu, omega, nu; with the next two)");
+       auto* circulation = sub.add_option("--circulation-min", o->circulation_min, "circulation period T_c [min]");
+       auto* latitude = sub.add_option("--latitude-deg", o->latitude_deg, "latitude [deg], |phi| < 90");
        sub.add_option("--earth-radius", o->earth_radius, "R [m] (physical options)")->capture_default_str();
        sub.add_option("--gravity", o->gravity, "g [m/s^2] (physical options)")->capture_default_str();
-       sub.add_option("--omega-range", o->omega_range, "grid in omega: LO:HI:N");
-       sub.add_option("--mu-range", o->mu_range, "grid in mu: LO:HI:N");
-       sub.add_option("--p-range", o->p_range, "grid in p: LO:HI:N");
+       sub.add_option("--omega-range", o->omega_range, "grid in omega: LO:HI:N")->excludes(omega);
+       sub.add_option("--mu-range", o->mu_range, "grid in mu: LO:HI:N")->excludes(mu);
+       sub.add_option("--p-range", o->p_range, "grid in p: LO:HI:N")->excludes(p);
+       // the physical options set mu, omega, nu and g: given both, one would be dropped silently
+       for (CLI::Option* physical : {speed, circulation, latitude}) physical->excludes(mu)->excludes(omega)->excludes(nu)->excludes(g);
        sub.add_flag("--series", o->series, "add the O(mu^2) invariants: paper (3.3)-(3.4) and corrected");
        sub.add_flag("--resonances", o->resonances, "list the instability tongues found (stderr)");
        sub.add_option("--rtol", o->rtol, "DOP853 relative tolerance (of the fundamental matrix, or the trajectory)")

@@ -161,6 +161,11 @@ int run(const Options& o) {
   gyro::detail::require_positive("dt-out", o.dt_out);
   gyro::cli::require_tolerance("rtol", o.rtol);
   gyro::detail::require_finite("tilt0-arcmin", o.tilt0_arcmin);
+  // a tilt of the vertical by 90 deg or more is no initial error of a horizon compass (10800' would be upside down)
+  if (!(std::abs(o.tilt0_arcmin) < 5400))
+    throw gyro::InvalidParameter("tilt0-arcmin", "|tilt0| < 5400 (90 deg)", gyro::detail::format_value(o.tilt0_arcmin));
+  // a manoeuvre begun before t = 0 would start the compass in a steady state the ship is not in
+  gyro::detail::require_non_negative("manoeuvre-start", o.manoeuvre_start);
   gyro::detail::require_finite("tilt0-azimuth-deg", o.tilt0_azimuth_deg);
   if (o.start != "ideal" && o.start != "steady")
     throw gyro::InvalidParameter("start", "ideal (1.5) or steady (the imbalanced compass's quasi-steady state)",

@@ -31,3 +31,6 @@ gyro_cli_test("fluid-top: the default top is stable and writes 10 columns" 0 "st
               --csv ${OUT}/ft.csv 10 -- ${GYRO} fluid-top --out ${OUT}/ft.csv)
 gyro_cli_test("fluid-top: A <= 0 is rejected by name" 2 "A: expected a finite value > 0, got 0"
               -- ${GYRO} fluid-top --A 0 --out ${OUT}/x.csv)
+gyro_cli_test("fluid-top: --omega 1e-100 gives no verdict on a NaN discriminant" 2
+              "expected values whose cubic has a finite discriminant, got a discriminant of -?nan with R/omega\\^2 = [0-9.]+e\\+[0-9]+"
+              -- ${GYRO} fluid-top --omega 1e-100 --out ${OUT}/x.csv)

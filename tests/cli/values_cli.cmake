@@ -61,3 +61,22 @@ gyro_cli_test("values: no NaN row reaches the CSV" 0 "^clean$"
 gyro_cli_test("values: gyrocompass --omega 1e-308 is named --omega" 2
               "^gyro gyrocompass: error: omega: expected a circulation frequency whose period 2 pi/omega is finite"
               -- ${GYRO} gyrocompass --omega 1e-308 --out ${OUT}/w.csv)
+
+# Values the options' ranges exclude, and options that would override each other silently (issue 14)
+gyro_cli_test("values: horizon --tilt0-arcmin 10800 (an upside-down vertical) is refused" 2
+              "tilt0-arcmin: expected \\|tilt0\\| < 5400 \\(90 deg\\), got 10800"
+              -- ${GYRO} horizon --tilt0-arcmin 10800 --t-end 10 --out ${OUT}/x.csv)
+gyro_cli_test("values: horizon --manoeuvre-start -100 is refused by name" 2
+              "manoeuvre-start: expected a finite value >= 0, got -100"
+              -- ${GYRO} horizon --manoeuvre turn --speed 10 --manoeuvre-start -100 --t-end 10 --out ${OUT}/x.csv)
+gyro_cli_test("values: cardan --scenario earth with --P is a conflict, not a dropped option" 2
+              "scenario: expected no --P with --scenario earth \\(it sets the instrument\\), got earth and --P 2"
+              -- ${GYRO} cardan --scenario earth --P 2 --t-end 1 --out ${OUT}/x.csv)
+gyro_cli_test("values: cardan --scenario earth with --Omega nan is a conflict" 2 "no --Omega with --scenario earth"
+              -- ${GYRO} cardan --scenario earth --Omega nan --t-end 1 --out ${OUT}/x.csv)
+gyro_cli_test("values: gyrocompass --mu with --mu-range is a conflict" 2 "--mu(-range)? excludes --mu"
+              -- ${GYRO} gyrocompass --mu 0.2 --mu-range 0:0.3:4 --out ${OUT}/x.csv)
+gyro_cli_test("values: gyrocompass physical options with --mu are a conflict" 2 "--(mu|speed-kn) excludes --(mu|speed-kn)"
+              -- ${GYRO} gyrocompass --speed-kn 30 --circulation-min 4 --latitude-deg 70 --p 0.02 --mu 0.1 --out ${OUT}/x.csv)
+gyro_cli_test("values: fluid-top --omega with --omega-range is a conflict" 2 "--omega(-range)? excludes --omega"
+              -- ${GYRO} fluid-top --omega 2 --omega-range 1:2:3 --out ${OUT}/x.csv)

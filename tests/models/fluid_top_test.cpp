@@ -115,3 +115,17 @@ TEST_CASE("the real six-state model follows the modal solution e^{i lambda t}", 
   CHECK_THAT(r.x, IsApprox(exact, 4e-10 * exact.norm()));
   CHECK(exact.norm() > 1.5 * x0.norm());  // it grows: Im λ < 0 for the chosen root
 }
+
+TEST_CASE("no verdict from an overflowing cubic: the parameter is named", "[models][fluid_top][errors]") {
+  FluidTopParams q;
+  q.omega = 1e-100;  // R/omega^2 ~ 1e200: the discriminant's fourth powers overflow to inf - inf = NaN
+  REQUIRE_THROWS_WITH(FluidTop(q), Catch::Contains("values whose cubic has a finite discriminant, got a discriminant of"));
+  q.omega = 1e-200;  // R/omega^2 = inf: the coefficients themselves
+  REQUIRE_THROWS_WITH(FluidTop(q), Catch::Contains("R/omega^2 = inf"));
+  q = FluidTopParams{};
+  q.A = 1e100;  // the moments alone overflow it
+  REQUIRE_THROWS_WITH(FluidTop(q), Catch::Contains("values whose cubic has a finite discriminant"));
+  q = FluidTopParams{};
+  REQUIRE_NOTHROW(FluidTop(q));
+  REQUIRE(std::isfinite(FluidTop(q).discriminant()));
+}

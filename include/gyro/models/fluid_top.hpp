@@ -20,6 +20,8 @@
 /// velocity of the shell, ω1, ω2 the fluid's mean vorticity, γ1, γ2 the equatorial direction cosines of the
 /// vertical. The real state is (Re P, Re Ω, Re Γ, Im P, Im Ω, Im Γ).
 
+#include <cmath>
+
 #include <Eigen/Core>
 #include <Eigen/Eigenvalues>
 #include <algorithm>
@@ -46,7 +48,8 @@ class FluidTop {
   static constexpr int kStateSize = 6;
   using State = Eigen::Matrix<double, 6, 1>;
 
-  /// @throws InvalidParameter for A, C, ω not > 0, A2, C2, μ not >= 0, or a non-finite R.
+  /// @throws InvalidParameter for A, C, ω not > 0, A2, C2, μ not >= 0, a non-finite R, or parameters whose
+  /// cubic overflows (a coefficient or the discriminant not finite: no verdict can be given).
   explicit FluidTop(const FluidTopParams& q) : q_(q) {
     detail::require_positive("A", q.A);
     detail::require_positive("C", q.C);
@@ -59,6 +62,14 @@ class FluidTop {
     B_ << q.omega * (Cs - q.A - q.A2 * q.mu) / q.A, -q.omega * q.A2 * (1 - q.mu) / q.A, -q.R / q.A,  //
         q.omega * q.mu, -q.omega * q.mu, 0,                                                          //
         1, 0, -q.omega;
+    // overflow (a tiny omega makes R/omega^2 huge; huge moments overflow the discriminant's fourth powers) would
+    // leave a NaN discriminant, and with it any verdict
+    const Eigen::Vector4d k = cubic();
+    const double d = discriminant();
+    if (!k.allFinite() || !std::isfinite(d))
+      throw InvalidParameter("A, C, A2, C2, mu, R, omega", "values whose cubic has a finite discriminant",
+                             "a discriminant of " + detail::format_value(d) + " with R/omega^2 = " +
+                                 detail::format_value(q.R / (q.omega * q.omega)));
   }
 
   const FluidTopParams& params() const { return q_; }
