@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <istream>
+#include <numbers>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -12,8 +13,10 @@
 
 namespace gyro::cli {
 
-/// Reads a CSV record with a header row naming the columns `t` and `azimuth_error` (others are ignored,
-/// so a `gyro horizon` output file can be read as it is). Blank lines and lines starting with '#' are skipped.
+/// Reads a CSV record with a header row naming the columns `t` and `azimuth_error`, and the base's position
+/// `latitude_deg`, `longitude_deg` [deg] where the header has them (a `gyro horizon` output file has, so the
+/// estimator checks that the base was fixed and takes its latitude); other columns are ignored. Blank lines and
+/// lines starting with '#' are skipped.
 /// @throws InvalidParameter naming the line of a malformed row or a missing column.
 inline gyro::AzimuthRecord read_azimuth_record(std::istream& in, const std::string& source = "record") {
   const auto split = [](const std::string& line) {
@@ -44,7 +47,15 @@ inline gyro::AzimuthRecord read_azimuth_record(std::istream& in, const std::stri
     return static_cast<std::size_t>(it - header.begin());
   };
   const std::size_t it = col("t"), ia = col("azimuth_error");
+  const auto lat_it = std::find(header.begin(), header.end(), "latitude_deg");
+  const auto lon_it = std::find(header.begin(), header.end(), "longitude_deg");
+  std::vector<std::size_t> idx{it, ia};
+  if (lat_it != header.end()) idx.push_back(static_cast<std::size_t>(lat_it - header.begin()));
+  const bool has_lat = lat_it != header.end();
+  if (lon_it != header.end()) idx.push_back(static_cast<std::size_t>(lon_it - header.begin()));
+  const bool has_lon = lon_it != header.end();
   gyro::AzimuthRecord rec;
+  std::vector<double> v(idx.size());
   while (std::getline(in, line)) {
     ++lineno;
     if (line.find_first_not_of(" \t\r") == std::string::npos || line[0] == '#') continue;
@@ -53,9 +64,7 @@ inline gyro::AzimuthRecord read_azimuth_record(std::istream& in, const std::stri
     if (cells.size() != header.size())
       throw InvalidParameter(where, std::to_string(header.size()) + " fields",
                              std::to_string(cells.size()) + " in '" + line + "'");
-    double v[2];
-    const std::size_t idx[2] = {it, ia};
-    for (int k = 0; k < 2; ++k) {
+    for (std::size_t k = 0; k < idx.size(); ++k) {
       const std::string& c = cells[idx[k]];
       std::size_t used = 0;
       bool ok = !c.empty();
@@ -69,6 +78,9 @@ inline gyro::AzimuthRecord read_azimuth_record(std::istream& in, const std::stri
     }
     rec.t.push_back(v[0]);
     rec.azimuth_error.push_back(v[1]);
+    constexpr double kRad = std::numbers::pi / 180;
+    if (has_lat) rec.latitude.push_back(v[2] * kRad);
+    if (has_lon) rec.longitude.push_back(v[has_lat ? 3 : 2] * kRad);
   }
   return rec;
 }

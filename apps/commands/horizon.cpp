@@ -9,6 +9,7 @@
 #include <iostream>
 #include <memory>
 #include <numbers>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -49,6 +50,7 @@ struct Options {
   std::string nmea;        // NMEA 0183 output (- = stdout); empty: none
   double nmea_rate = 1;    // [Hz]
   bool nmea_rate_given = false;
+  bool latitude_given = false;  // --latitude-deg typed (the estimator otherwise takes the record's)
 };
 
 /// A number as typed (the shortest text that reads back as it): 0.7, not 0.69999999999999996.
@@ -123,14 +125,30 @@ gyro::AnyBaseTrajectory<double> make_base(const Options& o, const gyro::EarthPar
 }
 
 int estimate(const Options& o) {
-  validate_latitude_deg(o.latitude_deg);
+  if (o.latitude_given) validate_latitude_deg(o.latitude_deg);
   std::ifstream in(o.estimate_delta);
   if (!in) throw gyro::InvalidParameter("estimate-delta", "a readable CSV file", "'" + o.estimate_delta + "'");
   const auto rec = gyro::cli::read_azimuth_record(in, o.estimate_delta);
-  const auto est = gyro::estimate_imbalance(rec, deg(o.latitude_deg));
+  gyro::validate_record(rec);  // a moving base is refused before the latitude is compared
+  // the latitude: the record's own (a `gyro horizon` CSV has it), else --latitude-deg; both must agree
+  const std::optional<double> own = gyro::record_latitude(rec);
+  if (!own && !o.latitude_given)
+    throw gyro::InvalidParameter("latitude-deg", "the record's latitude (the record has no latitude_deg column)",
+                                 "none");
+  if (own && o.latitude_given && std::abs(*own - deg(o.latitude_deg)) > gyro::kFixedBaseTolerance)
+    throw gyro::InvalidParameter("latitude-deg",
+                                 "the record's own latitude " + gyro::detail::degrees_text(*own) +
+                                     " deg (its latitude_deg column), or no --latitude-deg",
+                                 as_typed(o.latitude_deg));
+  const double latitude = own ? *own : deg(o.latitude_deg);
+  const auto est = gyro::estimate_imbalance(rec, latitude);
   gyro::cli::Summary s;
   s.add("delta [rad]", est.delta);
   s.add("delta standard error [rad]", est.delta_std_error);
+  s.add("delta fit standard error [rad]", est.delta_fit_std_error);
+  s.add("delta model error [rad]", est.delta_model_error);
+  s.add("detection z = A^2 N/(4 sigma^2)", est.detection_z);
+  s.add("detection threshold (false alarm 1e-3)", est.detection_threshold);
   s.add("pulsation period T [h]", est.pulsation_period / 3600);
   s.add("pulsation period standard error [h]", est.pulsation_period_std_error / 3600);
   s.add("node spacing T/2 [h]", est.node_spacing / 3600);
@@ -138,7 +156,8 @@ int estimate(const Options& o) {
   s.add("fit rms residual [rad]", est.rms_residual);
   s.add("samples", est.samples);
   s.add("record duration [h]", est.duration / 3600);
-  s.add("latitude [deg]", o.latitude_deg);
+  s.add("latitude [deg]", latitude * 180 / std::numbers::pi);
+  s.add("latitude from", own ? "the record" : "--latitude-deg");
   // the report is the result: written whole and checked (a full standard output is an I/O error, exit 4)
   std::ostringstream report;
   report << "gyro horizon: imbalance estimate from " << o.estimate_delta << "\n";
@@ -289,7 +308,8 @@ const bool registered = gyro::cli::register_command(
     {"horizon", "the gyrohorizoncompass on a manoeuvring ship (seed 002); --estimate-delta FILE inverts (6.6)",
      [](CLI::App& sub) -> gyro::cli::RunFn {
        auto o = std::make_shared<Options>();
-       sub.add_option("--latitude-deg", o->latitude_deg, "start latitude [deg], |.| < 90")->capture_default_str();
+       auto* latitude =
+           sub.add_option("--latitude-deg", o->latitude_deg, "start latitude [deg], |.| < 90")->capture_default_str();
        sub.add_option("--longitude-deg", o->longitude_deg, "start longitude [deg]")->capture_default_str();
        sub.add_option("--speed", o->speed, "ship speed over ground [m/s] (0: at rest)")->capture_default_str();
        sub.add_option("--course-deg", o->course_deg, "course [deg from north, clockwise]")->capture_default_str();
@@ -333,10 +353,11 @@ const bool registered = gyro::cli::register_command(
                                         "be a whole multiple of it")
                              ->capture_default_str();
        sub.add_option("--estimate-delta", o->estimate_delta,
-                      "estimate delta from a fixed-base CSV record with columns t, azimuth_error "
-                      "(needs --latitude-deg); prints delta and its standard error");
-       return [o, nmea_rate] {
+                      "estimate delta from a fixed-base CSV record with columns t, azimuth_error (and "
+                      "latitude_deg, longitude_deg, or give --latitude-deg); prints delta and its uncertainty");
+       return [o, nmea_rate, latitude] {
          o->nmea_rate_given = nmea_rate->count() > 0;
+         o->latitude_given = latitude->count() > 0;
          return run(*o);
        };
      }});

@@ -92,10 +92,11 @@ TEST_CASE("the estimator recovers δ from a noisy 2-day record within its stated
     INFO("latitude " << c.lat << ", delta " << c.delta);
     const auto rec = with_noise(simulated_record(deg(c.lat), c.delta, 2 * kDay), 5e-5, c.seed);
     const auto est = gyro::estimate_imbalance(rec, deg(c.lat));
-    CAPTURE(est.delta, est.delta_std_error);
+    CAPTURE(est.delta, est.delta_std_error, est.delta_fit_std_error, est.delta_model_error);
     const double three_se = 3 * est.delta_std_error;
     CHECK_THAT(est.delta, WithinAbs(c.delta, three_se));
-    CHECK(est.delta_std_error > 0);
+    CHECK(est.delta_fit_std_error > 0);
+    CHECK(est.delta_std_error == std::hypot(est.delta_fit_std_error, est.delta_model_error));
     CHECK(est.delta_std_error < 3e-6);  // the measurement is useful: 1e-5 (the rounded-constant bias) is resolved
     // the residual is the noise plus, in quadrature, the O(α²) misfit of the two-line model (2e-5 at 60°,
     // 5e-5 at 70° for a 1' tilt)
@@ -115,7 +116,7 @@ TEST_CASE("the estimator handles long and densely sampled records", "[analysis][
   const auto est2 = gyro::estimate_imbalance(with_noise(simulated_record(lat, delta, 2 * kDay), 5e-5, 7), lat);
   const double model_error = 2e-7 + 3e-3 * delta, tol8 = model_error + 3 * est8.delta_std_error;
   CHECK_THAT(est8.delta, WithinAbs(delta, tol8));
-  CHECK(est8.delta_std_error < est2.delta_std_error / 4);  // (8/2)^1.5 = 8 for a pure frequency
+  CHECK(est8.delta_fit_std_error < est2.delta_fit_std_error / 4);  // (8/2)^1.5 = 8 for a pure frequency
   gyro::HorizonCompassParameters p;
   p.delta = delta;
   const gyro::HorizonCompass<double> c(p, gyro::at_rest<double>(kEarth, {lat, 0}));
@@ -143,7 +144,7 @@ TEST_CASE("the estimator's standard error matches the scatter of estimates over 
   for (std::uint64_t seed = 100; seed < 140; ++seed) {
     const auto est = gyro::estimate_imbalance(with_noise(clean, 5e-5, seed), lat);
     d.push_back(est.delta);
-    se.push_back(est.delta_std_error);
+    se.push_back(est.delta_fit_std_error);  // the white-noise part, which the scatter over draws measures
   }
   double mean = 0, var = 0, mean_se = 0;
   for (double x : d) mean += x / static_cast<double>(d.size());
@@ -181,10 +182,76 @@ TEST_CASE("the estimator refuses bad latitudes, malformed and sparse records", "
   bad.azimuth_error.pop_back();
   CHECK_THROWS_WITH(gyro::estimate_imbalance(bad, deg(60)),
                     Contains("record: expected as many times as azimuth errors"));
-  AzimuthRecord tiny{{0, 1, 2}, {0, 0, 0}};
+  AzimuthRecord tiny{{0, 1, 2}, {0, 0, 0}, {}, {}};
   CHECK_THROWS_WITH(gyro::estimate_imbalance(tiny, deg(60)), Contains("record: expected at least 16 samples, got 3"));
   AzimuthRecord sparse;
   for (int i = 0; i < 40; ++i) sparse.t.push_back(3600.0 * i), sparse.azimuth_error.push_back(0);
   CHECK_THROWS_WITH(gyro::estimate_imbalance(sparse, deg(60)),
                     Contains("record sampling: expected samples at most T_schuler/4"));
+}
+
+TEST_CASE("the stated uncertainty covers the true δ: within 2σ in at least 90 % of seeded records",
+          "[analysis][estimator]") {
+  // 5 latitudes (both hemispheres) x 4 values of δ x 2 noise draws of 10" (5e-5 rad), 2-day records at 1 min.
+  // σ = the fit's standard error and the first-order theory's bound in quadrature. With the model bias b at most
+  // its bound, |b + N(0, σ_fit)| < 2√(σ_fit² + b²) has a probability >= 0.95 for every ratio b/σ_fit, so >= 36 of
+  // 40 inside 2σ is what a correct σ gives (the seeds are fixed: the outcome is deterministic). The fit's σ
+  // alone, without the model error, would leave out the bias that dominates at large |δ|.
+  int inside = 0, inside_fit_only = 0, cases = 0;
+  for (double lat : {30.0, 45.0, 60.0, 75.0, -50.0})
+    for (double delta : {1e-5, 1e-4, -3e-4, 5e-4}) {
+      const auto clean = simulated_record(deg(lat), delta, 2 * kDay);
+      for (std::uint64_t seed : {11u, 12u}) {
+        const auto est = gyro::estimate_imbalance(with_noise(clean, 5e-5, seed * 1000 + cases), deg(lat));
+        const double err = std::abs(est.delta - delta);
+        inside += err <= 2 * est.delta_std_error;
+        inside_fit_only += err <= 2 * est.delta_fit_std_error;
+        ++cases;
+      }
+    }
+  CAPTURE(inside, inside_fit_only, cases);
+  CHECK(cases == 40);
+  CHECK(inside >= 36);
+}
+
+TEST_CASE("the estimator refuses a record without a significant pulsation", "[analysis][estimator][errors]") {
+  // Pure white noise: the fit always finds two "lines", and before the detection test it reported a δ with a
+  // small standard error. Each draw is refused unless z >= ln(M/1e-3) by chance (probability 1e-3 per draw).
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+    AzimuthRecord noise;
+    Gauss g(seed);
+    for (int i = 0; i <= 2 * 1440; ++i) noise.t.push_back(60.0 * i), noise.azimuth_error.push_back(5e-5 * g());
+    INFO("seed " << seed);
+    CHECK_THROWS_WITH(gyro::estimate_imbalance(noise, deg(60)),
+                      Contains("record: expected a significant pulsation") && Contains("got z = "));
+  }
+  // a real pulsation 30 times the noise is detected: z far above the threshold
+  const auto rec = with_noise(simulated_record(deg(60), 1e-4, 2 * kDay), 5e-5, 5);
+  const auto est = gyro::estimate_imbalance(rec, deg(60));
+  CHECK(est.detection_z > 10 * est.detection_threshold);
+  CHECK(est.detection_threshold > std::log(1e3));  // M > 1 frequencies searched
+}
+
+TEST_CASE("the estimator refuses a moving base and a latitude other than the record's",
+          "[analysis][estimator][errors]") {
+  auto rec = simulated_record(deg(60), 1e-4, 2 * kDay);
+  rec.latitude.assign(rec.t.size(), deg(60));
+  rec.longitude.assign(rec.t.size(), deg(179.99999999));
+  // a fixed base: the same answer with or without the positions, across the ±180° seam too
+  rec.longitude.back() = deg(-179.99999999);
+  const auto with_pos = gyro::estimate_imbalance(rec, deg(60));
+  REQUIRE(gyro::record_latitude(rec).value() == deg(60));
+  // its own latitude read as 30°: δ would be ~12 times too large; refused
+  CHECK_THROWS_WITH(gyro::estimate_imbalance(rec, deg(30)),
+                    Contains("latitude: expected the record's own latitude 60") && Contains("got 30 deg"));
+  // a ship that moves 10 m/s north for the record: refused, naming where it moved
+  auto moving = rec;
+  for (std::size_t i = 0; i < moving.t.size(); ++i) moving.latitude[i] = deg(60) + 10 * moving.t[i] / kEarth.radius;
+  CHECK_THROWS_WITH(gyro::estimate_imbalance(moving, deg(60)),
+                    Contains("record: expected a fixed base (the latitude constant") && Contains("at t = 60 s"));
+  auto bad = rec;
+  bad.longitude.pop_back();
+  CHECK_THROWS_WITH(gyro::estimate_imbalance(bad, deg(60)), Contains("a longitude per sample or none"));
+  rec.latitude.clear(), rec.longitude.clear();
+  CHECK(gyro::estimate_imbalance(rec, deg(60)).delta == with_pos.delta);
 }

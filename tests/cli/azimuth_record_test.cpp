@@ -2,6 +2,7 @@
 #include "cli/azimuth_record.hpp"
 
 #include <catch2/catch.hpp>
+#include <numbers>
 #include <sstream>
 
 using Catch::Matchers::Contains;
@@ -28,4 +29,22 @@ TEST_CASE("an azimuth record is read from CSV by column name, and malformed rows
   CHECK_THROWS_WITH(gyro::cli::read_azimuth_record(fields, "f.csv"), Contains("f.csv line 2: expected 2 fields, got 3"));
   std::istringstream empty("");
   CHECK_THROWS_WITH(gyro::cli::read_azimuth_record(empty), Contains("expected a CSV header"));
+}
+
+TEST_CASE("an azimuth record carries the base's position when the CSV has it", "[cli][csv]") {
+  // a `gyro horizon` CSV: latitude_deg and longitude_deg in degrees, read into radians (either may be absent)
+  std::istringstream both("t,azimuth_error,latitude_deg,longitude_deg\n0,1e-4,60,-30\n60,2e-4,60,-30\n");
+  const auto rec = gyro::cli::read_azimuth_record(both);
+  REQUIRE(rec.latitude.size() == 2);
+  REQUIRE(rec.longitude.size() == 2);
+  CHECK(rec.latitude[1] == 60 * std::numbers::pi / 180);
+  CHECK(rec.longitude[0] == -30 * std::numbers::pi / 180);
+  std::istringstream lon_only("longitude_deg,t,azimuth_error\n10,0,1e-4\n");
+  const auto r2 = gyro::cli::read_azimuth_record(lon_only);
+  CHECK(r2.latitude.empty());
+  CHECK(r2.longitude.size() == 1);
+  std::istringstream none("t,azimuth_error\n0,1e-4\n");
+  CHECK(gyro::cli::read_azimuth_record(none).latitude.empty());
+  std::istringstream bad("t,azimuth_error,latitude_deg\n0,1e-4,north\n");
+  CHECK_THROWS_WITH(gyro::cli::read_azimuth_record(bad), Contains("expected a number in column 'latitude_deg'"));
 }

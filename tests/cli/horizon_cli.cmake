@@ -42,3 +42,21 @@ gyro_cli_test("horizon: an unknown manoeuvre is rejected" 2 "--manoeuvre: warp n
               -- ${GYRO} horizon --manoeuvre warp --out ${OUT}/x.csv)
 gyro_cli_test("horizon: SIGINT stops the run, exits 130 and leaves a valid CSV" 130 "interrupted at t ="
               --csv ${OUT}/hz-int.csv 12 -- timeout --preserve-status -s INT 1 ${GYRO} horizon --t-end 1e9 --dt-out 1 --out ${OUT}/hz-int.csv)
+
+# The estimator knows its limits (issue 14): the record's own latitude, a fixed base, a significant pulsation.
+# Each test writes its own 2-day record (ctest may run them in any order, in parallel).
+set(GYRO_RECORD60 "${GYRO} horizon --latitude-deg 60 --delta 2e-4 --tilt0-arcmin 1 --t-end 172800 2>/dev/null --out")
+gyro_cli_test("horizon: --estimate-delta takes the record's own latitude" 0 "latitude from +the record"
+              -- sh -c "${GYRO_RECORD60} ${OUT}/hz-own.csv && ${GYRO} horizon --estimate-delta ${OUT}/hz-own.csv 1>&2")
+gyro_cli_test("horizon: --estimate-delta refuses a --latitude-deg other than the record's" 2
+              "latitude-deg: expected the record's own latitude 60 deg \\(its latitude_deg column\\), or no --latitude-deg, got 30"
+              -- sh -c "${GYRO_RECORD60} ${OUT}/hz-30.csv && ${GYRO} horizon --estimate-delta ${OUT}/hz-30.csv --latitude-deg 30")
+gyro_cli_test("horizon: --estimate-delta needs a latitude when the record has none" 2
+              "latitude-deg: expected the record's latitude \\(the record has no latitude_deg column\\), got none"
+              -- sh -c "${GYRO_RECORD60} ${OUT}/hz-nolat0.csv && cut -d, -f1,4 ${OUT}/hz-nolat0.csv > ${OUT}/hz-nolat.csv && ${GYRO} horizon --estimate-delta ${OUT}/hz-nolat.csv")
+gyro_cli_test("horizon: --estimate-delta refuses a record from a moving ship" 2
+              "record: expected a fixed base \\(the latitude constant to 1e-7 rad.*got latitude 60.005.* deg at t = 60 s"
+              -- sh -c "${GYRO} horizon --latitude-deg 60 --speed 10 --tilt0-arcmin 1 --t-end 172800 --out ${OUT}/hz-moving.csv 2>/dev/null && ${GYRO} horizon --estimate-delta ${OUT}/hz-moving.csv")
+gyro_cli_test("horizon: --estimate-delta refuses pure noise (no significant pulsation)" 2
+              "record: expected a significant pulsation .* got z = "
+              -- sh -c "awk -f ${CMAKE_CURRENT_SOURCE_DIR}/cli/noise_record.awk > ${OUT}/hz-noise.csv && ${GYRO} horizon --estimate-delta ${OUT}/hz-noise.csv --latitude-deg 60")

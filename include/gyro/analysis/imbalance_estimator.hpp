@@ -14,6 +14,21 @@
 /// (delta_from_pulsation_period), with σ_δ = σ_Ω 2uR/g.
 /// Two lines a resolution 2π/duration apart can be told apart only if the record is longer than a node
 /// spacing T/2 = π/Ω; shorter records are refused.
+///
+/// What the estimate refuses, and what its uncertainty holds (the estimator knows its limits):
+/// - a moving base: a record that carries the base's position (latitude/longitude per sample) must keep it
+///   fixed to kFixedBaseTolerance; on a moving ship the speed error and the transport rate turn the ellipse too,
+///   and (6.6) does not hold. A record without positions is taken to be from a fixed base.
+/// - a record at another latitude than the one given (when it carries its own): Ω depends on sin φ, and a 60°
+///   record read at 30° gives a δ twelve times too large.
+/// - no significant pulsation: on white noise of variance σ² (σ: the fit's residual) the amplitude A of a
+///   sinusoid fitted at one frequency satisfies z = A²N/(4σ²) ~ Exp(1); the search scans M independent
+///   frequencies (the band over the resolution 2π/duration), so both lines must reach z ≥ ln(M/P_FA) with a
+///   false-alarm probability P_FA = 1e-3, else the record holds no pulsation to measure.
+/// - model error: (6.6) with the θv1 refinement is first order in δ and in the oscillation's amplitude; against
+///   the nonlinear compass (6.1) it is accurate to kModelErrorAbsolute + kModelErrorRelative |δ| (latitudes
+///   30–75° either side, |δ| ≤ 5e-4, a 1' tilt: tests/analysis/imbalance_estimator_test.cpp). That bound is
+///   added in quadrature to the fit's standard error, so δ ± 2σ covers the true δ whatever dominates.
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
@@ -21,6 +36,8 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <optional>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -30,11 +47,20 @@
 
 namespace gyro {
 
-/// An azimuth record: times [s] (strictly increasing) and azimuth errors [rad].
+/// An azimuth record: times [s] (strictly increasing) and azimuth errors [rad], and where the record has it,
+/// the base's position per sample (empty when it does not).
 struct AzimuthRecord {
   std::vector<double> t;
   std::vector<double> azimuth_error;
+  std::vector<double> latitude, longitude;  ///< [rad], geodetic; empty or one per sample
 };
+
+/// A fixed base keeps its position to this [rad] (≈ 0.6 m on the Earth's surface).
+inline constexpr double kFixedBaseTolerance = 1e-7;
+/// The false-alarm probability of the detection test (both pulsation lines above the noise).
+inline constexpr double kDetectionFalseAlarm = 1e-3;
+/// The first-order theory's accuracy against the nonlinear compass: |Δδ| ≤ absolute + relative |δ| [rad].
+inline constexpr double kModelErrorAbsolute = 2e-7, kModelErrorRelative = 3e-3;
 
 /// The fit of two sinusoids and an offset.
 struct TwoToneFit {
@@ -203,7 +229,11 @@ inline TwoToneFit fit_two_tone(const std::vector<double>& t, const std::vector<d
 /// The estimate of δ and what it came from.
 struct ImbalanceEstimate {
   double delta = 0;                       ///< δ [rad]
-  double delta_std_error = 0;             ///< its standard error [rad]
+  double delta_std_error = 0;             ///< its uncertainty [rad]: the fit's and the model's in quadrature
+  double delta_fit_std_error = 0;         ///< the fit's standard error alone (white noise) [rad]
+  double delta_model_error = 0;           ///< the first-order theory's bound at this δ [rad]
+  double detection_z = 0;                 ///< the weaker line's z = A²N/(4σ²)
+  double detection_threshold = 0;         ///< ln(M/P_FA): z must reach it
   double pulsation_period = 0;            ///< T = 2π/Ω [s]
   double pulsation_period_std_error = 0;  ///< [s]
   double node_spacing = 0;                ///< T/2 [s]
@@ -221,12 +251,27 @@ struct ImbalanceEstimatorOptions {
   double pulsation_search_max = 3.0;   ///< ... to 3 U|sin φ|
 };
 
-/// Checks a record: sizes, finiteness, strictly increasing times.
+namespace detail {
+/// An angle [rad] in degrees as a reader wants it (10 significant digits: 60, not 59.999999999999993).
+inline std::string degrees_text(double rad) {
+  std::ostringstream os;
+  os.precision(10);
+  os << rad * 180 / std::numbers::pi;
+  return os.str();
+}
+}  // namespace detail
+
+/// Checks a record: sizes, finiteness, strictly increasing times, and a fixed base where it has positions.
 /// @throws InvalidParameter naming the first bad sample.
 inline void validate_record(const AzimuthRecord& rec) {
   if (rec.t.size() != rec.azimuth_error.size())
     throw InvalidParameter("record", "as many times as azimuth errors",
                            std::to_string(rec.t.size()) + " and " + std::to_string(rec.azimuth_error.size()));
+  for (const auto* pos : {&rec.latitude, &rec.longitude})
+    if (!pos->empty() && pos->size() != rec.t.size())
+      throw InvalidParameter("record", std::string("a ") + (pos == &rec.latitude ? "latitude" : "longitude") +
+                                           " per sample or none",
+                             std::to_string(pos->size()) + " for " + std::to_string(rec.t.size()) + " samples");
   if (rec.t.size() < 16) throw InvalidParameter("record", "at least 16 samples", std::to_string(rec.t.size()));
   for (std::size_t i = 0; i < rec.t.size(); ++i) {
     const std::string where = "record sample " + std::to_string(i);
@@ -236,6 +281,29 @@ inline void validate_record(const AzimuthRecord& rec) {
       throw InvalidParameter(where + " t", "t > " + detail::format_value(rec.t[i - 1]) + " (strictly increasing)",
                              detail::format_value(rec.t[i]));
   }
+  for (const auto* pos : {&rec.latitude, &rec.longitude}) {
+    if (pos->empty()) continue;
+    const char* name = pos == &rec.latitude ? "latitude" : "longitude";
+    for (std::size_t i = 0; i < pos->size(); ++i) {
+      detail::require_finite("record sample " + std::to_string(i) + " " + name, (*pos)[i]);
+      // the longitude is compared across the ±180° seam the short way round
+      double d = (*pos)[i] - pos->front();
+      if (pos == &rec.longitude) d = std::remainder(d, 2 * std::numbers::pi);
+      if (std::abs(d) > kFixedBaseTolerance)
+        throw InvalidParameter("record", std::string("a fixed base (the ") + name +
+                                             " constant to 1e-7 rad; (6.6) does not hold on a moving ship)",
+                               std::string(name) + " " + detail::degrees_text((*pos)[i]) + " deg at t = " +
+                                   detail::format_value(rec.t[i]) + " s against " +
+                                   detail::degrees_text(pos->front()) + " deg at t = " +
+                                   detail::format_value(rec.t.front()) + " s");
+    }
+  }
+}
+
+/// The latitude the record carries (its first sample's; validate_record checks that it is constant), if any.
+inline std::optional<double> record_latitude(const AzimuthRecord& rec) {
+  if (rec.latitude.empty()) return std::nullopt;
+  return rec.latitude.front();
 }
 
 /// Estimates δ from an azimuth record on a fixed base at `latitude` [rad].
@@ -249,6 +317,10 @@ inline ImbalanceEstimate estimate_imbalance(const AzimuthRecord& rec, double lat
   const double U_sin = E.rotation_rate * std::abs(std::sin(latitude));
   if (!(U_sin > 0)) throw InvalidParameter("latitude", "a latitude off the equator (no pulsation there)", "0");
   validate_record(rec);
+  if (const auto own = record_latitude(rec); own && std::abs(*own - latitude) > kFixedBaseTolerance)
+    throw InvalidParameter("latitude", "the record's own latitude " + detail::degrees_text(*own) +
+                                           " deg (or none: the record's is used)",
+                           detail::degrees_text(latitude) + " deg");
   const double Ts = schuler_period(E);
   const double ws = schuler_modes(E, E.rotation_rate * std::cos(latitude)).mean();
   double max_gap = 0;
@@ -273,6 +345,21 @@ inline ImbalanceEstimate estimate_imbalance(const AzimuthRecord& rec, double lat
   const TwoToneFit f = fit_two_tone(rec.t, rec.azimuth_error, ws, opt.schuler_search, opt.pulsation_search_min * U_sin,
                                     opt.pulsation_search_max * U_sin);
   ImbalanceEstimate est;
+  // the detection test (see the file comment): M independent frequencies in the band the lines were sought in
+  const double N = static_cast<double>(rec.t.size());
+  const double band = 2 * (ws * opt.schuler_search + opt.pulsation_search_max * U_sin);
+  const double M = 1 + band * duration / (2 * std::numbers::pi);
+  est.detection_threshold = std::log(M / kDetectionFalseAlarm);
+  const double a_min = std::min(f.amplitude1, f.amplitude2);
+  est.detection_z = f.rms_residual > 0 ? a_min * a_min * N / (4 * f.rms_residual * f.rms_residual)
+                                       : std::numeric_limits<double>::infinity();
+  if (!(est.detection_z >= est.detection_threshold))
+    throw InvalidParameter("record", "a significant pulsation (both lines above the noise: z = A^2 N/(4 sigma^2) >= " +
+                                         detail::format_value(est.detection_threshold) + " for a false-alarm "
+                                         "probability of 1e-3)",
+                           "z = " + detail::format_value(est.detection_z) + " (line amplitudes " +
+                               detail::format_value(f.amplitude1) + " and " + detail::format_value(f.amplitude2) +
+                               " rad, residual " + detail::format_value(f.rms_residual) + " rad)");
   est.pulsation_period = 2 * std::numbers::pi / f.half_difference;
   est.pulsation_period_std_error = est.pulsation_period * f.half_difference_se / f.half_difference;
   est.node_spacing = est.pulsation_period / 2;
@@ -284,8 +371,10 @@ inline ImbalanceEstimate estimate_imbalance(const AzimuthRecord& rec, double lat
   // dδ/dω_T = (ω_T/Ω) 2uR/g on the refined branch (Ω = √(ω_T² - κ²))
   const double k = schuler_modes(E, u).half_split();
   const double Om = std::sqrt(std::max(0.0, f.half_difference * f.half_difference - k * k));
-  est.delta_std_error =
+  est.delta_fit_std_error =
       f.half_difference_se * (f.half_difference / std::max(Om, 1e-300)) * 2 * u * E.radius / E.gravity;
+  est.delta_model_error = kModelErrorAbsolute + kModelErrorRelative * std::abs(est.delta);
+  est.delta_std_error = std::hypot(est.delta_fit_std_error, est.delta_model_error);
   est.schuler_period = 2 * std::numbers::pi / f.mean;
   est.rms_residual = f.rms_residual;
   est.samples = static_cast<long>(rec.t.size());
