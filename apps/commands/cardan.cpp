@@ -172,15 +172,21 @@ int run_averaged(const Options& o, const CardanGyro<double>& gyro, const CardanI
   if (!o.marks.empty())
     marks = std::make_unique<gyro::cli::CsvWriter>(o.marks, std::vector<std::string>{"t", "alpha", "beta", "kind", "F"},
                                                    "marks");
+  const double E0 = gyro.first_integral(0, ic.state(gyro));
+  const auto row = [&](double t, double a, double b, double ad, double bd) {
+    csv.row({t, a, b, ad, bd, gyro.first_integral(t, CardanGyro<double>::State(a, b, ad, bd)) - E0});
+  };
+  // a row per macro point as the driver finds it, so an interrupted run keeps every row up to there
+  ao.on_macro_point = [&](const gyro::MacroPoint& m) { row(m.t, m.alpha, m.beta, m.alpha_dot, m.beta_dot); };
   gyro::AveragingResult res;
   try {
     res = gyro::marked_point_average(gyro, ic, t_end, ao);
   } catch (const gyro::cli::Interrupted&) {
-    // marked_point_average returns its macro points only when it completes (it has no hook to stream them):
-    // an interrupted run keeps the CSV headers and reports where it was
+    // the marked points are sorted and written when the run completes: an interrupted run's marks CSV keeps
+    // its header
     csv.close();
     if (marks) marks->close();
-    std::cerr << "gyro cardan: interrupted (the averaged driver's rows are written when it completes)\n";
+    std::cerr << "gyro cardan: interrupted after " << csv.rows() << " macro points\n";
     gyro::cli::Summary s;
     s.add("model", "cardan gyro (seed 000), marked-point averaging (section 5)");
     s.add("scenario", o.scenario);
@@ -189,11 +195,6 @@ int run_averaged(const Options& o, const CardanGyro<double>& gyro, const CardanI
     s.add("rows written", csv.rows());
     return gyro::cli::finish_run("cardan", s, true, o.summary);
   }
-  const double E0 = gyro.first_integral(0, ic.state(gyro));
-  const auto row = [&](double t, double a, double b, double ad, double bd) {
-    csv.row({t, a, b, ad, bd, gyro.first_integral(t, CardanGyro<double>::State(a, b, ad, bd)) - E0});
-  };
-  for (const auto& m : res.macro_points) row(m.t, m.alpha, m.beta, m.alpha_dot, m.beta_dot);
   const auto& f = res.final_point;
   if (res.macro_points.empty() || f.t > res.macro_points.back().t) row(f.t, f.alpha, f.beta, f.alpha_dot, f.beta_dot);
   if (marks) {

@@ -234,3 +234,40 @@ TEST_CASE("the macro flow's right-hand side is a function of the state; the bran
   CHECK(res.micro_cycles == 3 * opt.micro_cycles);
   CHECK(res.strip_width == flow.tally().strip_width);
 }
+
+TEST_CASE("the macro points are reported as they are found, and those before an early end are kept",
+          "[analysis][averaging]") {
+  // on_macro_point streams the marked trajectory (the CLI writes a row per point as the run goes): it sees
+  // exactly AveragingResult::macro_points, in order; an exception thrown from inside the run (an interrupt
+  // polled by the micro-integrations, here the callback itself after 5 points) leaves the caller the points
+  // so far, which are the complete run's first 5, bit for bit (the same computation up to there).
+  for (const auto macro : {AveragingOptions::Macro::adaptive, AveragingOptions::Macro::paper}) {
+    const auto g = gyro_at(1e-4, 0.3);
+    const auto ic = CardanInitial::released(0.3, 0.2);
+    AveragingOptions opt;
+    opt.macro = macro;
+    std::vector<gyro::MacroPoint> seen;
+    opt.on_macro_point = [&](const gyro::MacroPoint& m) { seen.push_back(m); };
+    const auto avg = gyro::marked_point_average(g, ic, 2 * M_PI, opt);
+    REQUIRE(avg.fallback.empty());
+    REQUIRE(seen.size() == avg.macro_points.size());
+    REQUIRE(seen.size() > 5);
+    for (std::size_t i = 0; i < seen.size(); ++i) {
+      CHECK(seen[i].t == avg.macro_points[i].t);
+      CHECK(seen[i].alpha == avg.macro_points[i].alpha);
+      CHECK(seen[i].beta_dot == avg.macro_points[i].beta_dot);
+    }
+    struct Stop {};
+    std::vector<gyro::MacroPoint> early;
+    opt.on_macro_point = [&](const gyro::MacroPoint& m) {
+      early.push_back(m);
+      if (early.size() == 5) throw Stop{};
+    };
+    CHECK_THROWS_AS(gyro::marked_point_average(g, ic, 2 * M_PI, opt), Stop);
+    REQUIRE(early.size() == 5);
+    for (std::size_t i = 0; i < 5; ++i) {
+      CHECK(early[i].t == avg.macro_points[i].t);
+      CHECK(early[i].beta == avg.macro_points[i].beta);
+    }
+  }
+}

@@ -87,6 +87,12 @@ gyro_interrupt_test("interrupt: cardan, a run stalled between outputs" INT 1.0 6
 gyro_interrupt_test("interrupt: cardan --driver averaged" INT 0.7 6 ${OUT}/int-avg.csv ${OUT}/int-avg.json
                     ${GYRO} cardan --scenario earth --driver averaged --t-end 8616400 --out ${OUT}/int-avg.csv
                     --summary ${OUT}/int-avg.json)
+# ... and keeps the macro points found until then: rows stream as the driver finds them (cardan.cpp)
+add_test(NAME "cli: interrupt: cardan --driver averaged keeps its rows so far"
+         COMMAND sh -c "sh ${OUT}/interrupt.sh INT 1.5 6 ${OUT}/int-avg2.csv - -- ${GYRO} cardan --scenario earth \
+--driver averaged --t-end 8616400 --out ${OUT}/int-avg2.csv && n=$(wc -l < ${OUT}/int-avg2.csv) && echo rows $n && \
+[ $n -ge 3 ] && awk -F, 'NR > 2 && $1 <= t { exit 1 } { t = $1 }' ${OUT}/int-avg2.csv")
+set_tests_properties("cli: interrupt: cardan --driver averaged keeps its rows so far" PROPERTIES LABELS unit TIMEOUT 60)
 gyro_interrupt_test("interrupt: gyrocompass, a stability grid" INT 1.3 17 ${OUT}/int-grid.csv ${OUT}/int-grid.json
                     ${GYRO} gyrocompass --omega-range 0.25:1.8:2000 --mu-range 0:0.3:100 --threads 2
                     --out ${OUT}/int-grid.csv --summary ${OUT}/int-grid.json)

@@ -25,6 +25,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <memory>
 #include <numbers>
@@ -44,6 +45,11 @@ namespace gyro {
 enum class AveragingMacro { paper, adaptive };
 /// The coordinates of the macro step (see BasicAveragingOptions::chart).
 enum class AveragingChart { kinematic, angles };
+
+/// A point of the marked trajectory of the first kind, with the rates (4.1) set there.
+struct MacroPoint {
+  double t, alpha, beta, alpha_dot, beta_dot;
+};
 
 /// Options of marked_point_average, for a micro-integrator whose options type is `Micro` (any driver of the
 /// common `integrate` interface; only the one named is compiled). Defaults in brackets.
@@ -68,6 +74,9 @@ struct BasicAveragingOptions {
   /// When the method's premise fails (no marked points because the nutation is below resolution, or a
   /// macro step that keeps failing), integrate directly and say so in AveragingResult::fallback [true]
   bool fallback_to_direct = true;
+  /// Called with each point of the marked trajectory as it is appended to AveragingResult::macro_points, so a
+  /// caller can stream them (and keep them when an exception, e.g. an interrupt, ends the run early) [none]
+  std::function<void(const MacroPoint&)> on_macro_point;
 
   /// rtol = atol of the default micro-integrator: the marked points drift by ~μ × the nutation amplitude
   /// per cycle, and the drift is fitted from a few cycles, so the micro-integrations must be much tighter
@@ -93,13 +102,9 @@ struct BasicAveragingOptions {
 /// The averaging options of the default micro-integrator, DOP853.
 using AveragingOptions = BasicAveragingOptions<>;
 
-/// A point of the marked trajectory of the first kind, with the rates (4.1) set there.
-struct MacroPoint {
-  double t, alpha, beta, alpha_dot, beta_dot;
-};
-
 struct AveragingResult {
-  std::vector<MacroPoint> macro_points;          ///< the marked trajectory of the first kind (macro steps)
+  /// the marked trajectory of the first kind (macro steps); after a fallback in mid-run, the points before it
+  std::vector<MacroPoint> macro_points;
   std::vector<MarkedPoint<double>> first_kind;   ///< first-kind points met in direct/micro integrations
   std::vector<MarkedPoint<double>> second_kind;  ///< second-kind points met in direct/micro integrations
   MarkedPoint<double> final_point{};             ///< the last first-kind point at or before t_end
@@ -355,6 +360,10 @@ AveragingResult marked_point_average(const CardanGyro<double>& g, const CardanIn
   detail::require_positive("t-end", t_end);
   const auto clock0 = std::chrono::steady_clock::now();
   AveragingResult res;
+  const auto append = [&](const MacroPoint& m) {
+    res.macro_points.push_back(m);
+    if (opt.on_macro_point) opt.on_macro_point(m);
+  };
   const detail::MarkedPointStepper<Options> st(g, ic, opt);
   // a micro-integration of the driver's own: its cycles and strip width count, its marked points with `record`
   const auto micro = [&](double t0, const CardanGyro<double>::State& x, double t_stop, bool record) {
@@ -413,17 +422,17 @@ AveragingResult marked_point_average(const CardanGyro<double>& g, const CardanIn
   const auto x_first = st.state_at(first->alpha, first->beta);
   if (!x_first.allFinite())
     throw InvalidParameter("alpha0/beta0", "a start whose first marked point lies in G_omega+ (K > 0)", "K <= 0 there");
-  res.macro_points.push_back({first->t, first->alpha, first->beta, x_first[2], x_first[3]});
   // the premise: one first-kind point per nutation cycle. It fails when the nutation is O(μ²) (e.g. after
   // the compensating push), where the slow modulation of F competes with the nutation.
   if (!st.regular(micro(first->t, x_first, t_end, false))) {
-    res.first_kind.clear(), res.second_kind.clear(), res.macro_points.clear();
+    res.first_kind.clear(), res.second_kind.clear();
     res.micro_cycles = 0;
     return direct(0.0, x0,
                   "the first-kind marked points do not come once per nutation cycle (the nutation "
                   "is too small to step over, e.g. after the compensating push): integrated directly");
   }
 
+  append({first->t, first->alpha, first->beta, x_first[2], x_first[3]});
   const bool open = level_line_is_open(g, g.Phi(ic.alpha0, ic.beta0));
   double t = first->t, al = first->alpha, be = first->beta;
   const double t_handover = t_end - opt.handover_periods * st.period_at(be);
@@ -503,7 +512,7 @@ AveragingResult marked_point_average(const CardanGyro<double>& g, const CardanIn
           res.return_time = t + (t_last + step - t) * (-side(c_now)) / (side(c_new) - side(c_now));
         t = t_last + step, al = p_new[0], be = p_new[1], c_now = c_new;
         const auto x = st.state_at(al, be);
-        res.macro_points.push_back({t, al, be, x[2], x[3]});
+        append({t, al, be, x[2], x[3]});
         ++res.macro_steps;
         t1 = std::max(step, opt.t1_periods * st.period_at(be));
       }
@@ -550,9 +559,9 @@ AveragingResult marked_point_average(const CardanGyro<double>& g, const CardanIn
           alpha_ref = p[0];
           flow.set_alpha_reference(alpha_ref);
           const auto x = st.state_at(p[0], p[1]);
-          res.macro_points.push_back({y[2], p[0], p[1], x[2], x[3]});
+          append({y[2], p[0], p[1], x[2], x[3]});
         };
-        macro_point(y0);
+        flow.set_alpha_reference(alpha_ref);  // y0 is the first marked point, already appended
         double k = k_max;  // where the flow stops: the handover event, else k_max
         Eigen::Vector3d y = y0;
         bool handover = false;
@@ -582,14 +591,15 @@ AveragingResult marked_point_average(const CardanGyro<double>& g, const CardanIn
         }
         const Eigen::Vector2d p = chart.from_chart(y.head<2>(), alpha_ref);
         al = p[0], be = p[1], t = y[2];
-        res.macro_points.push_back({t, al, be, st.state_at(al, be)[2], st.state_at(al, be)[3]});
+        append({t, al, be, st.state_at(al, be)[2], st.state_at(al, be)[3]});
       }
     }
 
   } catch (const SolverError& e) {
     if (!opt.fallback_to_direct) throw;
-    // (4.1) may not reconstruct the state where the premise broke down: start again from the initial state
-    res.first_kind.clear(), res.second_kind.clear(), res.macro_points.clear();
+    // (4.1) may not reconstruct the state where the premise broke down: start again from the initial state.
+    // The macro points before the failure stay (accepted steps of the marked trajectory, already reported).
+    res.first_kind.clear(), res.second_kind.clear();
     res.micro_cycles = 0, res.return_time.reset();
     return direct(0.0, x0, std::string("the macro step kept failing (") + e.what() + "): integrated directly");
   }
