@@ -36,9 +36,11 @@ inline void throw_if_interrupted() {
   if (interrupted()) throw Interrupted();
 }
 
-/// A model whose right-hand side polls the interrupt flag and throws Interrupted: a DOP853 run of it stops
-/// within a step even when its steps get tiny between two outputs (a stalled run). DOP853 only: an exception
-/// must not cross the SUNDIALS drivers' C frames. The same arithmetic as the model's, bit for bit.
+/// A model whose right-hand side polls the interrupt flag and throws Interrupted: a run of it stops within a
+/// step even when its steps get tiny between two outputs (a stalled run). For every driver: the SUNDIALS ones
+/// park an exception from a callback on the compiled side and rethrow it once CVODE/ARKODE returns (no
+/// exception crosses their C frames, include/gyro/ode/detail/sundials.hpp). It forwards the model's Jacobian,
+/// first integral, projection and events, so the same arithmetic as the model's runs, bit for bit.
 template <OdeModel M>
 class InterruptibleModel {
  public:
@@ -62,6 +64,22 @@ class InterruptibleModel {
     requires HasEvents<M>
   {
     return m_->event_direction(i);
+  }
+  void jacobian(Scalar t, const State& x, MatrixOf<M>& J) const
+    requires HasJacobian<M>
+  {
+    throw_if_interrupted();
+    m_->jacobian(t, x, J);
+  }
+  Scalar first_integral(Scalar t, const State& x) const
+    requires HasFirstIntegral<M>
+  {
+    return m_->first_integral(t, x);
+  }
+  void project(Scalar t, State& x) const
+    requires HasProjection<M>
+  {
+    m_->project(t, x);
   }
   const M& model() const { return *m_; }
 

@@ -315,16 +315,13 @@ int run(const Options& o) {
 
   gyro::SolveResult<double, 4> res{};
   try {
-    // DOP853 polls the interrupt flag at every right-hand side (a run whose steps stall between outputs
-    // stops too); the SUNDIALS drivers at every output
-    const auto* dop = std::get_if<gyro::Dop853Options>(&dopt);
+    // every driver polls the interrupt flag at every right-hand side (a run whose steps stall between
+    // outputs stops too): InterruptibleModel, bit for bit the model's arithmetic
     if (marks) {
       const auto model = gyro::marked_point_events(gyro);
-      res = dop ? gyro::integrate_dop853(gyro::cli::InterruptibleModel(model), 0.0, x0, t_end, observer, *dop)
-                : gyro::cli::integrate(model, 0.0, x0, t_end, observer, dopt);
+      res = gyro::cli::integrate(gyro::cli::InterruptibleModel(model), 0.0, x0, t_end, observer, dopt);
     } else {
-      res = dop ? gyro::integrate_dop853(gyro::cli::InterruptibleModel(gyro), 0.0, x0, t_end, observer, *dop)
-                : gyro::cli::integrate(gyro, 0.0, x0, t_end, observer, dopt);
+      res = gyro::cli::integrate(gyro::cli::InterruptibleModel(gyro), 0.0, x0, t_end, observer, dopt);
     }
   } catch (const gyro::cli::Interrupted&) {
     // stopped inside a step: the rows up to the last output are kept

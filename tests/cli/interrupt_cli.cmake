@@ -83,6 +83,14 @@ gyro_interrupt_test("interrupt: cardan with --marks, a CVODE run" INT 1.2 6 ${OU
 # the flag at every right-hand side)
 gyro_interrupt_test("interrupt: cardan, a run stalled between outputs" INT 1.0 6 ${OUT}/int-stall.csv ${OUT}/int-stall.json
                     ${GYRO} cardan --beta0 1.5707963267948963 --out ${OUT}/int-stall.csv --summary ${OUT}/int-stall.json)
+# ... with the SUNDIALS drivers too: the flag is polled in their right-hand side callbacks (the exception is
+# parked on the compiled side and rethrown once CVODE/ARKODE returns)
+gyro_interrupt_test("interrupt: cardan, a stalled CVODE BDF run" INT 1.0 6 ${OUT}/int-stall-bdf.csv ${OUT}/int-stall-bdf.json
+                    ${GYRO} cardan --driver cvode-bdf --beta0 1.5707963267948963 --out ${OUT}/int-stall-bdf.csv
+                    --summary ${OUT}/int-stall-bdf.json)
+gyro_interrupt_test("interrupt: cardan, a stalled ARKODE run" TERM 1.0 6 ${OUT}/int-stall-ark.csv ${OUT}/int-stall-ark.json
+                    ${GYRO} cardan --driver arkode-verner65 --beta0 1.5707963267948963 --out ${OUT}/int-stall-ark.csv
+                    --summary ${OUT}/int-stall-ark.json)
 # the issue's command: 100 sidereal days averaged (15 s uninterrupted)
 gyro_interrupt_test("interrupt: cardan --driver averaged" INT 0.7 6 ${OUT}/int-avg.csv ${OUT}/int-avg.json
                     ${GYRO} cardan --scenario earth --driver averaged --t-end 8616400 --out ${OUT}/int-avg.csv
