@@ -150,7 +150,8 @@ inline int write_all(int fd, const char* data, std::size_t size, std::size_t& wr
 
 /// An output file of whole records (CSV rows, NMEA sentences). Not opened until its first block is written
 /// (or close()), so a run that fails before its first record leaves an existing file as it was. Records are
-/// buffered and written in blocks of whole records, at least once a second while records come; a write that
+/// buffered and written in blocks of whole records: the first at once, then at least once a second while records
+/// come; a write that
 /// fails part-way is rolled back to the last whole record it wrote (a regular file is truncated there; a pipe
 /// or a terminal cannot be), so the file holds whole records only. Every write and the close are checked
 /// (IoError). Not thread-safe.
@@ -177,8 +178,11 @@ class RecordFile {
   void append(std::string_view record) {
     buffer_.append(record);
     ++records_;
-    // a clock read per record (tens of ns, against hundreds to format a row): slow runs' rows reach the file
-    if (buffer_.size() >= kBlock || std::chrono::steady_clock::now() - last_flush_ >= std::chrono::seconds(1)) flush();
+    // the first record at once (a run shows its header and first row however slow its next one), then a
+    // clock read per record (tens of ns, against hundreds to format a row): slow runs' rows reach the file
+    if (records_ == 1 || buffer_.size() >= kBlock ||
+        std::chrono::steady_clock::now() - last_flush_ >= std::chrono::seconds(1))
+      flush();
   }
   /// Writes the buffered records. @throws IoError (the file keeps its whole records).
   void flush() {
