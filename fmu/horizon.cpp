@@ -27,7 +27,10 @@ struct HorizonFmu {
   static constexpr std::string_view kDescription =
       "Gyrohorizoncompass (Zhbanov 1962) on a ship steered by its speed and course inputs, integrated by DOP853";
 
+  enum Earth : int { kSphere = 1, kWgs84 = 2 };
+
   struct Data {
+    int earth;
     double latitude_deg, longitude_deg, delta, detuning, tilt0_arcmin, tilt0_azimuth_deg, rtol, smoothing;
     double speed, course_deg;
     double tilt_n, tilt_e, azimuth_error, ship_latitude_deg, ship_longitude_deg, norm_r_minus_1, h_dot_r;
@@ -45,9 +48,15 @@ struct HorizonFmu {
       {.name = "s", .s = 1},
       {.name = "m/s", .m = 1, .s = -1},
   }};
-  static constexpr std::array<gyro::fmu::EnumType, 0> kEnumerations{};
+  static constexpr std::array<gyro::fmu::EnumType, 1> kEnumerations{{
+      {"Earth",
+       "the Earth model of the ship's motion and of the compass's Schuler tuning (gyro/models/earth.hpp)",
+       {{{"sphere", kSphere, "the papers' sphere: R = 6371 km, g = 9.81 m/s^2 (the CLI's default)"},
+         {"wgs84", kWgs84, "the WGS-84 ellipsoid with Somigliana's normal gravity (the CLI's --earth wgs84)"}}},
+       2},
+  }};
 
-  static constexpr std::array<gyro::fmu::Variable<Data>, 21> kVariables{{
+  static constexpr std::array<gyro::fmu::Variable<Data>, 22> kVariables{{
       real_parameter("latitude_deg", 1, "deg", "start latitude, |.| < 90", 60, &Data::latitude_deg),
       real_parameter("longitude_deg", 2, "deg", "start longitude", 0, &Data::longitude_deg),
       real_parameter("delta", 3, "rad", "generalized imbalance delta (6.3), |delta| < 0.1", 0, &Data::delta),
@@ -59,6 +68,9 @@ struct HorizonFmu {
       real_parameter("smoothing", 8, "s",
                      "a change of speed or course is a linear ramp over this time (a step would be an impulse)", 60,
                      &Data::smoothing),
+      {"earth", 9, gyro::fmu::Type::enumeration, gyro::fmu::Causality::parameter, gyro::fmu::Variability::fixed,
+       gyro::fmu::Initial::exact, "", "the Earth model: sphere (the papers') or wgs84 (the ellipsoid)", kSphere,
+       nullptr, &Data::earth, "Earth"},
       real_input("speed", 21, "m/s", "ship speed over ground, >= 0", 0, &Data::speed),
       real_input("course_deg", 22, "deg", "ship course, from north, clockwise (changes take the short way round)", 0,
                  &Data::course_deg),
@@ -98,7 +110,10 @@ struct HorizonFmu {
     gyro::detail::require_finite("tilt0_azimuth_deg", d.tilt0_azimuth_deg);
     gyro::detail::require_positive("smoothing", d.smoothing);
     gyro::detail::require_finite("course_deg", d.course_deg);
+    if (d.earth != kSphere && d.earth != kWgs84)
+      throw gyro::InvalidParameter("earth", "1 (sphere) or 2 (wgs84)", std::to_string(d.earth));
     gyro::HorizonCompassParameters p;
+    p.earth = d.earth == kWgs84 ? gyro::EarthParameters::wgs84() : gyro::EarthParameters::sphere();
     p.delta = d.delta;
     p.detuning = d.detuning;
     const Model m(p, gyro::Helm::steady(d.speed, rad(d.course_deg)));

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Installs the Debian packages gyro needs, if any is missing (run as root, or with sudo available).
 set -euo pipefail
-packages=(cmake ninja-build g++ libeigen3-dev libsundials-dev catch2 libcli11-dev libtomlplusplus-dev libboost-dev)
+packages=(cmake ninja-build g++ libeigen3-dev libsundials-dev catch2 libcli11-dev libtomlplusplus-dev libboost-dev
+          libgeographiclib-dev)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

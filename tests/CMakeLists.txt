@@ -49,6 +49,15 @@ foreach(src IN LISTS GYRO_TEST_SOURCES)
   set_tests_properties("${name}: slow cases" PROPERTIES LABELS slow SKIP_RETURN_CODE 4)
 endforeach()
 
+# GeographicLib (Debian libgeographiclib-dev, scripts/setup.sh) is the independent reference of the WGS-84 radii,
+# normal gravity and rhumb lines (tests/models/earth_test.cpp); the library itself does not use it.
+if(TARGET test_earth)
+  find_library(GYRO_GEOGRAPHICLIB GeographicLib REQUIRED)
+  find_path(GYRO_GEOGRAPHICLIB_INCLUDE GeographicLib/NormalGravity.hpp REQUIRED)
+  target_link_libraries(test_earth PRIVATE ${GYRO_GEOGRAPHICLIB})
+  target_include_directories(test_earth SYSTEM PRIVATE ${GYRO_GEOGRAPHICLIB_INCLUDE})
+endif()
+
 include(${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_tests.cmake OPTIONAL)
 include(${CMAKE_CURRENT_SOURCE_DIR}/fmu/fmu_tests.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/nmea/nmea_tests.cmake)

@@ -16,6 +16,7 @@
 // the instruments
 #include "gyro/models/base_motion.hpp"
 #include "gyro/models/cardan_gyro.hpp"
+#include "gyro/models/earth.hpp"
 #include "gyro/models/fluid_top.hpp"
 #include "gyro/models/gyrocompass.hpp"
 #include "gyro/models/heading.hpp"

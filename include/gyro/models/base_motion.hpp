@@ -32,25 +32,12 @@
 #include <vector>
 
 #include "gyro/errors.hpp"
+#include "gyro/models/earth.hpp"
 
 namespace gyro {
 
 template <class S>
 using Vector3 = Eigen::Matrix<S, 3, 1>;
-
-/// The Earth's radius, rotation rate and gravitational acceleration.
-struct EarthParameters {
-  double radius = 6.371e6;             ///< R [m] (mean radius)
-  double rotation_rate = 7.292115e-5;  ///< U [rad/s] (sidereal)
-  double gravity = 9.81;               ///< g [m/s²], gravitational acceleration at the surface (1.1)
-
-  /// @throws InvalidParameter unless all three are finite and > 0.
-  void validate() const {
-    detail::require_positive("earth radius", radius);
-    detail::require_positive("earth rotation rate", rotation_rate);
-    detail::require_positive("gravity", gravity);
-  }
-};
 
 /// r1, ṙ1, r̈1 of the base at one time, inertial components.
 template <class S>
@@ -277,6 +264,9 @@ class ShipTrajectory {
   ShipTrajectory(const EarthParameters& earth, GeoPoint start, double course, SpeedProfile speed, std::vector<Leg> legs)
       : earth_(earth), speed_(speed) {
     earth.validate();
+    if (earth.ellipsoidal())  // the closed forms below are the sphere's
+      throw InvalidParameter("earth", "the sphere for a closed-form route (on an ellipsoid use a CommandedRoute)",
+                             "an ellipsoid of flattening " + detail::format_value(earth.flattening));
     detail::validate_geo(start);
     detail::require_finite("course", course);
     speed.validate();

@@ -28,6 +28,7 @@
 
 #include <Eigen/Core>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 
@@ -71,11 +72,17 @@ inline double wrap_180(double a) {
   return r <= -180 ? r + 360 : r;
 }
 
-/// The ground velocity v_g = R (ṙ1 − U ẑ × r1) [m/s], inertial components.
+/// The ground velocity v_g = R (ṙ1 − U ẑ × r1) [m/s], inertial components. On an ellipsoid (earth.hpp) the
+/// Earth-relative rate w = ṙ1 − U ẑ × r1 of the unit normal is the transport rate (v_N/M) n + (v_E/N) e, so
+/// v_g = M (w·n) n + N (w·e) e.
 template <class S>
 Vector3<S> ground_velocity(const EarthParameters& earth, const BaseSample<S>& b) {
   const S U = S(earth.rotation_rate);
-  return S(earth.radius) * (b.v1 - U * Vector3<S>(-b.r1.y(), b.r1.x(), S(0)));
+  const Vector3<S> w = b.v1 - U * Vector3<S>(-b.r1.y(), b.r1.x(), S(0));
+  if (!earth.ellipsoidal()) return S(earth.radius) * w;
+  const auto [e, n] = local_east_north<S>(b.r1);
+  const PrincipalRadii<S> rad = earth.radii<S>(std::asin(std::clamp(b.r1.z(), S(-1), S(1))));
+  return rad.meridian * w.dot(n) * n + rad.normal * w.dot(e) * e;
 }
 
 /// The azimuth of the horizontal projection of d at r1: atan2(d·e, d·n) in (−π, π] [rad], clockwise from north.
@@ -85,12 +92,10 @@ S azimuth(const Vector3<S>& r1, const Vector3<S>& d) {
   return std::atan2(d.dot(e), d.dot(n));
 }
 
-/// The time derivative [rad/s] of azimuth(r1(t), d(t)) for a vector d(t) with derivative d_dot, the local
-/// frame moving with the base b: with y = d·e, x = d·n, dα/dt = (x ẏ − y ẋ)/(x² + y²), where
-/// ẏ = ḋ·e + d·ė, ẋ = ḋ·n + d·ṅ and, for e = ẑ × r1 / c (c = |ẑ × r1|) and n = r1 × e,
-/// ė = (ẑ × ṙ1 − e ċ)/c, ċ = e·(ẑ × ṙ1), ṅ = ṙ1 × e + r1 × ė.
+namespace detail {
+/// d·n, d·e and their time derivatives, the local frame moving with the base b (azimuth_rate's comment).
 template <class S>
-S azimuth_rate(const BaseSample<S>& b, const Vector3<S>& d, const Vector3<S>& d_dot) {
+std::array<S, 4> north_east_rates(const BaseSample<S>& b, const Vector3<S>& d, const Vector3<S>& d_dot) {
   const auto zx = [](const Vector3<S>& v) { return Vector3<S>(-v.y(), v.x(), S(0)); };
   const Vector3<S> u = zx(b.r1), u_dot = zx(b.v1);
   const S c = u.norm();
@@ -98,8 +103,17 @@ S azimuth_rate(const BaseSample<S>& b, const Vector3<S>& d, const Vector3<S>& d_
   const S c_dot = e.dot(u_dot);
   const Vector3<S> e_dot = (u_dot - e * c_dot) / c;
   const Vector3<S> n = b.r1.cross(e), n_dot = b.v1.cross(e) + b.r1.cross(e_dot);
-  const S y = d.dot(e), x = d.dot(n);
-  const S y_dot = d_dot.dot(e) + d.dot(e_dot), x_dot = d_dot.dot(n) + d.dot(n_dot);
+  return {d.dot(n), d.dot(e), d_dot.dot(n) + d.dot(n_dot), d_dot.dot(e) + d.dot(e_dot)};
+}
+}  // namespace detail
+
+/// The time derivative [rad/s] of azimuth(r1(t), d(t)) for a vector d(t) with derivative d_dot, the local
+/// frame moving with the base b: with y = d·e, x = d·n, dα/dt = (x ẏ − y ẋ)/(x² + y²), where
+/// ẏ = ḋ·e + d·ė, ẋ = ḋ·n + d·ṅ and, for e = ẑ × r1 / c (c = |ẑ × r1|) and n = r1 × e,
+/// ė = (ẑ × ṙ1 − e ċ)/c, ċ = e·(ẑ × ṙ1), ṅ = ṙ1 × e + r1 × ė.
+template <class S>
+S azimuth_rate(const BaseSample<S>& b, const Vector3<S>& d, const Vector3<S>& d_dot) {
+  const auto [x, y, x_dot, y_dot] = detail::north_east_rates<S>(b, d, d_dot);
   return (x * y_dot - y * x_dot) / (x * x + y * y);
 }
 
@@ -129,11 +143,19 @@ S course_rate(const EarthParameters& earth, const BaseSample<S>& b) {
   const Vector3<S> vg = ground_velocity<S>(earth, b);
   if (!(vg.norm() >= S(kMinCourseSpeed))) return S(0);
   const S U = S(earth.rotation_rate);
-  const Vector3<S> w = vg / S(earth.radius), w_dot = b.a1 - U * Vector3<S>(-b.v1.y(), b.v1.x(), S(0));
-  return azimuth_rate<S>(b, w, w_dot);
+  const Vector3<S> w_dot = b.a1 - U * Vector3<S>(-b.v1.y(), b.v1.x(), S(0));
+  if (!earth.ellipsoidal()) return azimuth_rate<S>(b, Vector3<S>(vg / S(earth.radius)), w_dot);
+  // C = atan2(N w_e, M w_n) with the radii's rates M' φ̇, N' φ̇ and φ̇ = w_n (ground_velocity's comment)
+  const Vector3<S> w = b.v1 - U * Vector3<S>(-b.r1.y(), b.r1.x(), S(0));
+  const auto [wn, we, wn_dot, we_dot] = detail::north_east_rates<S>(b, w, w_dot);
+  const PrincipalRadii<S> rad = earth.radii<S>(std::asin(std::clamp(b.r1.z(), S(-1), S(1))));
+  const S x = rad.meridian * wn, y = rad.normal * we;
+  const S x_dot = rad.d_meridian * wn * wn + rad.meridian * wn_dot, y_dot = rad.d_normal * wn * we + rad.normal * we_dot;
+  return (x * y_dot - y * x_dot) / (x * x + y * y);
 }
 
-/// The classical speed error δ = atan2(v cos C, R U cos φ + v sin C) [rad] on the sphere (file comment):
+/// The classical speed error δ = atan2(v cos C, R U cos φ + v sin C) [rad] on the sphere (file comment), on an
+/// ellipsoid δ = atan2(v cos C / M, U cos φ + v sin C / N) (M, N the radii at φ, earth.hpp):
 /// latitude φ [rad], ground speed v [m/s] >= 0, course C [rad].
 /// @throws InvalidParameter for a latitude with |φ| >= π/2, a negative speed or a non-finite value.
 template <class S = double>
@@ -144,6 +166,11 @@ S speed_error(const EarthParameters& earth, S latitude, S speed, S course) {
     throw InvalidParameter("latitude", "|latitude| < pi/2 rad (90 deg)", detail::format_value(latitude));
   detail::require_non_negative("speed", speed);
   detail::require_finite("course", course);
+  if (earth.ellipsoidal()) {  // ṙ1 = (v cos C / M) n + (v sin C / N + U cos φ) e (earth.hpp's transport rate)
+    const PrincipalRadii<S> rad = earth.radii<S>(latitude);
+    return std::atan2(speed * std::cos(course) / rad.meridian,
+                      S(earth.rotation_rate) * std::cos(latitude) + speed * std::sin(course) / rad.normal);
+  }
   const S RU = S(earth.radius) * S(earth.rotation_rate);
   return std::atan2(speed * std::cos(course), RU * std::cos(latitude) + speed * std::sin(course));
 }

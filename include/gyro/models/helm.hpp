@@ -10,7 +10,8 @@
 /// (breakpoints: steer_to stops on them). A course change takes the short way round (350° → 10° turns 20° to
 /// starboard); a command during a ramp starts a new ramp from where the old one has got to.
 ///
-/// Kinematics on the sphere, in the ship's Earth-fixed latitude φ and longitude λ:
+/// Kinematics on the sphere, in the ship's Earth-fixed latitude φ and longitude λ (on an ellipsoid R is the
+/// meridian radius M(φ) in φ̇ and the normal radius N(φ) in λ̇, earth.hpp):
 ///   φ̇ = V cos χ / R,   λ̇ = V sin χ / (R cos φ),
 /// so q = (cos φ cos λ, cos φ sin λ, sin φ) moves at q̇ = (V/R)(cos χ n + sin χ e), and
 ///   q̈ = q_φφ φ̇² + 2 q_φλ φ̇ λ̇ + q_λλ λ̇² + q_φ φ̈ + q_λ λ̈,
@@ -118,25 +119,29 @@ template <class S>
 struct SteeredMotion {
   BaseSample<S> base;
   S latitude_rate, longitude_rate;
+  S latitude_acceleration, longitude_acceleration;  ///< φ̈, λ̈ [rad/s²]
 };
 
 /// r1, ṙ1, r̈1 and (φ̇, λ̇) of the ship at latitude φ, longitude λ [rad] at t under `helm` (file comment).
 template <class S>
 SteeredMotion<S> steered_motion(const EarthParameters& earth, const Helm& helm, S t, S lat, S lon) {
-  const S R = S(earth.radius);
+  // on an ellipsoid φ̇ = V cos χ / M(φ), λ̇ = V sin χ / (N(φ) cos φ) (earth.hpp); the radii's rates add
+  // −φ̇² M'/M to φ̈ and −λ̇ φ̇ N'/N to λ̈ (0 on the sphere, whose numbers stay those of R)
+  const PrincipalRadii<S> rad = earth.radii<S>(lat);
+  const S M = rad.meridian, N = rad.normal;
   const S V = helm.speed(t), chi = helm.course(t), Vd = S(helm.speed_rate()), chid = S(helm.course_rate());
   const S cp = std::cos(lat), sp = std::sin(lat), cl = std::cos(lon), sl = std::sin(lon);
   const S cc = std::cos(chi), sc = std::sin(chi);
-  const S phid = V * cc / R, lamd = V * sc / (R * cp);
-  const S phidd = (Vd * cc - V * chid * sc) / R;
-  const S lamdd = (Vd * sc + V * chid * cc) / (R * cp) + lamd * phid * sp / cp;
+  const S phid = V * cc / M, lamd = V * sc / (N * cp);
+  const S phidd = (Vd * cc - V * chid * sc) / M - phid * phid * rad.d_meridian / M;
+  const S lamdd = (Vd * sc + V * chid * cc) / (N * cp) + lamd * phid * sp / cp - lamd * phid * rad.d_normal / N;
   const Vector3<S> q(cp * cl, cp * sl, sp);
   const Vector3<S> q_phi(-sp * cl, -sp * sl, cp), q_lam(-cp * sl, cp * cl, S(0));
   const Vector3<S> q_philam(sp * sl, -sp * cl, S(0)), q_lamlam(-cp * cl, -cp * sl, S(0));
   const Vector3<S> qd = q_phi * phid + q_lam * lamd;
   const Vector3<S> qdd = -q * (phid * phid) + S(2) * q_philam * (phid * lamd) + q_lamlam * (lamd * lamd) +
                          q_phi * phidd + q_lam * lamdd;
-  return {detail::inertial_sample<S>(S(earth.rotation_rate), t, q, qd, qdd), phid, lamd};
+  return {detail::inertial_sample<S>(S(earth.rotation_rate), t, q, qd, qdd), phid, lamd, phidd, lamdd};
 }
 
 namespace detail {
@@ -190,9 +195,10 @@ class HelmKinematics {
   using Inputs = Helm;
   HelmKinematics(const EarthParameters& earth, const Helm& helm) : earth_(earth), helm_(helm) { earth.validate(); }
   void rhs(S t, const State& x, State& dx) const {
-    const S R = S(earth_.radius), V = helm_.speed(t), chi = helm_.course(t);
-    dx[0] = V * std::cos(chi) / R;
-    dx[1] = V * std::sin(chi) / (R * std::cos(x[0]));
+    const PrincipalRadii<S> rad = earth_.radii<S>(x[0]);
+    const S V = helm_.speed(t), chi = helm_.course(t);
+    dx[0] = V * std::cos(chi) / rad.meridian;
+    dx[1] = V * std::sin(chi) / (rad.normal * std::cos(x[0]));
   }
   const Helm& inputs() const { return helm_; }
   void set_inputs(const Helm& h) { helm_ = h; }
@@ -299,13 +305,8 @@ class CommandedRoute {
   };
 
   Knot knot(const Helm& h, double t, double lat, double lon) const {
-    const auto m = steered_motion<double>(earth_, h, t, lat, lon);
-    // φ̈, λ̈ from the kinematics (file comment), as steered_motion computes them
-    const double R = earth_.radius, V = h.speed(t), chi = h.course(t);
-    const double phidd = (h.speed_rate() * std::cos(chi) - V * h.course_rate() * std::sin(chi)) / R;
-    const double lamdd = (h.speed_rate() * std::sin(chi) + V * h.course_rate() * std::cos(chi)) / (R * std::cos(lat)) +
-                         m.longitude_rate * m.latitude_rate * std::tan(lat);
-    return {t, lat, lon, m.latitude_rate, m.longitude_rate, phidd, lamdd};
+    const auto m = steered_motion<double>(earth_, h, t, lat, lon);  // φ̈, λ̈ from the kinematics (file comment)
+    return {t, lat, lon, m.latitude_rate, m.longitude_rate, m.latitude_acceleration, m.longitude_acceleration};
   }
 
   /// Quintic Hermite interpolation on [0, h] of (y, y', y'') at both ends, at s in [0, 1].

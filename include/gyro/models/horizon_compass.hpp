@@ -5,6 +5,7 @@
 ///
 /// Equations (inertial frame, dot = d/dt there), state x = (H [kg m²/s], r [1]), 6 numbers:
 ///   f  = r̈1 + (g/R) r1                                                   (specific force / R)
+/// (g/R: the Schuler tuning of the Earth model, earth.hpp; on an ellipsoid γ(φ)/√(MN) at the base's latitude)
 ///   Ḣ  = a m R r × (f + F) + r a m R M_z  [+ (ȧ/a) H, the compensating moment, when a = a(t)]   (4.1)
 ///   ω  = H × Ḣ / H² + (1 + ε) H / (a m R) + Δ H / |H|                     (4.1), ε = detuning
 ///   ṙ  = ω × r.
@@ -98,7 +99,8 @@ void height_ratio(const HorizonCompassParameters& p, S t, S& a_rel, S& a_rate) {
 template <class S, class Perturbation>
 void horizon_compass_rate(const HorizonCompassParameters& p, const Perturbation& perturbation, S t, const Vector3<S>& H,
                           const Vector3<S>& r, const BaseSample<S>& b, Vector3<S>& Hdot, Vector3<S>& rdot) {
-  const S g_over_R = S(p.earth.gravity / p.earth.radius);
+  // the Schuler tuning g/R at the base's latitude (earth.hpp: γ(φ)/√(MN) on an ellipsoid), sin φ = r1·ẑ
+  const S g_over_R = p.earth.schuler_rate_squared_at_sin<S>(b.r1.z());
   const Vector3<S> f = b.a1 + g_over_R * b.r1;
   S a_rel, a_rate;
   height_ratio(p, t, a_rel, a_rate);
@@ -182,7 +184,7 @@ class HorizonCompass {
     const S v1n = b.v1.norm();
     const Vector3<S> w = -(S(p_.delta) / v1n) * b.r1.cross(dv1);
     const S omega_v = b.r1.cross(b.v1).dot(dv1) / (v1n * v1n);
-    const Vector3<S> rho = -S(p_.earth.radius / p_.earth.gravity) * omega_v * b.r1.cross(w);
+    const Vector3<S> rho = -(S(1) / p_.earth.schuler_rate_squared_at_sin<S>(b.r1.z())) * omega_v * b.r1.cross(w);
     const Vector3<S> r = (b.r1 + rho).normalized();
     S a_rel, a_rate;
     detail::height_ratio(p_, t0, a_rel, a_rate);

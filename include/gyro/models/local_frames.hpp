@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// Local navigation frames on the spherical Earth, a base sample from a navigator's quantities, and a consistency
+/// Local navigation frames on the Earth (sphere or ellipsoid, earth.hpp), a base sample from a navigator's quantities, and a consistency
 /// check of any base trajectory (docs/navigation.md).
 ///
 /// Frames. Inertial: z along the Earth's axis, the Earth turning about z at U (base_motion.hpp). Earth-fixed: the
@@ -17,11 +17,14 @@
 ///
 /// base_sample_from_ned builds r1, ṙ1, r̈1 from (φ, λ), the Earth-relative NED velocity (v_N, v_E, 0) [m/s] and
 /// its rate, the time derivative of those NED components (a_N, a_E, 0) [m/s²] (what a navigation system calls
-/// the NED velocity and its derivative; a rhumb line at constant speed has a = 0). On the sphere of radius R:
-///   q̇ = (v_N n + v_E e)/R,
-///   q̈ = ((a_N + v_E² tan φ / R) n + (a_E − v_N v_E tan φ / R) e)/R − (v_N² + v_E²)/R² q
-/// (from ṅ = −φ̇ q − λ̇ sin φ e, ė = −λ̇ (cos φ q − sin φ n), φ̇ = v_N/R, λ̇ = v_E/(R cos φ)), carried into the
-/// inertial frame by detail::inertial_sample.
+/// the NED velocity and its derivative; a rhumb line at constant speed has a = 0). With the transport rate
+/// w_n = φ̇ = v_N/M, w_e = λ̇ cos φ = v_E/N (M = N = R on the sphere; the principal radii of earth.hpp on an
+/// ellipsoid, whose unit normal has the sphere's formula in geodetic latitude):
+///   q̇ = w_n n + w_e e,
+///   q̈ = (ẇ_n + w_e² tan φ) n + (ẇ_e − w_n w_e tan φ) e − (w_n² + w_e²) q,
+///   ẇ_n = a_N/M − w_n² M'/M,  ẇ_e = a_E/N − w_e w_n N'/N  (M' = dM/dφ, N' = dN/dφ)
+/// (from ṅ = −φ̇ q − λ̇ sin φ e, ė = −λ̇ (cos φ q − sin φ n)), carried into the inertial frame by
+/// detail::inertial_sample.
 ///
 /// check_base_trajectory samples any BaseTrajectory over a span and names what is inconsistent and when: |r1| ≠ 1,
 /// ṙ1 not ⊥ r1, a ground speed no vehicle has (a speed in m/s given where V/R in 1/s is wanted), and ṙ1, r̈1
@@ -177,12 +180,16 @@ BaseSample<S> base_sample_from_ned(const EarthParameters& earth, S t, GeoPoint w
   if (!(std::abs(a_ned.z()) <= S(1e-6)))
     throw InvalidParameter("NED acceleration down", "0 within 1e-6 m/s^2 (the base moves on the sphere)",
                            detail::format_value(a_ned.z()));
-  const S R = S(earth.radius), phi = S(where.latitude);
+  const S phi = S(where.latitude);
+  const PrincipalRadii<S> rad = earth.radii<S>(phi);
   const S vN = v_ned.x(), vE = v_ned.y(), aN = a_ned.x(), aE = a_ned.y(), tp = std::tan(phi);
+  const S wn = vN / rad.meridian, we = vE / rad.normal;  // φ̇ and λ̇ cos φ
+  const S wn_dot = aN / rad.meridian - wn * wn * rad.d_meridian / rad.meridian;
+  const S we_dot = aE / rad.normal - we * wn * rad.d_normal / rad.normal;
   const Vector3<S> q = earth_fixed_vertical<S>(where);
   const auto [e, n] = local_east_north<S>(q);
-  const Vector3<S> qd = (vN * n + vE * e) / R;
-  const Vector3<S> qdd = ((aN + vE * vE * tp / R) * n + (aE - vN * vE * tp / R) * e) / R - (vN * vN + vE * vE) / (R * R) * q;
+  const Vector3<S> qd = wn * n + we * e;
+  const Vector3<S> qdd = (wn_dot + we * we * tp) * n + (we_dot - wn * we * tp) * e - (wn * wn + we * we) * q;
   return detail::inertial_sample<S>(S(earth.rotation_rate), t, q, qd, qdd);
 }
 
