@@ -25,6 +25,7 @@
 #include "gyro/analysis/imbalance_estimator.hpp"
 #include "gyro/models/base_motion.hpp"
 #include "gyro/models/heading.hpp"
+#include "gyro/models/helm.hpp"
 #include "gyro/models/horizon_compass.hpp"
 
 namespace {
@@ -35,6 +36,7 @@ struct Options {
   double latitude_deg = 60, longitude_deg = 0;
   double speed = 0, course_deg = 0;
   std::string route = "rhumb";
+  std::string earth = "sphere";  // sphere (the papers') or wgs84
   std::string manoeuvre = "none";
   double manoeuvre_start = 3600;    // [s]
   double speed_final = 10;          // speed-change [m/s]
@@ -81,7 +83,10 @@ OutputPlan output_plan(const Options& o) {
   // main checks --out and --summary (cli/output.hpp kOutputOptions); --nmea here, with its collisions
   std::vector<gyro::cli::OutputPath> outs{{"out", o.out}};
   if (!o.summary.empty()) outs.push_back({"summary", o.summary});
-  outs.push_back({"nmea", o.nmea});
+  if (gyro::cli::nmea::is_udp(o.nmea))
+    (void)gyro::cli::nmea::parse_udp(o.nmea);  // an address, not a file: validated here
+  else
+    outs.push_back({"nmea", o.nmea});
   gyro::cli::validate_outputs(outs);
   const double ratio = o.dt_out * o.nmea_rate;  // sentence periods per CSV row
   const auto whole = [](double x, long& n) {
@@ -104,7 +109,48 @@ void validate_latitude_deg(double lat) {
     throw gyro::InvalidParameter("latitude-deg", "|latitude-deg| < 90", gyro::detail::format_value(lat));
 }
 
+/// The Earth of --earth.
+gyro::EarthParameters earth_model(const Options& o) {
+  if (o.earth == "sphere") return gyro::EarthParameters::sphere();
+  if (o.earth == "wgs84") return gyro::EarthParameters::wgs84();
+  throw gyro::InvalidParameter("earth", "sphere or wgs84", "'" + o.earth + "'");
+}
+
+/// The manoeuvres on an ellipsoid, steered by a helm (models/helm.hpp: a CommandedRoute over the ellipsoid's
+/// transport rate): a held course is a rhumb line, a speed change and a turn are linear ramps of the speed and
+/// of the course (the sphere's closed forms have a cosine speed profile and a small-circle turn at the same rate).
+gyro::AnyBaseTrajectory<double> make_steered_base(const Options& o, const gyro::EarthParameters& E) {
+  if (o.route != "rhumb")
+    throw gyro::InvalidParameter("route", "rhumb with --earth wgs84 (courses are held as rhumb lines)",
+                                 "'" + o.route + "'");
+  const gyro::GeoPoint start{deg(o.latitude_deg), deg(o.longitude_deg)};
+  const double course = deg(o.course_deg);
+  std::vector<gyro::HelmCommand> commands;
+  double smoothing = 60;  // unused when nothing is commanded
+  if (o.manoeuvre == "speed-change") {
+    gyro::detail::require_non_negative("speed-final", o.speed_final);
+    gyro::detail::require_non_negative("manoeuvre-start", o.manoeuvre_start);
+    gyro::detail::require_positive("manoeuvre-duration", o.manoeuvre_duration);
+    commands.push_back({o.manoeuvre_start, o.speed_final, course});
+    smoothing = o.manoeuvre_duration;
+  } else if (o.manoeuvre == "turn") {
+    gyro::detail::require_positive("speed", o.speed);
+    gyro::detail::require_non_negative("manoeuvre-start", o.manoeuvre_start);
+    gyro::detail::require_positive("turn-rate-deg-s", o.turn_rate_deg_s);
+    if (!(std::abs(o.turn_angle_deg) > 0 && std::abs(o.turn_angle_deg) < 180))
+      throw gyro::InvalidParameter("turn-angle-deg", "0 < |turn-angle-deg| < 180 with --earth wgs84 (a helm turns the short way)",
+                                   as_typed(o.turn_angle_deg));
+    commands.push_back({o.manoeuvre_start, o.speed, course + deg(o.turn_angle_deg)});
+    smoothing = std::abs(o.turn_angle_deg) / o.turn_rate_deg_s;
+  } else if (o.manoeuvre != "none") {
+    throw gyro::InvalidParameter("manoeuvre", "none, speed-change or turn with --earth wgs84", "'" + o.manoeuvre + "'");
+  }
+  return gyro::CommandedRoute<double>(E, start, gyro::Helm::steady(o.speed, course), std::move(commands), smoothing,
+                                      o.t_end);
+}
+
 gyro::AnyBaseTrajectory<double> make_base(const Options& o, const gyro::EarthParameters& E) {
+  if (E.ellipsoidal()) return make_steered_base(o, E);
   const gyro::GeoPoint start{deg(o.latitude_deg), deg(o.longitude_deg)};
   const auto route = o.route == "great-circle" ? gyro::Route::great_circle : gyro::Route::rhumb_line;
   const double course = deg(o.course_deg);
@@ -170,7 +216,7 @@ int run(const Options& o) {
 
   const OutputPlan plan = output_plan(o);
 
-  const gyro::EarthParameters E;
+  const gyro::EarthParameters E = earth_model(o);
   gyro::HorizonCompassParameters p;
   p.earth = E;
   p.delta = o.delta;
@@ -252,6 +298,7 @@ int run(const Options& o) {
   const double phi = deg(o.latitude_deg);
   gyro::cli::Summary s;
   s.add("model", "gyrohorizoncompass (seed 002, eqs. 1.2, 4.1, 6.1)");
+  s.add("earth", o.earth);
   s.add("route", o.route);
   s.add("manoeuvre", o.manoeuvre);
   s.add("delta [rad]", o.delta);
@@ -267,13 +314,14 @@ int run(const Options& o) {
   s.add("max |heading error - speed error| [deg]", gyro::signed_deg(max_corrected));
   s.add("max ||r| - 1|", max_norm);
   s.add("max |H.r|/|H|", max_hr);
-  s.add("schuler period [min]", gyro::schuler_period(E) / 60);
+  s.add("schuler period [min]", E.ellipsoidal() ? E.schuler_period(phi) / 60 : gyro::schuler_period(E) / 60);
   if (std::sin(phi) != 0)
     s.add("pulsation period (6.6) at start [h]", gyro::imbalance_pulsation_period(E, phi, o.delta) / 3600);
   s.add("rows written", csv.rows());
   if (nmea) {
     s.add("nmea rate [Hz]", o.nmea_rate);
     s.add("nmea sentences written", nmea->sentences());
+    if (nmea->udp()) s.add("nmea datagrams refused", nmea->refused());
   }
   s.add("wall time [s]", wall);
   if (stopped) std::cerr << "gyro horizon: interrupted at t = " << t_last << " s\n";
@@ -288,6 +336,11 @@ const bool registered = gyro::cli::register_command(
        sub.add_option("--longitude-deg", o->longitude_deg, "start longitude [deg]")->capture_default_str();
        sub.add_option("--speed", o->speed, "ship speed over ground [m/s] (0: at rest)")->capture_default_str();
        sub.add_option("--course-deg", o->course_deg, "course [deg from north, clockwise]")->capture_default_str();
+       sub.add_option("--earth", o->earth,
+                      "sphere (the papers' R = 6371 km, g = 9.81) or wgs84 (the ellipsoid, Somigliana gravity; "
+                      "manoeuvres none, speed-change, turn on rhumb lines)")
+           ->check(CLI::IsMember({"sphere", "wgs84"}))
+           ->capture_default_str();
        sub.add_option("--route", o->route, "rhumb or great-circle")
            ->check(CLI::IsMember({"rhumb", "great-circle"}))
            ->capture_default_str();
@@ -322,7 +375,7 @@ const bool registered = gyro::cli::register_command(
        sub.add_option("--summary", o->summary, "write the summary as JSON");
        sub.add_option("--nmea", o->nmea,
                       "write NMEA 0183 $HEHDT, $HETHS (mode S) and $HEROT of the indicated heading to FILE (- = stdout, "
-                      "then --out must be a file)");
+                      "then --out must be a file) or to udp://A.B.C.D:PORT, a datagram per sentence");
        auto* nmea_rate = sub.add_option("--nmea-rate", o->nmea_rate,
                                         "NMEA sentences per second [Hz], at t = k/rate; 1/rate must divide --dt-out or "
                                         "be a whole multiple of it")

@@ -2,6 +2,7 @@
 # scripts/requirements.txt); like the FMU tests they fail, never skip, without it (tests/fmu/venv_python.sh).
 #  - `gyro horizon --nmea`: every sentence parsed by pynmea2, checksums, CR LF, headings against the CSV, ROT
 #    against the CSV's heading differences and its sign in starboard and port turns, SIGINT (nmea_test.py);
+#  - `gyro horizon --nmea udp://127.0.0.1:PORT` on the loopback address (udp_test.py);
 #  - gyro_horizon.fmu's heading outputs against `gyro horizon`'s heading columns in fmpy (heading_fmu.py).
 if(NOT TARGET gyro_cli OR GYRO_SANITIZE)
   return()
@@ -21,3 +22,9 @@ if(GYRO_BUILD_FMUS AND TARGET gyro_horizon)
   set_tests_properties("nmea: gyro_horizon.fmu's heading outputs equal gyro horizon's heading columns"
                        PROPERTIES LABELS unit TIMEOUT 120)
 endif()
+# `gyro horizon --nmea udp://127.0.0.1:PORT`: datagrams received on the loopback address and parsed by pynmea2,
+# headings equal to the CSV's, refused datagrams counted, malformed addresses named (udp_test.py)
+add_test(NAME "nmea: gyro horizon's UDP sink sends a datagram per sentence to the loopback address, headings equal the CSV's"
+         COMMAND ${GYRO_NMEA_PY} ${CMAKE_CURRENT_SOURCE_DIR}/nmea/udp_test.py $<TARGET_FILE:gyro_cli> ${GYRO_NMEA_OUT})
+set_tests_properties("nmea: gyro horizon's UDP sink sends a datagram per sentence to the loopback address, headings equal the CSV's"
+                     PROPERTIES LABELS unit TIMEOUT 120)
