@@ -27,6 +27,8 @@
 #include "gyro/models/heading.hpp"
 #include "gyro/models/helm.hpp"
 #include "gyro/models/horizon_compass.hpp"
+#include "gyro/models/local_frames.hpp"
+#include "gyro/models/track.hpp"
 
 namespace {
 
@@ -51,7 +53,41 @@ struct Options {
   std::string nmea;        // NMEA 0183 output (- = stdout); empty: none
   double nmea_rate = 1;    // [Hz]
   bool nmea_rate_given = false;
+  std::string trajectory;        // a logged track (CSV or NMEA 0183); empty: the manoeuvre options
+  double track_smoothing = 30;   // τ [s] (gyro/models/track.hpp)
+  double track_max_gap = 60;     // [s]
+  bool t_end_given = false;
 };
+
+/// What a replayed track reports in the summary.
+struct TrackReport {
+  std::size_t fixes = 0, bad_lines = 0;
+  double rms_residual = 0, knot_spacing = 0;
+};
+
+/// The smoothed track of --trajectory (gyro/models/track.hpp), its bad lines reported on standard error (the first
+/// ten, then their count), the run's t-end defaulting to its last fix, its start position put into o.
+/// @throws InvalidParameter for an unreadable or unusable log, a gap, or an inconsistent trajectory.
+gyro::AnyBaseTrajectory<double> make_track(Options& o, const gyro::EarthParameters& E, TrackReport& report) {
+  if (o.manoeuvre != "none")
+    throw gyro::InvalidParameter("manoeuvre", "none with --trajectory (the track is the motion)", "'" + o.manoeuvre + "'");
+  std::ifstream in(o.trajectory);
+  if (!in) throw gyro::InvalidParameter("trajectory", "a readable CSV or NMEA 0183 file", "'" + o.trajectory + "'");
+  const gyro::TrackLog log = gyro::read_track(in);
+  for (std::size_t i = 0; i < log.bad.size() && i < 10; ++i)
+    std::cerr << "gyro horizon: " << o.trajectory << ":" << log.bad[i].line << ": " << log.bad[i].what << "\n";
+  if (log.bad.size() > 10) std::cerr << "gyro horizon: " << o.trajectory << ": " << log.bad.size() - 10 << " more bad lines\n";
+  gyro::require_usable(log, o.trajectory);
+  gyro::SmoothedTrack<double> track(E, log.fixes, {o.track_smoothing, 0, o.track_max_gap});
+  if (!o.t_end_given) o.t_end = track.span();
+  gyro::detail::require_positive("t-end", o.t_end);
+  track.check_span(o.t_end);
+  gyro::require_consistent_base_trajectory(track, E, 0, o.t_end);
+  o.latitude_deg = log.fixes.front().latitude * 180 / std::numbers::pi;
+  o.longitude_deg = log.fixes.front().longitude * 180 / std::numbers::pi;
+  report = {log.fixes.size(), log.bad.size(), track.rms_residual(), track.knot_spacing()};
+  return track;
+}
 
 /// A number as typed (the shortest text that reads back as it): 0.7, not 0.69999999999999996.
 std::string as_typed(double v) {
@@ -194,7 +230,7 @@ int estimate(const Options& o) {
   return gyro::cli::kExitOk;
 }
 
-int run(const Options& o) {
+int run(Options o) {
   if (!o.estimate_delta.empty()) {
     if (!o.nmea.empty()) throw gyro::InvalidParameter("nmea", "no NMEA output with --estimate-delta", "'" + o.nmea + "'");
     return estimate(o);
@@ -217,11 +253,13 @@ int run(const Options& o) {
   const OutputPlan plan = output_plan(o);
 
   const gyro::EarthParameters E = earth_model(o);
+  TrackReport track;
+  auto base = o.trajectory.empty() ? make_base(o, E) : make_track(o, E, track);
   gyro::HorizonCompassParameters p;
   p.earth = E;
   p.delta = o.delta;
   p.detuning = o.detuning;
-  const gyro::HorizonCompass<double> compass(p, make_base(o, E));
+  const gyro::HorizonCompass<double> compass(p, std::move(base));
   const double tilt = deg(o.tilt0_arcmin / 60), az0 = deg(o.tilt0_azimuth_deg);
   const auto x0 = o.start == "steady" ? compass.steady_start(0)
                                       : compass.tilted_start(0, tilt * std::cos(az0), tilt * std::sin(az0));
@@ -318,6 +356,14 @@ int run(const Options& o) {
   if (std::sin(phi) != 0)
     s.add("pulsation period (6.6) at start [h]", gyro::imbalance_pulsation_period(E, phi, o.delta) / 3600);
   s.add("rows written", csv.rows());
+  if (!o.trajectory.empty()) {
+    s.add("trajectory", o.trajectory);
+    s.add("trajectory fixes", long(track.fixes));
+    s.add("trajectory bad lines", long(track.bad_lines));
+    s.add("track smoothing time [s]", o.track_smoothing);
+    s.add("track knot spacing [s]", track.knot_spacing);
+    s.add("track fit rms residual [m]", track.rms_residual);
+  }
   if (nmea) {
     s.add("nmea rate [Hz]", o.nmea_rate);
     s.add("nmea sentences written", nmea->sentences());
@@ -366,7 +412,8 @@ const bool registered = gyro::cli::register_command(
            ->capture_default_str();
        sub.add_option("--start", o->start, "ideal: the exact start (1.5); steady: the imbalanced quasi-steady state")
            ->capture_default_str();
-       sub.add_option("--t-end", o->t_end, "end time [s]")->capture_default_str();
+       auto* t_end = sub.add_option("--t-end", o->t_end, "end time [s] (with --trajectory: its last fix)")
+                         ->capture_default_str();
        sub.add_option("--dt-out", o->dt_out, "output interval [s]")->capture_default_str();
        sub.add_option("--rtol", o->rtol, "relative tolerance of DOP853")->capture_default_str();
        sub.add_option("--out", o->out,
@@ -380,11 +427,21 @@ const bool registered = gyro::cli::register_command(
                                         "NMEA sentences per second [Hz], at t = k/rate; 1/rate must divide --dt-out or "
                                         "be a whole multiple of it")
                              ->capture_default_str();
+       sub.add_option("--trajectory", o->trajectory,
+                      "replay a logged track: a CSV (t,lat_deg,lon_deg[,heading_deg,sog_mps,cog_deg]) or an NMEA 0183 "
+                      "log (GGA/RMC/VTG/HDT/THS), smoothed by a quintic spline; t-end defaults to its last fix");
+       sub.add_option("--track-smoothing-s", o->track_smoothing,
+                      "smoothing time tau of --trajectory [s]: motions slower than 1/tau rad/s pass, faster noise is "
+                      "suppressed (response ~ 1/(1 + (omega tau)^6))")
+           ->capture_default_str();
+       sub.add_option("--track-max-gap-s", o->track_max_gap, "the longest gap between fixes of --trajectory [s]")
+           ->capture_default_str();
        sub.add_option("--estimate-delta", o->estimate_delta,
                       "estimate delta from a fixed-base CSV record with columns t, azimuth_error "
                       "(needs --latitude-deg); prints delta and its standard error");
-       return [o, nmea_rate] {
+       return [o, nmea_rate, t_end] {
          o->nmea_rate_given = nmea_rate->count() > 0;
+         o->t_end_given = t_end->count() > 0;
          return run(*o);
        };
      }});

@@ -26,6 +26,7 @@
 #include "gyro/models/linear_horizon_compass.hpp"
 #include "gyro/models/local_frames.hpp"
 #include "gyro/models/steered_horizon_compass.hpp"
+#include "gyro/models/track.hpp"
 
 // the papers' analyses
 #include "gyro/analysis/cardan_analysis.hpp"

@@ -3,6 +3,7 @@
 #  - `gyro horizon --nmea`: every sentence parsed by pynmea2, checksums, CR LF, headings against the CSV, ROT
 #    against the CSV's heading differences and its sign in starboard and port turns, SIGINT (nmea_test.py);
 #  - `gyro horizon --nmea udp://127.0.0.1:PORT` on the loopback address (udp_test.py);
+#  - `gyro horizon --trajectory` with generated NMEA 0183 and CSV logs, checked by pynmea2 (track_replay_test.py);
 #  - gyro_horizon.fmu's heading outputs against `gyro horizon`'s heading columns in fmpy (heading_fmu.py).
 if(NOT TARGET gyro_cli OR GYRO_SANITIZE)
   return()
@@ -27,4 +28,10 @@ endif()
 add_test(NAME "nmea: gyro horizon's UDP sink sends a datagram per sentence to the loopback address, headings equal the CSV's"
          COMMAND ${GYRO_NMEA_PY} ${CMAKE_CURRENT_SOURCE_DIR}/nmea/udp_test.py $<TARGET_FILE:gyro_cli> ${GYRO_NMEA_OUT})
 set_tests_properties("nmea: gyro horizon's UDP sink sends a datagram per sentence to the loopback address, headings equal the CSV's"
+                     PROPERTIES LABELS unit TIMEOUT 120)
+# `gyro horizon --trajectory`: generated NMEA and CSV logs of an analytic route (noisy, corrupted, with a gap)
+# replayed against the route's compass (track_replay_test.py)
+add_test(NAME "nmea: gyro horizon --trajectory replays a noisy NMEA log of a turn to the route's heading error; corrupted logs as documented"
+         COMMAND ${GYRO_NMEA_PY} ${CMAKE_CURRENT_SOURCE_DIR}/nmea/track_replay_test.py $<TARGET_FILE:gyro_cli> ${GYRO_NMEA_OUT})
+set_tests_properties("nmea: gyro horizon --trajectory replays a noisy NMEA log of a turn to the route's heading error; corrupted logs as documented"
                      PROPERTIES LABELS unit TIMEOUT 120)

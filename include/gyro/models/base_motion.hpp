@@ -105,6 +105,21 @@ BaseSample<S> inertial_sample(S U, S t, const Vector3<S>& q, const Vector3<S>& q
   return {rot(q), rot(v_rel), rot(a_rel)};
 }
 
+/// The base sample at t of a base at geodetic latitude φ and longitude λ [rad] moving at (φ̇, λ̇) with (φ̈, λ̈):
+/// q = (cos φ cos λ, cos φ sin λ, sin φ) (the unit normal, sphere or ellipsoid),
+/// q̇ = q_φ φ̇ + q_λ λ̇, q̈ = q_φφ φ̇² + 2 q_φλ φ̇ λ̇ + q_λλ λ̇² + q_φ φ̈ + q_λ λ̈, then inertial_sample.
+template <class S>
+BaseSample<S> geodetic_sample(S U, S t, S lat, S lon, S lat_d, S lon_d, S lat_dd, S lon_dd) {
+  const S cp = std::cos(lat), sp = std::sin(lat), cl = std::cos(lon), sl = std::sin(lon);
+  const Vector3<S> q(cp * cl, cp * sl, sp);
+  const Vector3<S> q_phi(-sp * cl, -sp * sl, cp), q_lam(-cp * sl, cp * cl, S(0));
+  const Vector3<S> q_philam(sp * sl, -sp * cl, S(0)), q_lamlam(-cp * cl, -cp * sl, S(0));
+  const Vector3<S> qd = q_phi * lat_d + q_lam * lon_d;
+  const Vector3<S> qdd = -q * (lat_d * lat_d) + S(2) * q_philam * (lat_d * lon_d) + q_lamlam * (lon_d * lon_d) +
+                         q_phi * lat_dd + q_lam * lon_dd;
+  return inertial_sample<S>(U, t, q, qd, qdd);
+}
+
 inline void validate_geo(const GeoPoint& p) {
   require_finite("latitude", p.latitude);
   if (!(std::abs(p.latitude) < std::numbers::pi / 2))

@@ -130,18 +130,13 @@ SteeredMotion<S> steered_motion(const EarthParameters& earth, const Helm& helm, 
   const PrincipalRadii<S> rad = earth.radii<S>(lat);
   const S M = rad.meridian, N = rad.normal;
   const S V = helm.speed(t), chi = helm.course(t), Vd = S(helm.speed_rate()), chid = S(helm.course_rate());
-  const S cp = std::cos(lat), sp = std::sin(lat), cl = std::cos(lon), sl = std::sin(lon);
+  const S cp = std::cos(lat), sp = std::sin(lat);
   const S cc = std::cos(chi), sc = std::sin(chi);
   const S phid = V * cc / M, lamd = V * sc / (N * cp);
   const S phidd = (Vd * cc - V * chid * sc) / M - phid * phid * rad.d_meridian / M;
   const S lamdd = (Vd * sc + V * chid * cc) / (N * cp) + lamd * phid * sp / cp - lamd * phid * rad.d_normal / N;
-  const Vector3<S> q(cp * cl, cp * sl, sp);
-  const Vector3<S> q_phi(-sp * cl, -sp * sl, cp), q_lam(-cp * sl, cp * cl, S(0));
-  const Vector3<S> q_philam(sp * sl, -sp * cl, S(0)), q_lamlam(-cp * cl, -cp * sl, S(0));
-  const Vector3<S> qd = q_phi * phid + q_lam * lamd;
-  const Vector3<S> qdd = -q * (phid * phid) + S(2) * q_philam * (phid * lamd) + q_lamlam * (lamd * lamd) +
-                         q_phi * phidd + q_lam * lamdd;
-  return {detail::inertial_sample<S>(S(earth.rotation_rate), t, q, qd, qdd), phid, lamd, phidd, lamdd};
+  return {detail::geodetic_sample<S>(S(earth.rotation_rate), t, lat, lon, phid, lamd, phidd, lamdd), phid, lamd, phidd,
+          lamdd};
 }
 
 namespace detail {
