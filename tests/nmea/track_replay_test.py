@@ -24,22 +24,12 @@ import random
 import subprocess
 import sys
 
-try:
-    import pynmea2
-except ImportError:
-    print("pynmea2 is missing from .venv: run scripts/setup.sh (it installs scripts/requirements.txt)")
-    sys.exit(1)
+from nmea_support import Report, pynmea2, summary_value
 
 gyro, outdir = sys.argv[1:3]
 os.makedirs(outdir, exist_ok=True)
-failed = False
+report = Report()
 R, U = 6.371e6, 7.292115e-5
-
-
-def report(ok, what):
-    global failed
-    failed = failed or not ok
-    print(f"{'ok' if ok else 'FAIL'} {what}")
 
 
 def run(*args):
@@ -49,13 +39,6 @@ def run(*args):
 def rows(path):
     with open(path, newline="") as f:
         return list(csv.DictReader(f))
-
-
-def summary_value(text, key):
-    for line in text.splitlines():
-        if line.strip().startswith(key):
-            return line.split()[-1]
-    return None
 
 
 def sentence(body):
@@ -193,4 +176,4 @@ report(r.returncode == 2 and "fixes at most 60 s apart" in r.stderr and "a gap o
 r = run("--trajectory", log, "--t-end", "4000", "--out", os.path.join(outdir, "x.csv"))
 report(r.returncode == 2 and "t-end: expected a time <= the track's last fix at 3600 s, got 4000" in r.stderr,
        f"a --t-end beyond the last fix is refused (exit {r.returncode})")
-sys.exit(1 if failed else 0)
+report.exit()

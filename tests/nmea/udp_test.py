@@ -15,37 +15,12 @@ import os
 import socket
 import subprocess
 import sys
-from decimal import Decimal
 
-try:
-    import pynmea2
-except ImportError:
-    print("pynmea2 is missing from .venv: run scripts/setup.sh (it installs scripts/requirements.txt)")
-    sys.exit(1)
-
-
-class THS(pynmea2.TalkerSentence):
-    """True heading and status (IEC 61162-1): heading, mode indicator (A, E, M, S, V)."""
-    fields = (("Heading", "heading", Decimal), ("Mode indicator", "mode"))
-
+from nmea_support import THS, Report, pynmea2, summary_value
 
 gyro, outdir = sys.argv[1:3]
 os.makedirs(outdir, exist_ok=True)
-failed = False
-
-
-def report(ok, what):
-    global failed
-    failed = failed or not ok
-    print(f"{'ok' if ok else 'FAIL'} {what}")
-
-
-def summary_value(text, key):
-    """A value of the run report (printed on standard error with the summary)."""
-    for line in text.splitlines():
-        if line.strip().startswith(key):
-            return line.split()[-1]
-    return None
+report = Report()
 
 
 # 1. a receiver on the loopback address
@@ -115,4 +90,4 @@ for target in ("udp://127.0.0.1", "udp://127.0.0.1:0", "udp://127.0.0.1:65536", 
     expected = f"nmea: expected udp://A.B.C.D:PORT with an IPv4 address and a port in 1..65535, got '{target}'"
     report(run.returncode == 2 and expected in run.stderr, f"{target} is refused by name (exit {run.returncode})")
 
-sys.exit(1 if failed else 0)
+report.exit()
