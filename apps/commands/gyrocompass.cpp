@@ -28,6 +28,7 @@
 #include "cli/summary.hpp"
 #include "gyro/analysis/gyrocompass_series.hpp"
 #include "gyro/analysis/resonance.hpp"
+#include "gyro/models/earth.hpp"
 #include "gyro/ode/dop853.hpp"
 
 namespace {
@@ -37,6 +38,8 @@ struct Options {
   std::optional<double> p;
   std::optional<double> speed_kn, circulation_min, latitude_deg;
   double earth_radius = 6.371e6, gravity = 9.81;
+  std::string earth = "sphere";  // wgs84: R and g from the ellipsoid at --latitude-deg (gyro/models/earth.hpp)
+  bool earth_radius_given = false, gravity_given = false;
   std::string omega_range, mu_range, p_range;
   bool series = false, resonances = false;
   double rtol = 1e-12;
@@ -150,7 +153,23 @@ int run_gyrocompass(const Options& o) {
     ph.p = o.p.value_or(1.0);
     ph.earth_radius = o.earth_radius;
     ph.gravity = o.gravity;
+    if (o.earth == "wgs84") {
+      // the Schuler tuning ν² = γ(φ)/√(MN) and the rate ratio μ = v/(√(MN) U cos φ) on the osculating sphere
+      if (o.earth_radius_given || o.gravity_given)
+        throw gyro::InvalidParameter(o.earth_radius_given ? "earth-radius" : "gravity",
+                                     "no value with --earth wgs84 (the ellipsoid gives R and g at the latitude)",
+                                     gyro::detail::format_value(o.earth_radius_given ? o.earth_radius : o.gravity));
+      gyro::detail::require_finite("latitude-deg", ph.latitude_deg);
+      const auto E = gyro::EarthParameters::wgs84();
+      const double phi = ph.latitude_deg * std::numbers::pi / 180;
+      ph.earth_radius = E.schuler_radius(phi);
+      ph.gravity = E.normal_gravity(phi);
+      ph.earth_rate = E.rotation_rate;
+    }
     base = gyro::Gyrocompass<double>::params_of(ph);
+  } else if (o.earth != "sphere") {
+    throw gyro::InvalidParameter("earth", "sphere without the physical options (--speed-kn, --circulation-min, "
+                                 "--latitude-deg)", "'" + o.earth + "'");
   }
   (void)gyro::Gyrocompass<double>(base);  // validates before anything is written
   gyro::cli::require_tolerance("rtol", o.rtol);
@@ -314,8 +333,13 @@ const bool registered_gyrocompass = gyro::cli::register_command(
        sub.add_option("--speed-kn", o->speed_kn, "ship speed [kn] (physical: sets mu, omega, nu; with the next two)");
        sub.add_option("--circulation-min", o->circulation_min, "circulation period T_c [min]");
        sub.add_option("--latitude-deg", o->latitude_deg, "latitude [deg], |phi| < 90");
-       sub.add_option("--earth-radius", o->earth_radius, "R [m] (physical options)")->capture_default_str();
-       sub.add_option("--gravity", o->gravity, "g [m/s^2] (physical options)")->capture_default_str();
+       auto* radius = sub.add_option("--earth-radius", o->earth_radius, "R [m] (physical options)")->capture_default_str();
+       auto* gravity = sub.add_option("--gravity", o->gravity, "g [m/s^2] (physical options)")->capture_default_str();
+       sub.add_option("--earth", o->earth,
+                      "sphere (R, g as given) or wgs84: R = sqrt(M N) and Somigliana's g at --latitude-deg "
+                      "(physical options)")
+           ->check(CLI::IsMember({"sphere", "wgs84"}))
+           ->capture_default_str();
        sub.add_option("--omega-range", o->omega_range, "grid in omega: LO:HI:N");
        sub.add_option("--mu-range", o->mu_range, "grid in mu: LO:HI:N");
        sub.add_option("--p-range", o->p_range, "grid in p: LO:HI:N");
@@ -335,7 +359,11 @@ const bool registered_gyrocompass = gyro::cli::register_command(
        sub.add_option("--threads", o->threads, "threads for grids (0: all cores)")->capture_default_str();
        sub.add_option("--out", o->out, "CSV output (- = stdout)")->capture_default_str();
        sub.add_option("--summary", o->summary, "write the summary as JSON");
-       return [o] { return run_gyrocompass(*o); };
+       return [o, radius, gravity] {
+         o->earth_radius_given = radius->count() > 0;
+         o->gravity_given = gravity->count() > 0;
+         return run_gyrocompass(*o);
+       };
      }});
 
 }  // namespace
