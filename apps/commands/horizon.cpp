@@ -63,6 +63,7 @@ struct Options {
 struct TrackReport {
   std::size_t fixes = 0, bad_lines = 0;
   double rms_residual = 0, knot_spacing = 0;
+  gyro::TrackAgreement agreement;  // the smoothed speed and course against the logged ones, 3τ from the ends
 };
 
 /// The smoothed track of --trajectory (gyro/models/track.hpp), its bad lines reported on standard error (the first
@@ -85,7 +86,8 @@ gyro::AnyBaseTrajectory<double> make_track(Options& o, const gyro::EarthParamete
   gyro::require_consistent_base_trajectory(track, E, 0, o.t_end);
   o.latitude_deg = log.fixes.front().latitude * 180 / std::numbers::pi;
   o.longitude_deg = log.fixes.front().longitude * 180 / std::numbers::pi;
-  report = {log.fixes.size(), log.bad.size(), track.rms_residual(), track.knot_spacing()};
+  report = {log.fixes.size(), log.bad.size(), track.rms_residual(), track.knot_spacing(),
+            gyro::compare_with_log(track, E, log.fixes, 3 * o.track_smoothing)};
   return track;
 }
 
@@ -363,6 +365,10 @@ int run(Options o) {
     s.add("track smoothing time [s]", o.track_smoothing);
     s.add("track knot spacing [s]", track.knot_spacing);
     s.add("track fit rms residual [m]", track.rms_residual);
+    const auto& a = track.agreement;
+    if (a.sog_count) s.add("track sog - logged sog rms [m/s]", a.sog_rms);
+    if (a.cog_count) s.add("track cog - logged cog rms [deg]", a.cog_rms * 180 / std::numbers::pi);
+    if (a.heading_count) s.add("logged heading - track cog rms [deg]", a.heading_rms * 180 / std::numbers::pi);
   }
   if (nmea) {
     s.add("nmea rate [Hz]", o.nmea_rate);

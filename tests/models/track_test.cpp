@@ -256,6 +256,21 @@ TEST_CASE("a generated NMEA log of a zig-zag with a speed change replays to the 
   INFO("worst " << worst << " rad, tolerance " << tolerance << " rad, swing of the analytic " << swing << " rad");
   CHECK(worst < tolerance);
   CHECK(swing > 2 * tolerance);  // the speed change moves the heading error (0.018 rad) well beyond the tolerance
+  // The smoothed speed and course against the log's RMC values (the route's, to 0.01 kn and 0.01°): their rms is
+  // the noise σ_v of the along-track velocity and σ_v/v across it (rms over the run: σ_v √(mean 1/v²) with half the
+  // run at 8 m/s and half at 12), to within the kinks' bias (~a τ/3 over ~2τ at each of 10 ramp ends: 0.03 m/s in
+  // rms) and the rms's own sampling error (~180 independent values over 3600 s / 2τ: 5 %). So [0.7, 1.3] times the
+  // prediction checks the noise formula the tolerances rest on. HDT carries the route's course: the same rms.
+  const auto agree = gyro::compare_with_log(track, kEarth, r.fixes, 3 * tau);
+  const double cog_predicted = sigma_v * std::sqrt(0.5 / 64 + 0.5 / 144);
+  INFO("sog rms " << agree.sog_rms << " (sigma_v " << sigma_v << "), cog rms " << agree.cog_rms << " (predicted "
+                  << cog_predicted << ")");
+  CHECK(agree.sog_count == 355);
+  CHECK(agree.sog_rms > 0.7 * sigma_v);
+  CHECK(agree.sog_rms < 1.3 * sigma_v);
+  CHECK(agree.cog_rms > 0.7 * cog_predicted);
+  CHECK(agree.cog_rms < 1.3 * cog_predicted);
+  CHECK_THAT(agree.heading_rms, WithinRel(agree.cog_rms, 0.01));  // HDT = the course, rounded alike
   // the replayed compass stays ideal on its smoothed track (DOP853 at rtol 1e-11: 1e-9 rad)
   CHECK(*std::max_element(tilt_replay.begin(), tilt_replay.end()) < 1e-9);
 }

@@ -47,6 +47,7 @@
 
 #include "gyro/errors.hpp"
 #include "gyro/models/base_motion.hpp"
+#include "gyro/models/heading.hpp"
 
 namespace gyro {
 
@@ -571,5 +572,40 @@ class SmoothedTrack {
   int intervals_ = 1;
   Eigen::VectorXd c_lat_, c_lon_;
 };
+
+/// How a smoothed track agrees with what its log says beside the positions: the rms differences of the smoothed
+/// speed and course over ground from the logged ones, and of the logged heading from the smoothed course (a ship
+/// heading where it goes, as heading.hpp's true heading), over the fixes that have them and lie more than
+/// `margin` [s] from the track's ends; courses only where the smoothed speed is >= 0.5 m/s (below, a course is
+/// noise). NaN and a count of 0 where no fix has the value.
+struct TrackAgreement {
+  double sog_rms = std::numeric_limits<double>::quiet_NaN();      ///< [m/s]
+  double cog_rms = std::numeric_limits<double>::quiet_NaN();      ///< [rad], on the circle
+  double heading_rms = std::numeric_limits<double>::quiet_NaN();  ///< logged heading − smoothed course [rad]
+  long sog_count = 0, cog_count = 0, heading_count = 0;
+};
+
+template <class S>
+TrackAgreement compare_with_log(const SmoothedTrack<S>& track, const EarthParameters& earth,
+                                const std::vector<TrackFix>& fixes, double margin = 0) {
+  double ss[3] = {0, 0, 0};
+  long n[3] = {0, 0, 0};
+  const double t0 = fixes.empty() ? 0 : fixes.front().t;
+  for (const TrackFix& f : fixes) {
+    const double t = f.t - t0;
+    if (t < margin || t > track.span() - margin) continue;
+    const GroundTrack<S> g = ground_track<S>(earth, track.sample(S(t)), S(0));
+    const double v = double(g.speed), c = double(g.course);
+    const auto add = [&](int k, double d) { ss[k] += d * d, ++n[k]; };
+    if (std::isfinite(f.sog)) add(0, v - f.sog);
+    if (v >= 0.5 && std::isfinite(f.cog)) add(1, std::remainder(c - f.cog, 2 * std::numbers::pi));
+    if (v >= 0.5 && std::isfinite(f.heading)) add(2, std::remainder(f.heading - c, 2 * std::numbers::pi));
+  }
+  TrackAgreement a;
+  const auto rms = [&](int k) { return n[k] ? std::sqrt(ss[k] / double(n[k])) : std::numeric_limits<double>::quiet_NaN(); };
+  a.sog_rms = rms(0), a.cog_rms = rms(1), a.heading_rms = rms(2);
+  a.sog_count = n[0], a.cog_count = n[1], a.heading_count = n[2];
+  return a;
+}
 
 }  // namespace gyro
