@@ -9,6 +9,7 @@
 #include <iostream>
 #include <memory>
 #include <numbers>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -56,8 +57,48 @@ struct Options {
   std::string trajectory;        // a logged track (CSV or NMEA 0183); empty: the manoeuvre options
   double track_smoothing = 30;   // τ [s] (gyro/models/track.hpp)
   double track_max_gap = 60;     // [s]
+  std::string helm;              // a schedule of helm commands (CSV t,speed,course_deg); empty: none
+  double helm_smoothing = 60;    // [s]
   bool t_end_given = false;
 };
+
+/// The helm commands of --helm FILE: a CSV whose header names t [s], speed [m/s] and course_deg, one command a row.
+/// @throws InvalidParameter naming the file and line of a malformed row or a missing column.
+std::vector<gyro::HelmCommand> read_helm_schedule(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw gyro::InvalidParameter("helm", "a readable CSV file", "'" + path + "'");
+  std::string raw;
+  long line = 0;
+  int col[3] = {-1, -1, -1};
+  std::size_t columns = 0;
+  std::vector<gyro::HelmCommand> out;
+  while (std::getline(in, raw)) {
+    ++line;
+    const std::string_view text = gyro::detail::trim(raw);
+    if (text.empty()) continue;
+    const auto f = gyro::detail::split(text, ',');
+    if (columns == 0) {
+      static constexpr std::string_view kNames[3] = {"t", "speed", "course_deg"};
+      for (std::size_t i = 0; i < f.size(); ++i)
+        for (int k = 0; k < 3; ++k)
+          if (gyro::detail::trim(f[i]) == kNames[k]) col[k] = int(i);
+      if (col[0] < 0 || col[1] < 0 || col[2] < 0)
+        throw gyro::InvalidParameter("helm", "a CSV header with the columns t, speed, course_deg ('" + path + "')",
+                                     "'" + std::string(text) + "'");
+      columns = f.size();
+      continue;
+    }
+    std::optional<double> v[3];
+    if (f.size() == columns)
+      for (int k = 0; k < 3; ++k) v[k] = gyro::detail::number(f[col[k]]);
+    if (!v[0] || !v[1] || !v[2])
+      throw gyro::InvalidParameter("helm", "rows of numbers t, speed, course_deg (" + path + " line " +
+                                               std::to_string(line) + ")",
+                                   "'" + std::string(text) + "'");
+    out.push_back({*v[0], *v[1], deg(*v[2])});
+  }
+  return out;
+}
 
 /// What a replayed track reports in the summary.
 struct TrackReport {
@@ -72,6 +113,8 @@ struct TrackReport {
 gyro::AnyBaseTrajectory<double> make_track(Options& o, const gyro::EarthParameters& E, TrackReport& report) {
   if (o.manoeuvre != "none")
     throw gyro::InvalidParameter("manoeuvre", "none with --trajectory (the track is the motion)", "'" + o.manoeuvre + "'");
+  if (!o.helm.empty())
+    throw gyro::InvalidParameter("helm", "no --helm with --trajectory (the track is the motion)", "'" + o.helm + "'");
   std::ifstream in(o.trajectory);
   if (!in) throw gyro::InvalidParameter("trajectory", "a readable CSV or NMEA 0183 file", "'" + o.trajectory + "'");
   const gyro::TrackLog log = gyro::read_track(in);
@@ -188,6 +231,17 @@ gyro::AnyBaseTrajectory<double> make_steered_base(const Options& o, const gyro::
 }
 
 gyro::AnyBaseTrajectory<double> make_base(const Options& o, const gyro::EarthParameters& E) {
+  if (!o.helm.empty()) {  // a commanded route: the helm holds --speed, --course-deg until the first command
+    if (o.manoeuvre != "none")
+      throw gyro::InvalidParameter("manoeuvre", "none with --helm (the commands are the manoeuvre)",
+                                   "'" + o.manoeuvre + "'");
+    gyro::detail::require_positive("helm-smoothing-s", o.helm_smoothing);
+    if (o.route != "rhumb")
+      throw gyro::InvalidParameter("route", "rhumb with --helm (a held course is a rhumb line)", "'" + o.route + "'");
+    return gyro::CommandedRoute<double>(E, {deg(o.latitude_deg), deg(o.longitude_deg)},
+                                        gyro::Helm::steady(o.speed, deg(o.course_deg)), read_helm_schedule(o.helm),
+                                        o.helm_smoothing, o.t_end);
+  }
   if (E.ellipsoidal()) return make_steered_base(o, E);
   const gyro::GeoPoint start{deg(o.latitude_deg), deg(o.longitude_deg)};
   const auto route = o.route == "great-circle" ? gyro::Route::great_circle : gyro::Route::rhumb_line;
@@ -338,7 +392,7 @@ int run(Options o) {
   const double phi = deg(o.latitude_deg);
   gyro::cli::Summary s;
   s.add("model", "gyrohorizoncompass (seed 002, eqs. 1.2, 4.1, 6.1)");
-  s.add("earth", o.earth);
+  if (E.ellipsoidal()) s.add("earth", o.earth);  // the sphere's summary keeps its keys (the Python package's too)
   s.add("route", o.route);
   s.add("manoeuvre", o.manoeuvre);
   s.add("delta [rad]", o.delta);
@@ -358,6 +412,7 @@ int run(Options o) {
   if (std::sin(phi) != 0)
     s.add("pulsation period (6.6) at start [h]", gyro::imbalance_pulsation_period(E, phi, o.delta) / 3600);
   s.add("rows written", csv.rows());
+  if (!o.helm.empty()) s.add("helm", o.helm);
   if (!o.trajectory.empty()) {
     s.add("trajectory", o.trajectory);
     s.add("trajectory fixes", long(track.fixes));
@@ -433,6 +488,11 @@ const bool registered = gyro::cli::register_command(
                                         "NMEA sentences per second [Hz], at t = k/rate; 1/rate must divide --dt-out or "
                                         "be a whole multiple of it")
                              ->capture_default_str();
+       sub.add_option("--helm", o->helm,
+                      "a commanded route: CSV t,speed,course_deg [s, m/s, deg], one helm order a row, from --speed and "
+                      "--course-deg (models/helm.hpp)");
+       sub.add_option("--helm-smoothing-s", o->helm_smoothing, "each helm order is a linear ramp over this time [s]")
+           ->capture_default_str();
        sub.add_option("--trajectory", o->trajectory,
                       "replay a logged track: a CSV (t,lat_deg,lon_deg[,heading_deg,sog_mps,cog_deg]) or an NMEA 0183 "
                       "log (GGA/RMC/VTG/HDT/THS), smoothed by a quintic spline; t-end defaults to its last fix");

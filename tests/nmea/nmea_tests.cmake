@@ -31,7 +31,7 @@ set_tests_properties("nmea: gyro horizon's UDP sink sends a datagram per sentenc
                      PROPERTIES LABELS unit TIMEOUT 120)
 # `gyro horizon --trajectory`: generated NMEA and CSV logs of an analytic route (noisy, corrupted, with a gap)
 # replayed against the route's compass (track_replay_test.py)
-add_test(NAME "nmea: gyro horizon --trajectory replays a noisy NMEA log of a turn to the route's heading error; corrupted logs as documented"
+add_test(NAME "nmea: gyro horizon --trajectory replays a noisy NMEA log of a helm zig-zag with a speed change to the route's heading error; corrupted logs as documented"
          COMMAND ${GYRO_NMEA_PY} ${CMAKE_CURRENT_SOURCE_DIR}/nmea/track_replay_test.py $<TARGET_FILE:gyro_cli> ${GYRO_NMEA_OUT})
-set_tests_properties("nmea: gyro horizon --trajectory replays a noisy NMEA log of a turn to the route's heading error; corrupted logs as documented"
+set_tests_properties("nmea: gyro horizon --trajectory replays a noisy NMEA log of a helm zig-zag with a speed change to the route's heading error; corrupted logs as documented"
                      PROPERTIES LABELS unit TIMEOUT 120)

@@ -1,14 +1,15 @@
 """track_replay_test.py GYRO OUTDIR: `gyro horizon --trajectory` replays generated logs of an analytic route.
 
-The route: gyro horizon's closed-form turn (10 m/s on 30 deg from 60 N, at 1200 s a 40 deg turn to starboard at
-0.2 deg/s), its latitude_deg and longitude_deg columns every 10 s; the log generated here from them: GGA, RMC and
+The route: a zig-zag with a speed change through gyro's helm (`gyro horizon --helm`: from 60 N 5 E at 8 m/s on 0 deg,
+course orders +-10 deg every 600 s and 12 m/s at 1800 s, each a ramp over 120 s), its latitude_deg and longitude_deg
+columns every 10 s; the log generated here from them: GGA, RMC (course over ground = the route's true heading) and
 HDT every 10 s from 23:40:00 (it crosses midnight), positions with Gaussian noise sigma = 3 m north and east
 (random.Random(16)), every generated sentence checked with pynmea2 (an independent parser) first.
 
 1. The replay (--track-smoothing-s 10) matches the route's heading error (the ideal compass's: the speed error of
    the smoothed velocity) within the tolerance of gyro/models/track.hpp: velocity noise
-   sigma_v = sigma sqrt(dt / (12 tau^3)) per component, a bias of at most 2 a tau at the turn's ends
-   (a = 10 m/s x 0.2 deg/s), and |grad delta| <= 1/(R U cos(lat) - v): (5 sqrt(2) sigma_v + 2 a tau)/D, without the
+   sigma_v = sigma sqrt(dt / (12 tau^3)) per component, a bias of at most 2 a tau at the ramps' ends
+   (a = 12 m/s x 20 deg / 120 s, the largest jump of the acceleration), and |grad delta| <= 1/(R U cos(lat) - v): (5 sqrt(2) sigma_v + 2 a tau)/D, without the
    first and last 3 tau (a smoothing spline's ends); the summary counts 361 fixes and no bad line.
 2. The same fixes as a CSV (t,lat_deg,lon_deg) replay to the same columns as the NMEA log, within the log's rounding
    (5 decimals of minutes, 1.9 cm: a uniform noise of 0.53 cm through the same bound, 3e-4 deg).
@@ -63,8 +64,11 @@ def hhmmss(tod):
 
 # the analytic route and its compass
 tau, sigma, dt = 10.0, 3.0, 10.0
-route = ["--speed", "10", "--course-deg", "30", "--latitude-deg", "60", "--longitude-deg", "5", "--manoeuvre", "turn",
-         "--manoeuvre-start", "1200", "--turn-angle-deg", "40", "--turn-rate-deg-s", "0.2"]
+helm = os.path.join(outdir, "track_zigzag_helm.csv")
+with open(helm, "w") as f:
+    f.write("t,speed,course_deg\n600,8,10\n1200,8,-10\n1800,12,-10\n2400,12,10\n3000,12,-10\n")
+route = ["--speed", "8", "--course-deg", "0", "--latitude-deg", "60", "--longitude-deg", "5", "--helm", helm,
+         "--helm-smoothing-s", "120"]
 analytic_csv = os.path.join(outdir, "track_analytic.csv")
 r = run(*route, "--t-end", "3600", "--dt-out", "10", "--out", analytic_csv)
 report(r.returncode == 0, f"the analytic route runs (exit {r.returncode})")
@@ -76,14 +80,13 @@ for row in analytic:
     t, lat, lon = float(row["t"]), float(row["latitude_deg"]), float(row["longitude_deg"])
     lat_n = lat + math.degrees(rng.gauss(0, sigma) / R)
     lon_n = lon + math.degrees(rng.gauss(0, sigma) / (R * math.cos(math.radians(lat))))
-    fixes.append((t, lat_n, lon_n, 10.0, float(row["true_heading_deg"]), float(row["true_heading_deg"])))
+    fixes.append((t, lat_n, lon_n, float(row["true_heading_deg"]), float(row["true_heading_deg"])))
 
 
-def epoch(t, lat, lon, sog, cog, heading):
+def epoch(t, lat, lon, cog, heading):
     tod = (85200 + t) % 86400
     return [sentence(f"GPGGA,{hhmmss(tod)},{ddmm(lat, True)},{ddmm(lon, False)},1,09,0.9,12.0,M,40.0,M,,"),
-            sentence(f"GPRMC,{hhmmss(tod)},A,{ddmm(lat, True)},{ddmm(lon, False)},{sog * 3600 / 1852:.2f},{cog:.2f},"
-                     "151226,,"),
+            sentence(f"GPRMC,{hhmmss(tod)},A,{ddmm(lat, True)},{ddmm(lon, False)},,{cog:.2f},151226,,"),
             sentence(f"HEHDT,{heading:.2f},T")]
 
 
@@ -115,8 +118,8 @@ report(summary_value(out, "trajectory fixes") == "361" and summary_value(out, "t
        "the summary counts 361 fixes and no bad line")
 replay = rows(replay_csv) if r.returncode == 0 else []
 sigma_v = sigma * math.sqrt(dt / (12 * tau ** 3))
-a = 10 * math.radians(0.2)
-D = R * U * math.cos(math.radians(60.5)) - 10
+a = 12 * math.radians(20) / 120
+D = R * U * math.cos(math.radians(60.5)) - 12  # the route stays below 60.5 N
 tol = math.degrees((5 * math.sqrt(2) * sigma_v + 2 * a * tau) / D)
 report(len(replay) == len(analytic) == 361, f"361 rows each (replay {len(replay)})")
 skip = int(3 * tau / dt)
@@ -132,7 +135,7 @@ csv_path = os.path.join(outdir, "track.csv")
 with open(csv_path, "w") as f:
     f.write("t,lat_deg,lon_deg,heading_deg\n")
     for fx in fixes:
-        f.write(f"{fx[0]!r},{fx[1]!r},{fx[2]!r},{fx[5]!r}\n")
+        f.write(f"{fx[0]!r},{fx[1]!r},{fx[2]!r},{fx[4]!r}\n")
 replay_csv2 = os.path.join(outdir, "track_replay_csv.csv")
 r = run("--trajectory", csv_path, "--track-smoothing-s", str(tau), "--dt-out", "10", "--out", replay_csv2)
 report(r.returncode == 0, f"the CSV track replays (exit {r.returncode})")
