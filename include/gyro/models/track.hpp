@@ -427,8 +427,7 @@ class SmoothedTrack {
 
   /// @throws InvalidParameter for bad options, fewer than kMinFixes fixes, unsorted times, a fix off the Earth, or a
   ///         gap longer than opt.max_gap (naming the times and the log's line).
-  SmoothedTrack(const EarthParameters& earth, std::vector<TrackFix> fixes, TrackSmoothing opt = {})
-      : earth_(earth), opt_(opt) {
+  SmoothedTrack(const EarthParameters& earth, std::vector<TrackFix> fixes, TrackSmoothing opt = {}) : earth_(earth) {
     earth.validate();
     opt.validate();
     if (fixes.size() < kMinFixes)
@@ -437,7 +436,7 @@ class SmoothedTrack {
     std::vector<double> gaps;
     for (std::size_t i = 0; i < fixes.size(); ++i) {
       detail::require_finite("fix time", fixes[i].t);
-      validate_geo({fixes[i].latitude, fixes[i].longitude});
+      detail::validate_geo({fixes[i].latitude, fixes[i].longitude});
       fixes[i].t -= t0;
       if (i == 0) continue;
       const double gap = fixes[i].t - fixes[i - 1].t;
@@ -564,10 +563,7 @@ class SmoothedTrack {
     return g;
   }
 
-  static void validate_geo(GeoPoint p) { detail::validate_geo(p); }
-
   EarthParameters earth_;
-  TrackSmoothing opt_;
   double span_ = 0, h_ = 1, rms_ = 0, lat0_ = 0, lon0_ = 0;
   int intervals_ = 1;
   Eigen::VectorXd c_lat_, c_lon_;
