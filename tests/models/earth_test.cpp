@@ -90,7 +90,7 @@ TEST_CASE("the WGS-84 normal gravity (Somigliana) equals GeographicLib's and the
 TEST_CASE("a rhumb line steered on WGS-84 (transport rate v_N/M, v_E/(N cos φ)) lands where GeographicLib's does",
           "[models][earth]") {
   // DOP853 at rtol 1e-14 over 2 h of a rhumb line: ~1e-13 rad. GeographicLib's Rhumb is good to ~1e-15 rad.
-  // The sphere of the same equatorial radius misses by ~e² × the distance, ~1e-5 rad: the radii are what is tested.
+  // The sphere of the same equatorial radius misses by ~e² × the run (1.7e-2 rad), ~1e-4 rad: the radii are tested.
   const GeographicLib::Rhumb& rh = GeographicLib::Rhumb::WGS84();
   const double t = 7200, v = 15;
   for (const double course_deg : {0.0, 30.0, 90.0, 225.0}) {
@@ -100,6 +100,10 @@ TEST_CASE("a rhumb line steered on WGS-84 (transport rate v_N/M, v_E/(N cos φ))
     rh.Direct(55, 10, course_deg, v * t, lat2, lon2);
     CHECK_THAT(p.latitude, WithinAbs(deg(lat2), 1e-12));
     CHECK_THAT(std::remainder(p.longitude - deg(lon2), 2 * kPi), WithinAbs(0, 1e-12));
+    EarthParameters sphere_a;  // a sphere of radius a: its rhumb line ends far from the ellipsoid's
+    sphere_a.radius = kWgs84.radius;
+    const gyro::GeoPoint q = rhumb_route(sphere_a, {deg(55), deg(10)}, v, deg(course_deg), t).position(t);
+    CHECK(std::hypot(q.latitude - deg(lat2), std::remainder(q.longitude - deg(lon2), 2 * kPi) * std::cos(deg(55))) > 1e-6);
     // and the base samples are consistent (|r1| = 1, v1, a1 the derivatives of r1, v1)
     const auto c = gyro::check_base_trajectory(route, kWgs84, 0, t);
     CHECK(c.ok());
