@@ -90,7 +90,7 @@ TEST_CASE("the WGS-84 normal gravity (Somigliana) equals GeographicLib's and the
 TEST_CASE("a rhumb line steered on WGS-84 (transport rate v_N/M, v_E/(N cos φ)) lands where GeographicLib's does",
           "[models][earth]") {
   // DOP853 at rtol 1e-14 over 2 h of a rhumb line: ~1e-13 rad. GeographicLib's Rhumb is good to ~1e-15 rad.
-  // The sphere of the same equatorial radius misses by ~e² × the run (1.7e-2 rad), ~1e-4 rad: the radii are tested.
+  // A sphere of radius a misses by 2e-6 rad (north: M(55°) is within 5e-5 of a) to 4e-5 rad (N is 0.2 % above a).
   const GeographicLib::Rhumb& rh = GeographicLib::Rhumb::WGS84();
   const double t = 7200, v = 15;
   for (const double course_deg : {0.0, 30.0, 90.0, 225.0}) {
