@@ -2,6 +2,7 @@
 # Installs the Debian packages gyro needs, if any is missing (run as root, or with sudo available).
 set -euo pipefail
 packages=(cmake ninja-build g++ libeigen3-dev libsundials-dev catch2 libcli11-dev libtomlplusplus-dev libboost-dev
+          libgeographiclib-dev  # the WGS-84 tests' reference (tests/models/earth_test.cpp)
           clang-14 libclang-rt-14-dev libomp-14-dev)  # the sanitizer build (clang; SUNDIALS wants OpenMP) and its fuzzers
 missing=()
 for p in "${packages[@]}"; do

@@ -26,7 +26,10 @@
 #include "gyro/analysis/imbalance_estimator.hpp"
 #include "gyro/models/base_motion.hpp"
 #include "gyro/models/heading.hpp"
+#include "gyro/models/helm.hpp"
 #include "gyro/models/horizon_compass.hpp"
+#include "gyro/models/local_frames.hpp"
+#include "gyro/models/track.hpp"
 
 namespace {
 
@@ -36,6 +39,7 @@ struct Options {
   double latitude_deg = 60, longitude_deg = 0;
   double speed = 0, course_deg = 0;
   std::string route = "rhumb";
+  std::string earth = "sphere";  // sphere (the papers') or wgs84
   std::string manoeuvre = "none";
   double manoeuvre_start = 3600;    // [s]
   double speed_final = 10;          // speed-change [m/s]
@@ -51,7 +55,85 @@ struct Options {
   double nmea_rate = 1;    // [Hz]
   bool nmea_rate_given = false;
   bool latitude_given = false;  // --latitude-deg typed (the estimator otherwise takes the record's)
+  std::string trajectory;        // a logged track (CSV or NMEA 0183); empty: the manoeuvre options
+  double track_smoothing = 30;   // τ [s] (gyro/models/track.hpp)
+  double track_max_gap = 60;     // [s]
+  std::string helm;              // a schedule of helm commands (CSV t,speed,course_deg); empty: none
+  double helm_smoothing = 60;    // [s]
+  bool t_end_given = false;
 };
+
+/// The helm commands of --helm FILE: a CSV whose header names t [s], speed [m/s] and course_deg, one command a row.
+/// @throws InvalidParameter naming the file and line of a malformed row or a missing column.
+std::vector<gyro::HelmCommand> read_helm_schedule(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw gyro::InvalidParameter("helm", "a readable CSV file", "'" + path + "'");
+  std::string raw;
+  long line = 0;
+  int col[3] = {-1, -1, -1};
+  std::size_t columns = 0;
+  std::vector<gyro::HelmCommand> out;
+  while (std::getline(in, raw)) {
+    ++line;
+    const std::string_view text = gyro::detail::trim(raw);
+    if (text.empty()) continue;
+    const auto f = gyro::detail::split(text, ',');
+    if (columns == 0) {
+      static constexpr std::string_view kNames[3] = {"t", "speed", "course_deg"};
+      for (std::size_t i = 0; i < f.size(); ++i)
+        for (int k = 0; k < 3; ++k)
+          if (gyro::detail::trim(f[i]) == kNames[k]) col[k] = int(i);
+      if (col[0] < 0 || col[1] < 0 || col[2] < 0)
+        throw gyro::InvalidParameter("helm", "a CSV header with the columns t, speed, course_deg ('" + path + "')",
+                                     "'" + std::string(text) + "'");
+      columns = f.size();
+      continue;
+    }
+    std::optional<double> v[3];
+    if (f.size() == columns)
+      for (int k = 0; k < 3; ++k) v[k] = gyro::detail::number(f[col[k]]);
+    if (!v[0] || !v[1] || !v[2])
+      throw gyro::InvalidParameter("helm", "rows of numbers t, speed, course_deg (" + path + " line " +
+                                               std::to_string(line) + ")",
+                                   "'" + std::string(text) + "'");
+    out.push_back({*v[0], *v[1], deg(*v[2])});
+  }
+  return out;
+}
+
+/// What a replayed track reports in the summary.
+struct TrackReport {
+  std::size_t fixes = 0, bad_lines = 0;
+  double rms_residual = 0, knot_spacing = 0;
+  gyro::TrackAgreement agreement;  // the smoothed speed and course against the logged ones, 3τ from the ends
+};
+
+/// The smoothed track of --trajectory (gyro/models/track.hpp), its bad lines reported on standard error (the first
+/// ten, then their count), the run's t-end defaulting to its last fix, its start position put into o.
+/// @throws InvalidParameter for an unreadable or unusable log, a gap, or an inconsistent trajectory.
+gyro::AnyBaseTrajectory<double> make_track(Options& o, const gyro::EarthParameters& E, TrackReport& report) {
+  if (o.manoeuvre != "none")
+    throw gyro::InvalidParameter("manoeuvre", "none with --trajectory (the track is the motion)", "'" + o.manoeuvre + "'");
+  if (!o.helm.empty())
+    throw gyro::InvalidParameter("helm", "no --helm with --trajectory (the track is the motion)", "'" + o.helm + "'");
+  std::ifstream in(o.trajectory);
+  if (!in) throw gyro::InvalidParameter("trajectory", "a readable CSV or NMEA 0183 file", "'" + o.trajectory + "'");
+  const gyro::TrackLog log = gyro::read_track(in);
+  for (std::size_t i = 0; i < log.bad.size() && i < 10; ++i)
+    std::cerr << "gyro horizon: " << o.trajectory << ":" << log.bad[i].line << ": " << log.bad[i].what << "\n";
+  if (log.bad.size() > 10) std::cerr << "gyro horizon: " << o.trajectory << ": " << log.bad.size() - 10 << " more bad lines\n";
+  gyro::require_usable(log, o.trajectory);
+  gyro::SmoothedTrack<double> track(E, log.fixes, {o.track_smoothing, 0, o.track_max_gap});
+  if (!o.t_end_given) o.t_end = track.span();
+  gyro::detail::require_positive("t-end", o.t_end);
+  track.check_span(o.t_end);
+  gyro::require_consistent_base_trajectory(track, E, 0, o.t_end);
+  o.latitude_deg = log.fixes.front().latitude * 180 / std::numbers::pi;
+  o.longitude_deg = log.fixes.front().longitude * 180 / std::numbers::pi;
+  report = {log.fixes.size(), log.bad.size(), track.rms_residual(), track.knot_spacing(),
+            gyro::compare_with_log(track, E, log.fixes, 3 * o.track_smoothing)};
+  return track;
+}
 
 /// A number as typed (the shortest text that reads back as it): 0.7, not 0.69999999999999996.
 std::string as_typed(double v) {
@@ -83,7 +165,10 @@ OutputPlan output_plan(const Options& o) {
   // main checks --out and --summary (cli/output.hpp kOutputOptions); --nmea here, with its collisions
   std::vector<gyro::cli::OutputPath> outs{{"out", o.out}};
   if (!o.summary.empty()) outs.push_back({"summary", o.summary});
-  outs.push_back({"nmea", o.nmea});
+  if (gyro::cli::nmea::is_udp(o.nmea))
+    (void)gyro::cli::nmea::parse_udp(o.nmea);  // an address, not a file: validated here
+  else
+    outs.push_back({"nmea", o.nmea});
   gyro::cli::validate_outputs(outs);
   const double ratio = o.dt_out * o.nmea_rate;  // sentence periods per CSV row
   const auto whole = [](double x, long& n) {
@@ -106,7 +191,59 @@ void validate_latitude_deg(double lat) {
     throw gyro::InvalidParameter("latitude-deg", "|latitude-deg| < 90", gyro::detail::format_value(lat));
 }
 
+/// The Earth of --earth.
+gyro::EarthParameters earth_model(const Options& o) {
+  if (o.earth == "sphere") return gyro::EarthParameters::sphere();
+  if (o.earth == "wgs84") return gyro::EarthParameters::wgs84();
+  throw gyro::InvalidParameter("earth", "sphere or wgs84", "'" + o.earth + "'");
+}
+
+/// The manoeuvres on an ellipsoid, steered by a helm (models/helm.hpp: a CommandedRoute over the ellipsoid's
+/// transport rate): a held course is a rhumb line, a speed change and a turn are linear ramps of the speed and
+/// of the course (the sphere's closed forms have a cosine speed profile and a small-circle turn at the same rate).
+gyro::AnyBaseTrajectory<double> make_steered_base(const Options& o, const gyro::EarthParameters& E) {
+  if (o.route != "rhumb")
+    throw gyro::InvalidParameter("route", "rhumb with --earth wgs84 (courses are held as rhumb lines)",
+                                 "'" + o.route + "'");
+  const gyro::GeoPoint start{deg(o.latitude_deg), deg(o.longitude_deg)};
+  const double course = deg(o.course_deg);
+  std::vector<gyro::HelmCommand> commands;
+  double smoothing = 60;  // unused when nothing is commanded
+  if (o.manoeuvre == "speed-change") {
+    gyro::detail::require_non_negative("speed-final", o.speed_final);
+    gyro::detail::require_non_negative("manoeuvre-start", o.manoeuvre_start);
+    gyro::detail::require_positive("manoeuvre-duration", o.manoeuvre_duration);
+    commands.push_back({o.manoeuvre_start, o.speed_final, course});
+    smoothing = o.manoeuvre_duration;
+  } else if (o.manoeuvre == "turn") {
+    gyro::detail::require_positive("speed", o.speed);
+    gyro::detail::require_non_negative("manoeuvre-start", o.manoeuvre_start);
+    gyro::detail::require_positive("turn-rate-deg-s", o.turn_rate_deg_s);
+    if (!(std::abs(o.turn_angle_deg) > 0 && std::abs(o.turn_angle_deg) < 180))
+      throw gyro::InvalidParameter("turn-angle-deg", "0 < |turn-angle-deg| < 180 with --earth wgs84 (a helm turns the short way)",
+                                   as_typed(o.turn_angle_deg));
+    commands.push_back({o.manoeuvre_start, o.speed, course + deg(o.turn_angle_deg)});
+    smoothing = std::abs(o.turn_angle_deg) / o.turn_rate_deg_s;
+  } else if (o.manoeuvre != "none") {
+    throw gyro::InvalidParameter("manoeuvre", "none, speed-change or turn with --earth wgs84", "'" + o.manoeuvre + "'");
+  }
+  return gyro::CommandedRoute<double>(E, start, gyro::Helm::steady(o.speed, course), std::move(commands), smoothing,
+                                      o.t_end);
+}
+
 gyro::AnyBaseTrajectory<double> make_base(const Options& o, const gyro::EarthParameters& E) {
+  if (!o.helm.empty()) {  // a commanded route: the helm holds --speed, --course-deg until the first command
+    if (o.manoeuvre != "none")
+      throw gyro::InvalidParameter("manoeuvre", "none with --helm (the commands are the manoeuvre)",
+                                   "'" + o.manoeuvre + "'");
+    gyro::detail::require_positive("helm-smoothing-s", o.helm_smoothing);
+    if (o.route != "rhumb")
+      throw gyro::InvalidParameter("route", "rhumb with --helm (a held course is a rhumb line)", "'" + o.route + "'");
+    return gyro::CommandedRoute<double>(E, {deg(o.latitude_deg), deg(o.longitude_deg)},
+                                        gyro::Helm::steady(o.speed, deg(o.course_deg)), read_helm_schedule(o.helm),
+                                        o.helm_smoothing, o.t_end);
+  }
+  if (E.ellipsoidal()) return make_steered_base(o, E);
   const gyro::GeoPoint start{deg(o.latitude_deg), deg(o.longitude_deg)};
   const auto route = o.route == "great-circle" ? gyro::Route::great_circle : gyro::Route::rhumb_line;
   const double course = deg(o.course_deg);
@@ -167,7 +304,7 @@ int estimate(const Options& o) {
   return gyro::cli::kExitOk;
 }
 
-int run(const Options& o) {
+int run(Options o) {
   if (!o.estimate_delta.empty()) {
     if (!o.nmea.empty()) throw gyro::InvalidParameter("nmea", "no NMEA output with --estimate-delta", "'" + o.nmea + "'");
     return estimate(o);
@@ -194,12 +331,14 @@ int run(const Options& o) {
 
   const OutputPlan plan = output_plan(o);
 
-  const gyro::EarthParameters E;
+  const gyro::EarthParameters E = earth_model(o);
+  TrackReport track;
+  auto base = o.trajectory.empty() ? make_base(o, E) : make_track(o, E, track);
   gyro::HorizonCompassParameters p;
   p.earth = E;
   p.delta = o.delta;
   p.detuning = o.detuning;
-  const gyro::HorizonCompass<double> compass(p, make_base(o, E));
+  const gyro::HorizonCompass<double> compass(p, std::move(base));
   const double tilt = deg(o.tilt0_arcmin / 60), az0 = deg(o.tilt0_azimuth_deg);
   const auto x0 = o.start == "steady" ? compass.steady_start(0)
                                       : compass.tilted_start(0, tilt * std::cos(az0), tilt * std::sin(az0));
@@ -276,6 +415,7 @@ int run(const Options& o) {
   const double phi = deg(o.latitude_deg);
   gyro::cli::Summary s;
   s.add("model", "gyrohorizoncompass (seed 002, eqs. 1.2, 4.1, 6.1)");
+  if (E.ellipsoidal()) s.add("earth", o.earth);  // the sphere's summary keeps its keys (the Python package's too)
   s.add("route", o.route);
   s.add("manoeuvre", o.manoeuvre);
   s.add("delta [rad]", o.delta);
@@ -291,13 +431,27 @@ int run(const Options& o) {
   s.add("max |heading error - speed error| [deg]", gyro::signed_deg(max_corrected));
   s.add("max ||r| - 1|", max_norm);
   s.add("max |H.r|/|H|", max_hr);
-  s.add("schuler period [min]", gyro::schuler_period(E) / 60);
+  s.add("schuler period [min]", E.ellipsoidal() ? E.schuler_period(phi) / 60 : gyro::schuler_period(E) / 60);
   if (std::sin(phi) != 0)
     s.add("pulsation period (6.6) at start [h]", gyro::imbalance_pulsation_period(E, phi, o.delta) / 3600);
   s.add("rows written", csv.rows());
+  if (!o.helm.empty()) s.add("helm", o.helm);
+  if (!o.trajectory.empty()) {
+    s.add("trajectory", o.trajectory);
+    s.add("trajectory fixes", long(track.fixes));
+    s.add("trajectory bad lines", long(track.bad_lines));
+    s.add("track smoothing time [s]", o.track_smoothing);
+    s.add("track knot spacing [s]", track.knot_spacing);
+    s.add("track fit rms residual [m]", track.rms_residual);
+    const auto& a = track.agreement;
+    if (a.sog_count) s.add("track sog - logged sog rms [m/s]", a.sog_rms);
+    if (a.cog_count) s.add("track cog - logged cog rms [deg]", a.cog_rms * 180 / std::numbers::pi);
+    if (a.heading_count) s.add("logged heading - track cog rms [deg]", a.heading_rms * 180 / std::numbers::pi);
+  }
   if (nmea) {
     s.add("nmea rate [Hz]", o.nmea_rate);
     s.add("nmea sentences written", nmea->sentences());
+    if (nmea->udp()) s.add("nmea datagrams refused", nmea->refused());
   }
   s.add("wall time [s]", wall);
   if (stopped) std::cerr << "gyro horizon: interrupted at t = " << t_last << " s\n";
@@ -313,6 +467,11 @@ const bool registered = gyro::cli::register_command(
        sub.add_option("--longitude-deg", o->longitude_deg, "start longitude [deg]")->capture_default_str();
        sub.add_option("--speed", o->speed, "ship speed over ground [m/s] (0: at rest)")->capture_default_str();
        sub.add_option("--course-deg", o->course_deg, "course [deg from north, clockwise]")->capture_default_str();
+       sub.add_option("--earth", o->earth,
+                      "sphere (the papers' R = 6371 km, g = 9.81) or wgs84 (the ellipsoid, Somigliana gravity; "
+                      "manoeuvres none, speed-change, turn on rhumb lines)")
+           ->check(CLI::IsMember({"sphere", "wgs84"}))
+           ->capture_default_str();
        sub.add_option("--route", o->route, "rhumb or great-circle")
            ->check(CLI::IsMember({"rhumb", "great-circle"}))
            ->capture_default_str();
@@ -338,7 +497,8 @@ const bool registered = gyro::cli::register_command(
            ->capture_default_str();
        sub.add_option("--start", o->start, "ideal: the exact start (1.5); steady: the imbalanced quasi-steady state")
            ->capture_default_str();
-       sub.add_option("--t-end", o->t_end, "end time [s]")->capture_default_str();
+       auto* t_end = sub.add_option("--t-end", o->t_end, "end time [s] (with --trajectory: its last fix)")
+                         ->capture_default_str();
        sub.add_option("--dt-out", o->dt_out, "output interval [s]")->capture_default_str();
        sub.add_option("--rtol", o->rtol, "relative tolerance of DOP853")->capture_default_str();
        sub.add_option("--out", o->out,
@@ -347,16 +507,31 @@ const bool registered = gyro::cli::register_command(
        sub.add_option("--summary", o->summary, "write the summary as JSON");
        sub.add_option("--nmea", o->nmea,
                       "write NMEA 0183 $HEHDT, $HETHS (mode S) and $HEROT of the indicated heading to FILE (- = stdout, "
-                      "then --out must be a file)");
+                      "then --out must be a file) or to udp://A.B.C.D:PORT, a datagram per sentence");
        auto* nmea_rate = sub.add_option("--nmea-rate", o->nmea_rate,
                                         "NMEA sentences per second [Hz], at t = k/rate; 1/rate must divide --dt-out or "
                                         "be a whole multiple of it")
                              ->capture_default_str();
+       sub.add_option("--helm", o->helm,
+                      "a commanded route: CSV t,speed,course_deg [s, m/s, deg], one helm order a row, from --speed and "
+                      "--course-deg (models/helm.hpp)");
+       sub.add_option("--helm-smoothing-s", o->helm_smoothing, "each helm order is a linear ramp over this time [s]")
+           ->capture_default_str();
+       sub.add_option("--trajectory", o->trajectory,
+                      "replay a logged track: a CSV (t,lat_deg,lon_deg[,heading_deg,sog_mps,cog_deg]) or an NMEA 0183 "
+                      "log (GGA/RMC/VTG/HDT/THS), smoothed by a quintic spline; t-end defaults to its last fix");
+       sub.add_option("--track-smoothing-s", o->track_smoothing,
+                      "smoothing time tau of --trajectory [s]: motions slower than 1/tau rad/s pass, faster noise is "
+                      "suppressed (response ~ 1/(1 + (omega tau)^6))")
+           ->capture_default_str();
+       sub.add_option("--track-max-gap-s", o->track_max_gap, "the longest gap between fixes of --trajectory [s]")
+           ->capture_default_str();
        sub.add_option("--estimate-delta", o->estimate_delta,
                       "estimate delta from a fixed-base CSV record with columns t, azimuth_error (and "
                       "latitude_deg, longitude_deg, or give --latitude-deg); prints delta and its uncertainty");
-       return [o, nmea_rate, latitude] {
+       return [o, nmea_rate, t_end, latitude] {
          o->nmea_rate_given = nmea_rate->count() > 0;
+         o->t_end_given = t_end->count() > 0;
          o->latitude_given = latitude->count() > 0;
          return run(*o);
        };

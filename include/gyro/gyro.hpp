@@ -16,6 +16,7 @@
 // the instruments
 #include "gyro/models/base_motion.hpp"
 #include "gyro/models/cardan_gyro.hpp"
+#include "gyro/models/earth.hpp"
 #include "gyro/models/fluid_top.hpp"
 #include "gyro/models/gyrocompass.hpp"
 #include "gyro/models/heading.hpp"
@@ -25,6 +26,7 @@
 #include "gyro/models/linear_horizon_compass.hpp"
 #include "gyro/models/local_frames.hpp"
 #include "gyro/models/steered_horizon_compass.hpp"
+#include "gyro/models/track.hpp"
 
 // the papers' analyses
 #include "gyro/analysis/cardan_analysis.hpp"

@@ -32,25 +32,12 @@
 #include <vector>
 
 #include "gyro/errors.hpp"
+#include "gyro/models/earth.hpp"
 
 namespace gyro {
 
 template <class S>
 using Vector3 = Eigen::Matrix<S, 3, 1>;
-
-/// The Earth's radius, rotation rate and gravitational acceleration.
-struct EarthParameters {
-  double radius = 6.371e6;             ///< R [m] (mean radius)
-  double rotation_rate = 7.292115e-5;  ///< U [rad/s] (sidereal)
-  double gravity = 9.81;               ///< g [m/s²], gravitational acceleration at the surface (1.1)
-
-  /// @throws InvalidParameter unless all three are finite and > 0.
-  void validate() const {
-    detail::require_positive("earth radius", radius);
-    detail::require_positive("earth rotation rate", rotation_rate);
-    detail::require_positive("gravity", gravity);
-  }
-};
 
 /// r1, ṙ1, r̈1 of the base at one time, inertial components.
 template <class S>
@@ -116,6 +103,21 @@ BaseSample<S> inertial_sample(S U, S t, const Vector3<S>& q, const Vector3<S>& q
   const S ang = U * t, c = std::cos(ang), sn = std::sin(ang);
   const auto rot = [&](const Vector3<S>& v) { return Vector3<S>(c * v.x() - sn * v.y(), sn * v.x() + c * v.y(), v.z()); };
   return {rot(q), rot(v_rel), rot(a_rel)};
+}
+
+/// The base sample at t of a base at geodetic latitude φ and longitude λ [rad] moving at (φ̇, λ̇) with (φ̈, λ̈):
+/// q = (cos φ cos λ, cos φ sin λ, sin φ) (the unit normal, sphere or ellipsoid),
+/// q̇ = q_φ φ̇ + q_λ λ̇, q̈ = q_φφ φ̇² + 2 q_φλ φ̇ λ̇ + q_λλ λ̇² + q_φ φ̈ + q_λ λ̈, then inertial_sample.
+template <class S>
+BaseSample<S> geodetic_sample(S U, S t, S lat, S lon, S lat_d, S lon_d, S lat_dd, S lon_dd) {
+  const S cp = std::cos(lat), sp = std::sin(lat), cl = std::cos(lon), sl = std::sin(lon);
+  const Vector3<S> q(cp * cl, cp * sl, sp);
+  const Vector3<S> q_phi(-sp * cl, -sp * sl, cp), q_lam(-cp * sl, cp * cl, S(0));
+  const Vector3<S> q_philam(sp * sl, -sp * cl, S(0)), q_lamlam(-cp * cl, -cp * sl, S(0));
+  const Vector3<S> qd = q_phi * lat_d + q_lam * lon_d;
+  const Vector3<S> qdd = -q * (lat_d * lat_d) + S(2) * q_philam * (lat_d * lon_d) + q_lamlam * (lon_d * lon_d) +
+                         q_phi * lat_dd + q_lam * lon_dd;
+  return inertial_sample<S>(U, t, q, qd, qdd);
 }
 
 inline void validate_geo(const GeoPoint& p) {
@@ -277,6 +279,9 @@ class ShipTrajectory {
   ShipTrajectory(const EarthParameters& earth, GeoPoint start, double course, SpeedProfile speed, std::vector<Leg> legs)
       : earth_(earth), speed_(speed) {
     earth.validate();
+    if (earth.ellipsoidal())  // the closed forms below are the sphere's
+      throw InvalidParameter("earth", "the sphere for a closed-form route (on an ellipsoid use a CommandedRoute)",
+                             "an ellipsoid of flattening " + detail::format_value(earth.flattening));
     detail::validate_geo(start);
     detail::require_finite("course", course);
     speed.validate();
