@@ -13,6 +13,7 @@
 #include "cli/command.hpp"
 #include "cli/config.hpp"
 #include "cli/output.hpp"
+#include "cli/prepare_run.hpp"
 #include "cli/run_control.hpp"
 #include "cli/summary.hpp"
 #include "gyro/errors.hpp"
@@ -31,42 +32,6 @@ void keep_standard_descriptors_open() {
       ::close(n);
     }
   }
-}
-
-/// After parsing, before the run: refuses an option given an empty value (`--beta0 ''`, `--beta0 "$UNSET"`:
-/// CLI11 would read 0 or "not given"), records every option's effective value for the JSON summary, checks
-/// every output path and their collisions (cli/output.hpp) and removes the previous summary.
-/// @throws gyro::InvalidParameter naming the option as typed; gyro::cli::IoError.
-void prepare_run(CLI::App& sub) {
-  using namespace gyro::cli;
-  auto& inputs = run_inputs();
-  inputs.clear();
-  std::vector<OutputPath> outputs;
-  std::string summary;
-  for (const CLI::Option* opt : sub.get_options()) {
-    const std::string name = opt->get_name();
-    if (name.rfind("--", 0) != 0 || name == "--help") continue;
-    const bool flag = opt->get_expected_min() == 0;
-    const auto& results = opt->results();
-    if (!flag)
-      for (const auto& r : results)
-        if (r.empty()) throw gyro::InvalidParameter(name.substr(2), "a value (an empty string is none)", "''");
-    std::optional<std::string> value;
-    if (flag)
-      value = opt->count() > 0 ? "true" : "false";
-    else if (!results.empty())
-      value = results.back();
-    else if (!opt->get_default_str().empty())
-      value = opt->get_default_str();
-    inputs.push_back({name, value});
-    if (std::find(kOutputOptions.begin(), kOutputOptions.end(), name) != kOutputOptions.end() && value &&
-        !value->empty()) {
-      outputs.push_back({name.substr(2), *value});
-      if (name == "--summary") summary = *value;
-    }
-  }
-  validate_outputs(outputs);
-  remove_previous_output(summary);
 }
 
 }  // namespace

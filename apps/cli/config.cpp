@@ -1,5 +1,7 @@
 #include "cli/config.hpp"
 
+#include "cli/config_table.hpp"
+
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -19,12 +21,13 @@ namespace gyro::cli {
 
 namespace {
 
-[[noreturn]] void fail(const std::string& where, const std::string& what) {
-  throw InvalidParameter("config", "a TOML file of `option = value` pairs", where + ": " + what);
+[[noreturn]] void fail(const std::string& where, const std::string& what, const std::string& field = "config") {
+  throw InvalidParameter(field, "a TOML file of `option = value` pairs", where + ": " + what);
 }
 
-[[noreturn]] void fail(const std::string& path, const toml::source_position& at, const std::string& what) {
-  fail(path + ":" + std::to_string(at.line), what);
+[[noreturn]] void fail(const std::string& path, const toml::source_position& at, const std::string& what,
+                       const std::string& field = "config") {
+  fail(path + ":" + std::to_string(at.line), what, field);
 }
 
 std::string read_file(const std::string& path) {
@@ -98,7 +101,15 @@ std::vector<std::string> config_arguments(const std::string& path, const CLI::Ap
     const auto& at = e.source().begin;
     fail(path + ":" + std::to_string(at.line) + ":" + std::to_string(at.column), std::string(e.description()));
   }
+  return table_arguments(table, text, path, sub);
+}
+
+std::vector<std::string> table_arguments(const toml::table& table, std::string_view text, const std::string& path,
+                                         const CLI::App& sub, const std::string& field) {
   const std::vector<std::string_view> lines = split_lines(text);
+  const auto fail = [&](const std::string& p, const toml::source_position& at, const std::string& what) {
+    cli::fail(p, at, what, field);
+  };
 
   // in the order of the file (a toml::table iterates in key order)
   std::vector<std::pair<const toml::key*, const toml::node*>> entries;

@@ -22,6 +22,7 @@
 #include <string_view>
 #include <vector>
 
+#include "cli/run_context.hpp"
 #include "gyro/errors.hpp"
 
 namespace gyro::cli {
@@ -39,9 +40,10 @@ class IoError : public std::runtime_error {
   std::string path_;
 };
 
-/// The first I/O error met where it could not be thrown (a destructor); main reports it and exits 4.
+/// The first I/O error met where it could not be thrown (a destructor); main reports it and exits 4. Per
+/// thread: a sweep's points run on several (cli/run_context.hpp).
 inline std::string& pending_io_error() {
-  static std::string message;
+  thread_local std::string message;
   return message;
 }
 inline void record_io_error(const std::string& message) {
@@ -153,10 +155,12 @@ inline int write_all(int fd, const char* data, std::size_t size, std::size_t& wr
 /// buffered and written in blocks of whole records, at least once a second while records come; a write that
 /// fails part-way is rolled back to the last whole record it wrote (a regular file is truncated there; a pipe
 /// or a terminal cannot be), so the file holds whole records only. Every write and the close are checked
-/// (IoError). Not thread-safe.
+/// (IoError). Not thread-safe. Under a capturing run context (a sweep's point) nothing is opened or written:
+/// the records are discarded, the header and the last record of "-" (the main output) kept in the context.
 class RecordFile {
  public:
-  explicit RecordFile(std::string path) : path_(std::move(path)), exceptions_(std::uncaught_exceptions()) {}
+  explicit RecordFile(std::string path)
+      : path_(std::move(path)), exceptions_(std::uncaught_exceptions()), context_(current_run_context()) {}
   RecordFile(const RecordFile&) = delete;
   RecordFile& operator=(const RecordFile&) = delete;
   /// Without close(): writes what is buffered (unless the scope is left by an exception before any record
@@ -172,9 +176,20 @@ class RecordFile {
   }
 
   /// A header (a CSV's column names): written first, not counted as a record.
-  void preamble(std::string_view text) { buffer_.append(text); }
+  void preamble(std::string_view text) {
+    if (context_) {
+      if (path_ == "-") context_->header.assign(text);
+      return;
+    }
+    buffer_.append(text);
+  }
   /// Appends one whole record (with its line end).
   void append(std::string_view record) {
+    if (context_) {
+      if (path_ == "-") context_->last_record.assign(record);
+      ++records_;
+      return;
+    }
     buffer_.append(record);
     ++records_;
     // a clock read per record (tens of ns, against hundreds to format a row): slow runs' rows reach the file
@@ -182,6 +197,7 @@ class RecordFile {
   }
   /// Writes the buffered records. @throws IoError (the file keeps its whole records).
   void flush() {
+    if (context_) return;
     last_flush_ = std::chrono::steady_clock::now();
     if (failed_) throw IoError(path_, "writing", EIO);
     if (buffer_.empty() && fd_ >= 0) return;
@@ -209,6 +225,7 @@ class RecordFile {
     if (closed_) return;
     flush();
     closed_ = true;
+    if (context_) return;
     if (owned_) {
       const int fd = fd_;
       fd_ = -1;
@@ -240,6 +257,7 @@ class RecordFile {
   long records_ = 0;
   std::size_t committed_ = 0;
   int exceptions_;
+  RunContext* context_;
   std::chrono::steady_clock::time_point last_flush_ = std::chrono::steady_clock::now();
 };
 

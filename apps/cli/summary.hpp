@@ -2,7 +2,13 @@
 // The one-screen summary printed at the end of a run, also written as JSON (`--summary FILE`): written
 // atomically (cli/output.hpp; main removes any previous file at that path before the run), with the gyro
 // version and the effective value of every option of the run (run_inputs(), filled by main).
+//
+// Each item has a display label ("max |lambda|", printed) and a machine key (`abs_lambda_max`: what a sweep
+// spec's `keep` names, docs/sweep.md): given with add(key, label, value), or derived from the label by
+// machine_key() where only a label is given. Under a capturing run context (a sweep's point) the summary is
+// stored there, keyed by machine key, instead of printed.
 
+#include <charconv>
 #include <cmath>
 #include <iomanip>
 #include <iostream>
@@ -17,6 +23,7 @@
 #include <optional>
 
 #include "cli/output.hpp"
+#include "cli/run_context.hpp"
 #include "gyro/errors.hpp"
 #include "gyro/version.hpp"
 
@@ -28,20 +35,53 @@ struct RunInput {
   std::string option;
   std::optional<std::string> value;
 };
-/// The run's options (set by main after parsing, before the run).
+/// The run's options (set by prepare_run after parsing, before the run); per thread (a sweep's points).
 inline std::vector<RunInput>& run_inputs() {
-  static std::vector<RunInput> inputs;
+  thread_local std::vector<RunInput> inputs;
   return inputs;
+}
+
+/// The machine key of a display label: each run of characters other than ASCII letters and digits becomes one
+/// '_', none at either end; the case is kept (Omega and omega differ): "nu [rad/s]" -> nu_rad_s.
+inline std::string machine_key(const std::string& label) {
+  std::string key;
+  bool gap = false;
+  for (const char c : label) {
+    const bool word = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_';
+    if (!word) {
+      gap = true;
+      continue;
+    }
+    if (gap && !key.empty()) key += '_';
+    gap = false;
+    key += c;
+  }
+  return key;
 }
 
 class Summary {
  public:
   using Value = std::variant<double, long, std::string>;
-  void add(std::string key, double v) { items_.emplace_back(std::move(key), v); }
-  void add(std::string key, long v) { items_.emplace_back(std::move(key), v); }
-  void add(std::string key, int v) { items_.emplace_back(std::move(key), static_cast<long>(v)); }
-  void add(std::string key, std::string v) { items_.emplace_back(std::move(key), std::move(v)); }
-  void add(std::string key, const char* v) { items_.emplace_back(std::move(key), std::string(v)); }
+  /// An item labelled `label`, whose machine key is machine_key(label).
+  void add(const std::string& label, double v) { push(machine_key(label), label, v); }
+  void add(const std::string& label, long v) { push(machine_key(label), label, v); }
+  void add(const std::string& label, int v) { push(machine_key(label), label, static_cast<long>(v)); }
+  void add(const std::string& label, std::string v) { push(machine_key(label), label, std::move(v)); }
+  void add(const std::string& label, const char* v) { push(machine_key(label), label, std::string(v)); }
+  /// An item with its machine key (snake_case, the unit in the name: `return_time_T_s`) and its display label.
+  void add(std::string key, std::string label, double v) { push(std::move(key), std::move(label), v); }
+  void add(std::string key, std::string label, long v) { push(std::move(key), std::move(label), v); }
+  void add(std::string key, std::string label, int v) { push(std::move(key), std::move(label), static_cast<long>(v)); }
+  void add(std::string key, std::string label, std::string v) { push(std::move(key), std::move(label), std::move(v)); }
+  void add(std::string key, std::string label, const char* v) { push(std::move(key), std::move(label), std::string(v)); }
+
+  /// The items as (machine key, value as text): numbers exact (max_digits10, as the CSVs), strings as they are.
+  std::vector<std::pair<std::string, std::string>> machine_items() const {
+    std::vector<std::pair<std::string, std::string>> out;
+    for (std::size_t i = 0; i < items_.size(); ++i)
+      out.emplace_back(keys_[i], std::visit([](const auto& x) { return text_of(x); }, items_[i].second));
+    return out;
+  }
 
   /// Aligned "key  value" lines.
   void print(std::ostream& os) const {
@@ -94,6 +134,18 @@ class Summary {
   }
 
  private:
+  void push(std::string key, std::string label, Value v) {
+    keys_.push_back(std::move(key));
+    items_.emplace_back(std::move(label), std::move(v));
+  }
+  static std::string text_of(double x) {
+    char buf[32];
+    const auto r = std::to_chars(buf, buf + sizeof buf, x, std::chars_format::general,
+                                 std::numeric_limits<double>::max_digits10);
+    return std::string(buf, r.ptr);
+  }
+  static std::string text_of(long x) { return std::to_string(x); }
+  static std::string text_of(const std::string& x) { return x; }
   static void print_value(std::ostream& os, double x) { os << std::setprecision(10) << x; }
   static void print_value(std::ostream& os, long x) { os << x; }
   static void print_value(std::ostream& os, const std::string& x) { os << x; }
@@ -113,7 +165,8 @@ class Summary {
     }
     return out + "\"";
   }
-  std::vector<std::pair<std::string, Value>> items_;
+  std::vector<std::pair<std::string, Value>> items_;  ///< (display label, value)
+  std::vector<std::string> keys_;                       ///< the items' machine keys
 };
 
 /// A tolerance option: finite, in (0, 1) (with lowest_exclusive false: in [0, 1), an absolute tolerance may be 0).
@@ -126,14 +179,23 @@ inline void require_tolerance(const std::string& option, double v, bool lowest_e
   if (!(v < 1)) throw InvalidParameter(option, "a tolerance < 1", gyro::detail::format_value(v));
 }
 
-/// The end of a run: the summary's "status" (completed or interrupted), printed on stderr under
-/// "gyro COMMAND summary:", written as JSON to `json_path` (if not empty). Returns the exit status: 0, or 130
-/// when `stopped`. @throws IoError when the JSON cannot be written.
-inline int finish_run(const std::string& command, Summary& s, bool stopped, const std::string& json_path) {
-  s.add("status", stopped ? "interrupted" : "completed");
+/// The summary of a run: printed on stderr under "gyro COMMAND summary:" and written as JSON to `json_path` (if
+/// not empty); under a capturing run context, stored there instead. @throws IoError when the JSON cannot be written.
+inline void report_summary(const std::string& command, const Summary& s, const std::string& json_path) {
+  if (RunContext* c = current_run_context()) {
+    c->summary = s.machine_items();
+    return;
+  }
   std::cerr << "gyro " << command << " summary:\n";
   s.print(std::cerr);
   if (!json_path.empty()) s.write_json(json_path);
+}
+
+/// The end of a run: the summary's "status" (completed or interrupted), reported (report_summary). Returns the
+/// exit status: 0, or 130 when `stopped`. @throws IoError when the JSON cannot be written.
+inline int finish_run(const std::string& command, Summary& s, bool stopped, const std::string& json_path) {
+  s.add("status", stopped ? "interrupted" : "completed");
+  report_summary(command, s, json_path);
   return stopped ? 130 : 0;
 }
 

@@ -119,15 +119,15 @@ int run_trajectory(const Options& o, const gyro::GyrocompassParams<double>& prm)
   gyro::cli::Summary s;
   s.add("model", "double-rotor gyrocompass in a circulation (seed 001, eq. 2.1), trajectory");
   s.add("g", prm.g);
-  s.add("nu [rad/s]", prm.nu);
-  s.add("p [rad/s]", prm.p);
+  s.add("nu_rad_s", "nu [rad/s]", prm.nu);
+  s.add("p_rad_s", "p [rad/s]", prm.p);
   s.add("mu", prm.mu);
-  s.add("omega [rad/s]", prm.omega);
-  s.add("t_end [s]", res.t);
-  for (int i = 0; i < 4; ++i) s.add("final x" + std::to_string(i + 1), res.x[i]);
+  s.add("omega_rad_s", "omega [rad/s]", prm.omega);
+  s.add("t_end_s", "t_end [s]", res.t);
+  for (int i = 0; i < 4; ++i) s.add("x" + std::to_string(i + 1) + "_final", "final x" + std::to_string(i + 1), res.x[i]);
   s.add("steps", res.stats.steps);
-  s.add("rejected steps", res.stats.error_test_failures);
-  s.add("rows written", csv.rows());
+  s.add("rejected_steps", "rejected steps", res.stats.error_test_failures);
+  s.add("rows_written", "rows written", csv.rows());
   const bool stopped = res.termination != gyro::Termination::reached_end;
   std::cerr << (stopped ? "gyro gyrocompass: interrupted at t = " + std::to_string(res.t) + " s\n" : "");
   return gyro::cli::finish_run("gyrocompass", s, stopped, o.summary);
@@ -251,18 +251,18 @@ int run_gyrocompass(const Options& o) {
   gyro::cli::Summary s;
   s.add("model", "double-rotor gyrocompass in a circulation (seed 001, eq. 2.1)");
   s.add("g", base.g);
-  s.add("nu [rad/s]", base.nu);
+  s.add("nu_rad_s", "nu [rad/s]", base.nu);
   s.add("points", long(results.size()));
   if (results.size() == 1 && pts.size() == 1) {
-    s.add("p [rad/s]", base.p);
+    s.add("p_rad_s", "p [rad/s]", base.p);
     s.add("mu", base.mu);
-    s.add("omega [rad/s]", base.omega);
-    s.add("max |lambda|", results[0].max_abs_multiplier);
+    s.add("omega_rad_s", "omega [rad/s]", base.omega);
+    s.add("abs_lambda_max", "max |lambda|", results[0].max_abs_multiplier);
     s.add("verdict", std::string(gyro::to_string(results[0].stability)));
-    s.add("criterion (4.1) (insufficient)", results[0].criterion_41 ? "stable" : "unstable");
+    s.add("criterion_41", "criterion (4.1) (insufficient)", results[0].criterion_41 ? "stable" : "unstable");
   }
-  s.add("unstable points", unstable);
-  s.add("unstable points that (4.1) calls stable", missed_by_41);
+  s.add("unstable_points", "unstable points", unstable);
+  s.add("unstable_points_41_stable", "unstable points that (4.1) calls stable", missed_by_41);
 
   if (o.resonances && !stopped) {
     // tongues along the scanned axis (omega-range, else p-range, else omega in [0.2, 3] x the base omega)
@@ -286,7 +286,7 @@ int run_gyrocompass(const Options& o) {
       for (const auto& x : t)
         std::cerr << "  [" << x.lo << ", " << x.hi << "]  width " << x.width() << "  " << gyro::to_string(x.kind)
                   << "  max|lambda| " << x.max_abs_multiplier << " at " << x.at << "\n";
-      s.add("tongues found", long(t.size()));
+      s.add("tongues_found", "tongues found", long(t.size()));
     } catch (const gyro::cli::Interrupted&) {
       stopped = true;
     }
@@ -296,9 +296,7 @@ int run_gyrocompass(const Options& o) {
   // a completed grid's summary has no "status" (python/src/gyrocompass.cpp reproduces its keys); an
   // interrupted one says so
   if (stopped) s.add("status", "interrupted");
-  std::cerr << "gyro gyrocompass summary:\n";
-  s.print(std::cerr);
-  if (!o.summary.empty()) s.write_json(o.summary);
+  gyro::cli::report_summary("gyrocompass", s, o.summary);
   return stopped ? gyro::cli::kExitInterrupted : gyro::cli::kExitOk;
 }
 
