@@ -236,8 +236,8 @@ SweepSpec SweepSpec::load(const std::string& path) {
       r.a = ab->first, r.b = ab->second;
       spec.random_.push_back(r);
     }
-    if (!has_samples) fail(path, "[monte_carlo] has no 'samples' (the number of draws)");
-    if (!has_seed) fail(path, "[monte_carlo] has no 'seed' (an integer >= 0: the draws are a function of it)");
+    if (!has_samples) fail(where(mc->source()), "[monte_carlo] has no 'samples' (the number of draws)");
+    if (!has_seed) fail(where(mc->source()), "[monte_carlo] has no 'seed' (an integer >= 0: the draws are a function of it)");
   }
   if (const toml::node* keep = doc.get("keep")) {
     const auto* arr = keep->as_array();

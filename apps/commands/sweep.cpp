@@ -408,14 +408,14 @@ int run_merge(const SweepOptions& o) {
   std::string digest, command;
   long points = -1;
   b >> digest >> command >> points;
-  std::string missing;
-  long n_missing = 0;
-  for (long i = 0, shown = 0; i < points; ++i) {
+  std::string missing;  // the first 10 ranges of missing points
+  long n_missing = 0, ranges = 0;
+  for (long i = 0; i < points; ++i) {
     if (merged->rows.count(i)) continue;
     long j = i;
     while (j + 1 < points && !merged->rows.count(j + 1)) ++j;
     n_missing += j - i + 1;
-    if (shown++ < 10) missing += (missing.empty() ? "" : ", ") + std::to_string(i) + (j > i ? "-" + std::to_string(j) : "");
+    if (ranges++ < 10) missing += (missing.empty() ? "" : ", ") + std::to_string(i) + (j > i ? "-" + std::to_string(j) : "");
     i = j;
   }
   for (const auto& [i, row] : merged->rows)
@@ -428,7 +428,7 @@ int run_merge(const SweepOptions& o) {
                static_cast<long>(merged->rows.size()), points);
   if (n_missing > 0) {
     std::fprintf(stderr, "gyro sweep merge: %ld points missing: %s%s (gyro sweep --resume --out %s computes them)\n",
-                 n_missing, missing.c_str(), n_missing > 10 ? ", ..." : "", o.merge_out.c_str());
+                 n_missing, missing.c_str(), ranges > 10 ? ", ..." : "", o.merge_out.c_str());
     return 1;
   }
   return kExitOk;
