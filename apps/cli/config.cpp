@@ -22,7 +22,7 @@ namespace gyro::cli {
 namespace {
 
 [[noreturn]] void fail(const std::string& where, const std::string& what, const std::string& field = "config") {
-  throw InvalidParameter(field, "a TOML file of `option = value` pairs", where + ": " + what);
+  throw InvalidParameter(field, field == "config" ? "a TOML file of `option = value` pairs" : "a TOML file", where + ": " + what);
 }
 
 [[noreturn]] void fail(const std::string& path, const toml::source_position& at, const std::string& what,
@@ -30,13 +30,13 @@ namespace {
   fail(path + ":" + std::to_string(at.line), what, field);
 }
 
-std::string read_file(const std::string& path) {
+std::string read_file(const std::string& path, const std::string& field) {
   std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) fail(path, "cannot be read (a directory)");
+  if (std::filesystem::is_directory(path, ec)) fail(path, "cannot be read (a directory)", field);
   std::ifstream in(path, std::ios::binary);
-  if (!in) fail(path, "cannot be read");
+  if (!in) fail(path, "cannot be read", field);
   std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-  if (in.bad()) fail(path, "cannot be read");
+  if (in.bad()) fail(path, "cannot be read", field);
   return text;
 }
 
@@ -91,17 +91,32 @@ std::string float_text(std::string_view typed, double v) {
 
 }  // namespace
 
-std::vector<std::string> config_arguments(const std::string& path, const CLI::App& sub) {
-  std::string text = read_file(path);
-  if (text.rfind("\xEF\xBB\xBF", 0) == 0) text.erase(0, 3);  // toml++ skips it too; columns stay in step
-  toml::table table;
+TomlFile read_toml_file(const std::string& path, const std::string& field) {
+  TomlFile f;
+  f.text = read_file(path, field);
+  if (f.text.rfind("\xEF\xBB\xBF", 0) == 0) f.text.erase(0, 3);  // toml++ skips it too; columns stay in step
   try {
-    table = toml::parse(text, std::string(path));
+    f.table = toml::parse(f.text, std::string(path));
   } catch (const toml::parse_error& e) {
     const auto& at = e.source().begin;
-    fail(path + ":" + std::to_string(at.line) + ":" + std::to_string(at.column), std::string(e.description()));
+    fail(path + ":" + std::to_string(at.line) + ":" + std::to_string(at.column), std::string(e.description()), field);
   }
-  return table_arguments(table, text, path, sub);
+  return f;
+}
+
+std::vector<std::pair<const toml::key*, const toml::node*>> in_file_order(const toml::table& table) {
+  std::vector<std::pair<const toml::key*, const toml::node*>> entries;
+  for (const auto& [key, node] : table) entries.emplace_back(&key, &node);
+  std::sort(entries.begin(), entries.end(), [](const auto& a, const auto& b) {
+    const auto &pa = a.first->source().begin, &pb = b.first->source().begin;
+    return std::pair(pa.line, pa.column) < std::pair(pb.line, pb.column);
+  });
+  return entries;
+}
+
+std::vector<std::string> config_arguments(const std::string& path, const CLI::App& sub) {
+  const TomlFile f = read_toml_file(path);
+  return table_arguments(f.table, f.text, path, sub);
 }
 
 std::vector<std::string> table_arguments(const toml::table& table, std::string_view text, const std::string& path,
@@ -110,14 +125,7 @@ std::vector<std::string> table_arguments(const toml::table& table, std::string_v
   const auto fail = [&](const std::string& p, const toml::source_position& at, const std::string& what) {
     cli::fail(p, at, what, field);
   };
-
-  // in the order of the file (a toml::table iterates in key order)
-  std::vector<std::pair<const toml::key*, const toml::node*>> entries;
-  for (const auto& [key, node] : table) entries.emplace_back(&key, &node);
-  std::sort(entries.begin(), entries.end(), [](const auto& a, const auto& b) {
-    const auto &pa = a.first->source().begin, &pb = b.first->source().begin;
-    return std::pair(pa.line, pa.column) < std::pair(pb.line, pb.column);
-  });
+  const auto entries = in_file_order(table);
 
   std::vector<std::string> args;
   for (const auto& [key_ptr, node_ptr] : entries) {

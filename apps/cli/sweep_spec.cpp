@@ -93,19 +93,9 @@ RunFn setup_subcommand(const Command& command, CLI::App& app) {
 }
 
 SweepSpec SweepSpec::load(const std::string& path) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) fail(path, "cannot be read (a directory)");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) fail(path, "cannot be read");
-  std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-  if (text.rfind("\xEF\xBB\xBF", 0) == 0) text.erase(0, 3);
-  toml::table doc;
-  try {
-    doc = toml::parse(text, std::string(path));
-  } catch (const toml::parse_error& e) {
-    const auto& at = e.source().begin;
-    fail(path + ":" + std::to_string(at.line) + ":" + std::to_string(at.column), std::string(e.description()));
-  }
+  const TomlFile file = read_toml_file(path, "spec");
+  const std::string& text = file.text;
+  const toml::table& doc = file.table;
   const auto where = [&](const toml::source_region& r) { return path + ":" + std::to_string(r.begin.line); };
   const auto key_where = [&](const toml::key& k) { return where(k.source()); };
 
@@ -149,16 +139,6 @@ SweepSpec SweepSpec::load(const std::string& path) {
     spec.fixed_ = table_arguments(*fixed, text, path, proto, "spec");
   }
 
-  // grid axes and random variables in the order of the file (a toml::table iterates in key order)
-  const auto in_file_order = [](const toml::table& t) {
-    std::vector<std::pair<const toml::key*, const toml::node*>> v;
-    for (const auto& [key, node] : t) v.emplace_back(&key, &node);
-    std::sort(v.begin(), v.end(), [](const auto& a, const auto& b) {
-      const auto &pa = a.first->source().begin, &pb = b.first->source().begin;
-      return std::pair(pa.line, pa.column) < std::pair(pb.line, pb.column);
-    });
-    return v;
-  };
   if (const toml::table* grid = doc["grid"].as_table()) {
     for (const auto& [kp, np] : in_file_order(*grid)) {
       const std::string k = option_key(*kp, "grid");

@@ -1,0 +1,45 @@
+#!/usr/bin/env bash
+# sweep_bench.sh GYRO BARE_LOOP SPECDIR OUTDIR [MPIEXEC]: points per second of `gyro sweep` on 1 and 2 threads and
+# (with MPIEXEC) 1 and 2 ranks, for the stability atlas and the Monte Carlo, side by side in one run; the parallel
+# efficiency rate(2) / (2 rate(1)); and the sweep layer's overhead per point against the bare library loop
+# (sweep_bare_loop) over the same points. Rates from the process's wall time (start and MPI launch included);
+# the overhead from the in-process times (the sweep's "elapsed [s]", the loop's own clock).
+set -eu
+gyro=$1 bare=$2 specs=$3 out=$4 mpiexec=${5:-}
+mkdir -p "$out" && cd "$out"
+export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+now() { date +%s.%N; }
+elapsed() { sed -n 's/^  "elapsed \[s\]": \(.*\),$/\1/p' "$1"; }
+echo "machine: $(nproc) cores, $(sed -n 's/^model name\s*: //p' /proc/cpuinfo | head -1)"
+printf '%-12s %-10s %8s %10s %12s %10s\n' study backend points wall_s points_per_s efficiency | tee sweep_bench.txt
+for study in atlas monte_carlo; do
+  spec=$specs/sweep_$study.toml
+  declare -A rate=()
+  for backend in threads1 threads2 mpi1 mpi2; do
+    case $backend in
+      threads*) cmd=("$gyro" sweep --threads "${backend#threads}") ;;
+      mpi*) [ -n "$mpiexec" ] || continue; cmd=("$mpiexec" -n "${backend#mpi}" --oversubscribe "$gyro" sweep) ;;
+    esac
+    t0=$(now)
+    "${cmd[@]}" --spec "$spec" --out "$study-$backend.csv" --summary "$study-$backend.json" 2>/dev/null
+    t1=$(now)
+    cmp "$study-threads1.csv" "$study-$backend.csv"  # every back end, the same bytes
+    points=$(($(wc -l < "$study-$backend.csv") - 2))
+    wall=$(echo "$t1 - $t0" | bc -l)
+    rate[$backend]=$(echo "$points / $wall" | bc -l)
+    eff=""
+    [ "${backend: -1}" = 2 ] && eff=$(printf '%.2f' "$(echo "${rate[$backend]} / (2 * ${rate[${backend%2}1]})" | bc -l)")
+    printf '%-12s %-10s %8d %10.3f %12.1f %10s\n' "$study" "$backend" "$points" "$wall" "${rate[$backend]}" "$eff" |
+      tee -a sweep_bench.txt
+  done
+  # the sweep layer's overhead: gyro sweep --threads 1 in-process against the bare loop over the same points
+  sweep_s=$(elapsed "$study-threads1.json")
+  case $study in
+    atlas) read -r bare_s n bad < <("$bare" atlas "$study-threads1.csv" 1.0 1.0) ;;
+    monte_carlo) read -r bare_s n bad < <("$bare" cardan "$study-threads1.csv" 1) ;;
+  esac
+  printf '%-12s overhead: sweep %.3f s, bare loop %.3f s over %d points: %.1f us/point (%.1f %% of a %.3f ms point); results unlike the sweep: %s\n' \
+    "$study" "$sweep_s" "$bare_s" "$n" "$(echo "($sweep_s - $bare_s) / $n * 1e6" | bc -l)" \
+    "$(echo "($sweep_s - $bare_s) / $bare_s * 100" | bc -l)" "$(echo "$bare_s / $n * 1e3" | bc -l)" "$bad" |
+    tee -a sweep_bench.txt
+done
