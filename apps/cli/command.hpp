@@ -15,7 +15,8 @@
 // `--config FILE` (TOML, keys = option names) is handled by main, and so are the checks before the run:
 // an empty value for any option is refused, every output path (--out, --marks, --summary) is
 // checked and no two may collide, and a previous --summary file is removed (cli/output.hpp). So a run
-// function validates all its options first and writes its outputs (lazily opened) last.
+// function validates all its options first and writes its outputs (lazily opened) last. A run function reads
+// its options and never writes them: `gyro sweep` parses one set-up subcommand again for each point.
 
 #include <CLI/CLI.hpp>
 #include <functional>

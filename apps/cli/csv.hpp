@@ -3,6 +3,8 @@
 // whole rows ever reach the file, so a run that fails or is interrupted leaves a valid CSV. The file is
 // a RecordFile (cli/output.hpp): opened at its first block (a run refused before its first row leaves an
 // existing file untouched), flushed by whole rows at least once a second, every write and close checked.
+// Under a capturing run context (a sweep's point, cli/run_context.hpp) only the last row is formatted: the
+// others would be discarded anyway, and formatting them would cost a long run's point several per cent.
 
 #include <charconv>
 #include <initializer_list>
@@ -21,7 +23,7 @@ class CsvWriter {
   /// The CSV at `path` ("-" = standard output) with its header row; nothing is opened yet (the path was
   /// checked by main, see cli/output.hpp). `option_name` is kept for the old callers' sake.
   CsvWriter(const std::string& path, std::vector<std::string> columns, std::string option_name = "out")
-      : columns_(std::move(columns)), file_(path) {
+      : columns_(std::move(columns)), file_(path), context_(current_run_context()) {
     (void)option_name;
     std::string header;
     for (std::size_t i = 0; i < columns_.size(); ++i) header += (i ? "," : "") + columns_[i];
@@ -30,6 +32,7 @@ class CsvWriter {
   }
   CsvWriter(const CsvWriter&) = delete;
   CsvWriter& operator=(const CsvWriter&) = delete;
+  ~CsvWriter() { emit_last(); }
 
   void row(std::initializer_list<double> values) { row(std::span<const double>(values.begin(), values.size())); }
   void row(const std::vector<double>& values) { row(std::span<const double>(values)); }
@@ -38,6 +41,28 @@ class CsvWriter {
     if (values.size() != columns_.size())
       throw std::logic_error("CsvWriter: row of " + std::to_string(values.size()) + " values for " +
                              std::to_string(columns_.size()) + " columns");
+    if (context_) {
+      last_.assign(values.begin(), values.end());
+      ++captured_;
+      return;
+    }
+    append(values);
+  }
+  /// Writes the buffered rows. @throws IoError naming the file.
+  void flush() {
+    emit_last();
+    file_.flush();
+  }
+  /// Writes the buffered rows and closes the file, both checked. @throws IoError naming the file.
+  void close() {
+    emit_last();
+    file_.close();
+  }
+  long rows() const { return context_ ? captured_ : file_.records(); }
+  std::size_t columns() const { return columns_.size(); }
+
+ private:
+  void append(std::span<const double> values) {
     line_.clear();
     char num[32];
     for (std::size_t i = 0; i < values.size(); ++i) {
@@ -49,17 +74,18 @@ class CsvWriter {
     line_ += '\n';
     file_.append(line_);
   }
-  /// Writes the buffered rows. @throws IoError naming the file.
-  void flush() { file_.flush(); }
-  /// Writes the buffered rows and closes the file, both checked. @throws IoError naming the file.
-  void close() { file_.close(); }
-  long rows() const { return file_.records(); }
-  std::size_t columns() const { return columns_.size(); }
-
- private:
+  /// Under a capturing context: the last row, once, for the context.
+  void emit_last() {
+    if (!context_ || last_.empty()) return;
+    append(last_);
+    last_.clear();
+  }
   std::vector<std::string> columns_;
   RecordFile file_;
   std::string line_;
+  RunContext* context_;
+  std::vector<double> last_;
+  long captured_ = 0;
 };
 
 }  // namespace gyro::cli

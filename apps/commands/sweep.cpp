@@ -83,11 +83,22 @@ std::optional<std::string> run_point(const SweepSpec& spec, long i) {
     CapturedRun captured(ctx);
     pending_io_error().clear();
     try {
-      CLI::App app{spec.subcommand().description, spec.command()};
-      const RunFn run = setup_subcommand(spec.subcommand(), app);
+      // one parsed subcommand per thread, parsed again for each point: every point gives the same options (the
+      // spec's keys), so each parse sets every option a point sets, and the others keep their defaults; run
+      // functions read their options, never write them (cli/command.hpp). Setting the subcommand up afresh for
+      // each point would cost it ~150 us (CLI11's options), 3 times a small atlas point (bench/sweep.cmake).
+      thread_local const SweepSpec* cached = nullptr;
+      thread_local std::unique_ptr<CLI::App> app;
+      thread_local RunFn run;
+      if (cached != &spec || !app) {
+        app = std::make_unique<CLI::App>(spec.subcommand().description, spec.command());
+        run = setup_subcommand(spec.subcommand(), *app);
+        cached = &spec;
+      }
       std::reverse(args.begin(), args.end());
-      app.parse(args);
-      prepare_run(app);
+      app->clear();
+      app->parse(args);
+      prepare_run(*app);
       const int code = run();
       if (code == kExitInterrupted) return std::nullopt;
       if (!pending_io_error().empty())

@@ -21,10 +21,12 @@ if(GYRO_SWEEP_MPIEXEC)
                        PROPERTIES LABELS slow TIMEOUT 120)
 endif()
 
-gyro_cli_test("sweep: a failing point is a row with its message and the sweep goes on" 0 "^2 ok, point 1 bad_input$"
+gyro_cli_test("sweep: a failing point is a row with its message and the sweep goes on" 0 "^2 ok, points 1 and 2 bad_input$"
               -- sh -c "${GYRO} sweep --spec ${SWEEP}/failing_point.toml --out ${SWEEP_OUT}/fail.csv 2>/dev/null &&
                         grep -q '^1,-1,,,bad_input,\"mu: expected a finite value >= 0, got -1\"$' ${SWEEP_OUT}/fail.csv &&
-                        echo $(grep -c ',ok,$' ${SWEEP_OUT}/fail.csv) ok, point 1 bad_input 1>&2")
+                        grep -q '^2,abc,,,bad_input,Could not convert: --mu = abc$' ${SWEEP_OUT}/fail.csv &&
+                        grep -q '^3,0.2,stable (three real roots),1.01[0-9]*,ok,$' ${SWEEP_OUT}/fail.csv &&
+                        echo $(grep -c ',ok,$' ${SWEEP_OUT}/fail.csv) ok, points 1 and 2 bad_input 1>&2")
 gyro_cli_test("sweep: a result the command does not report is the row's message" 0 "^1$"
               -- sh -c "${GYRO} sweep --spec ${SWEEP}/unknown_result.toml --out ${SWEEP_OUT}/unknown.csv 2>/dev/null &&
                         grep -c \"^0,0.1,,error,no result 'no_such_result' in fluid-top's summary (.*verdict.*) or last row (omega stable \" ${SWEEP_OUT}/unknown.csv 1>&2")
