@@ -12,6 +12,7 @@ gyro_sweep_test("one spec through --threads 1, --threads 2, two shards merged an
                 same-bytes ${GYRO} ${SWEEP_OUT}/same ${SWEEP} ${GYRO_SWEEP_MPIEXEC})
 gyro_sweep_test("every row equals the single run of its point" single-run ${GYRO} ${SWEEP_OUT}/single ${SWEEP})
 gyro_sweep_test("--resume after an interrupt completes to the same bytes" resume ${GYRO} ${SWEEP_OUT}/resume ${SWEEP})
+gyro_sweep_test("the Monte Carlo draws follow their laws" laws ${GYRO} ${SWEEP_OUT}/laws ${SWEEP})
 if(GYRO_SWEEP_MPIEXEC)
   # mpirun's start takes a few tenths of a second: a longer spec, interrupted later (slow: about 3 s)
   add_test(NAME "sweep: under mpirun an interrupt stops every rank and --resume completes to the same bytes"

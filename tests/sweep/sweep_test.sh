@@ -4,6 +4,9 @@
 #   single-run    every kept result of a sampled row is the single run's (same text: both print max_digits10)
 #   resume        SIGINT part-way (threads, or MPI with MPIEXEC), then --resume: the bytes of an uninterrupted run
 #                 (RESUME_SPEC: the spec, default cardan_slow; RESUME_AFTER: seconds before the SIGINT, default 0.3)
+#   laws          the Monte Carlo draws follow their laws: sample means and standard deviations of n = 4000 draws
+#                 within 5 standard errors of the law's (a fixed seed: a pass is deterministic; 5 sigma would fail a
+#                 correct generator with probability < 1e-6 per moment), every draw inside its support
 set -u
 mode=$1 gyro=$2 out=$3 specs=$4 mpiexec=${5:-}
 mkdir -p "$out" && cd "$out" || exit 1
@@ -69,5 +72,27 @@ resume)
   $run --spec "$specs/$spec.toml" --out "resume-$tag.csv" --resume || fail "--resume"
   cmp "resume-$tag-ref.csv" "resume-$tag.csv" || fail "the resumed output differs from an uninterrupted run"
   echo "resumed after $done_rows of $points rows: the same bytes" ;;
+laws)
+  sweep --spec "$specs/draws.toml" --out draws.csv || fail "draws sweep"
+  # index,omega,mu,R,...: omega ~ N(3, 0.5), mu ~ U(0, 1), ln R ~ U(ln 0.1, ln 10)
+  awk -F, 'NR > 2 {
+      n++; o += $2; oo += $2 * $2; m += $3; mm += $3 * $3; l = log($4); r += l; rr += l * l
+      if ($3 <= 0 || $3 >= 1 || $4 <= 0.1 || $4 >= 10) bad = bad " row " NR
+    }
+    function check(name, mean, sd, want_mean, want_sd,   se_mean, se_sd) {
+      se_mean = want_sd / sqrt(n); se_sd = want_sd / sqrt(2 * n)  # sd of a mean; of an sd (normal; close for uniform)
+      if ((mean - want_mean) ^ 2 > (5 * se_mean) ^ 2) { print name ": mean " mean ", law " want_mean; err = 1 }
+      if ((sd - want_sd) ^ 2 > (5 * se_sd) ^ 2) { print name ": sd " sd ", law " want_sd; err = 1 }
+    }
+    END {
+      if (n != 4000) { print n " draws"; exit 1 }
+      if (bad != "") { print "outside the support:" bad; exit 1 }
+      check("normal", o / n, sqrt(oo / n - (o / n) ^ 2), 3, 0.5)
+      check("uniform", m / n, sqrt(mm / n - (m / n) ^ 2), 0.5, sqrt(1 / 12))
+      w = log(10) - log(0.1)
+      check("log-uniform (ln)", r / n, sqrt(rr / n - (r / n) ^ 2), 0, w / sqrt(12))
+      exit err
+    }' draws.csv || fail "a law's moments"
+  echo "4000 draws of normal, uniform and log-uniform: moments within 5 standard errors" ;;
 *) fail "unknown mode $mode" ;;
 esac
