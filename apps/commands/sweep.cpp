@@ -283,8 +283,23 @@ std::pair<long, long> shard_of(const std::string& text) {
   return {k, n};
 }
 
+/// A rank other than 0 of an MPI launch (from the launcher's environment, before MPI is initialised): it leaves
+/// the messages about the spec and the options to rank 0, which has the same.
+bool secondary_rank() {
+  for (const char* v : {"OMPI_COMM_WORLD_RANK", "PMI_RANK", "PMIX_RANK"})
+    if (const char* r = std::getenv(v)) return std::string(r) != "0";
+  return false;
+}
+
 int run_sweep(const SweepOptions& o) {
-  const SweepSpec spec = SweepSpec::load(o.spec);
+  std::optional<SweepSpec> loaded;
+  try {
+    loaded = SweepSpec::load(o.spec);
+  } catch (const gyro::InvalidParameter&) {
+    if (secondary_rank()) return kExitBadInput;
+    throw;
+  }
+  const SweepSpec& spec = *loaded;
   if (o.out.empty()) throw gyro::InvalidParameter("out", "a file path (the sweep's CSV)", "none");
   if (o.resume && o.out == "-") throw gyro::InvalidParameter("out", "a file with --resume", "'-'");
   if (o.threads < 1) throw gyro::InvalidParameter("threads", "an integer >= 1", std::to_string(o.threads));
@@ -295,8 +310,10 @@ int run_sweep(const SweepOptions& o) {
 #ifdef GYRO_WITH_MPI
   std::optional<MpiSession> mpi;
   if (mpi_launched()) {
-    if (o.threads != 1)
+    if (o.threads != 1) {
+      if (secondary_rank()) return kExitBadInput;
       throw gyro::InvalidParameter("threads", "1 under MPI (one rank per core)", std::to_string(o.threads));
+    }
     mpi.emplace();
   }
   const bool rank0 = !mpi || mpi->rank() == 0;
