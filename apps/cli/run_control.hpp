@@ -16,6 +16,7 @@
 #include <exception>
 #include <utility>
 
+#include "cli/run_context.hpp"
 #include "gyro/ode/dop853.hpp"
 
 namespace gyro::cli {
@@ -114,10 +115,12 @@ SolveResult<typename M::Scalar, M::kStateSize> integrate(const M& model, typenam
   return integrate_dop853(InterruptibleModel<M>(model), t0, x0, t_end, w, static_cast<const Dop853Options&>(opt));
 }
 
-/// A progress bar on stderr, drawn only when stderr is a terminal, redrawn at most 5 times a second.
+/// A progress bar on stderr, drawn only when stderr is a terminal (and the run is not a sweep's point: the sweep
+/// draws its own, cli/run_context.hpp), redrawn at most 5 times a second.
 class Progress {
  public:
-  Progress(double t0, double t_end) : t0_(t0), t_end_(t_end), enabled_(::isatty(STDERR_FILENO) == 1) {}
+  Progress(double t0, double t_end)
+      : t0_(t0), t_end_(t_end), enabled_(::isatty(STDERR_FILENO) == 1 && current_run_context() == nullptr) {}
   void update(double t) {
     if (!enabled_) return;
     const auto now = std::chrono::steady_clock::now();
