@@ -34,9 +34,9 @@ for study in atlas monte_carlo; do
       tee -a sweep_bench.txt
   done
   # the sweep layer's overhead: gyro sweep --threads 1 in-process against the bare loop over the same points,
-  # alternated 3 times, the minimum of each (the least disturbed by other work on the machine)
+  # alternated 5 times, the minimum of each (the least disturbed by other work on the machine)
   sweep_s=1e9 bare_s=1e9
-  for rep in 1 2 3; do
+  for rep in 1 2 3 4 5; do
     "$gyro" sweep --threads 1 --spec "$spec" --out "$study-rep.csv" --summary "$study-rep.json" 2>/dev/null
     s=$(elapsed "$study-rep.json")
     case $study in
@@ -47,7 +47,7 @@ for study in atlas monte_carlo; do
     sweep_s=$(calc "($s < $sweep_s) ? $s : $sweep_s")
     bare_s=$(calc "($b < $bare_s) ? $b : $bare_s")
   done
-  printf '%-12s overhead: sweep %.3f s, bare loop %.3f s over %d points (min of 3): %.1f us a point, %.1f %% of a %.3f ms point\n' \
+  printf '%-12s overhead: sweep %.3f s, bare loop %.3f s over %d points (min of 5): %.1f us a point, %.1f %% of a %.3f ms point\n' \
     "$study" "$sweep_s" "$bare_s" "$n" "$(calc "($sweep_s - $bare_s) / $n * 1e6")" \
     "$(calc "($sweep_s - $bare_s) / $bare_s * 100")" "$(calc "$bare_s / $n * 1e3")" |
     tee -a sweep_bench.txt
