@@ -15,7 +15,8 @@
 // `--config FILE` (TOML, keys = option names) is handled by main, and so are the checks before the run:
 // an empty value for any option is refused, every output path (--out, --marks, --summary) is
 // checked and no two may collide, and a previous --summary file is removed (cli/output.hpp). So a run
-// function validates all its options first and writes its outputs (lazily opened) last.
+// function validates all its options first and writes its outputs (lazily opened) last. A run function reads
+// its options and never writes them: `gyro sweep` parses one set-up subcommand again for each point.
 
 #include <CLI/CLI.hpp>
 #include <functional>
@@ -37,6 +38,10 @@ struct Command {
 bool register_command(Command command);
 /// All registered subcommands, in registration order.
 std::vector<Command>& commands();
+
+/// Sets up `app` as the subcommand `command` (its options, --config, a repeated option taking its last value);
+/// returns its run function. The one set-up of a subcommand: main's, the sweep's points' and the fuzzers'.
+RunFn setup_subcommand(const Command& command, CLI::App& app);
 
 /// Adds every registered subcommand to `app` as `gyro` has them (options, --config, a repeated option taking
 /// its last value); returns each with its run function, in registration order.
