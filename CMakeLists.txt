@@ -78,6 +78,8 @@ write_basic_package_version_file(${PROJECT_BINARY_DIR}/gyroConfigVersion.cmake C
 install(FILES ${PROJECT_BINARY_DIR}/gyroConfig.cmake ${PROJECT_BINARY_DIR}/gyroConfigVersion.cmake
         DESTINATION ${GYRO_CMAKE_DIR})
 
+# the build-time generators (the Taylor kernels of gyro's models: target gyro::taylor)
+add_subdirectory(tools)
 if(GYRO_BUILD_APPS)
   add_subdirectory(apps)
 endif()

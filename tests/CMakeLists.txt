@@ -49,6 +49,7 @@ foreach(src IN LISTS GYRO_TEST_SOURCES)
   set_tests_properties("${name}: slow cases" PROPERTIES LABELS slow SKIP_RETURN_CODE 4)
 endforeach()
 
+include(${CMAKE_CURRENT_SOURCE_DIR}/ode/taylor_kernels.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_tests.cmake OPTIONAL)
 include(${CMAKE_CURRENT_SOURCE_DIR}/fmu/fmu_tests.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/nmea/nmea_tests.cmake)

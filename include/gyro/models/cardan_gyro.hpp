@@ -128,9 +128,10 @@ class CardanGyro {
 
   /// @throws InvalidParameter (see CardanParameters::validate).
   explicit CardanGyro(const CardanParameters& p) : par_(p) {
+    using std::cos, std::sin;  // unqualified: a recording scalar's own (the Taylor driver) by ADL
     p.validate();
     P_ = S(p.P), Q_ = S(p.Q), R_ = S(p.R), S_ = S(p.S), a_ = S(p.a);
-    cphi_ = std::cos(S(p.phi)), sphi_ = std::sin(S(p.phi));
+    cphi_ = cos(S(p.phi)), sphi_ = sin(S(p.phi));
     omega_ = S(p.omega), Omega_ = S(p.Omega);
     kappa_ = a_ - sphi_;
     inv_P_ = S(1) / P_;
@@ -179,7 +180,8 @@ class CardanGyro {
   /// as sin β is known, so the division runs beside the rest of the arithmetic instead of ending the chain
   /// that the next Runge–Kutta stage waits on.
   void rhs(S /*t*/, const State& x, State& dx) const {
-    const S sa = std::sin(x[0]), ca = std::cos(x[0]), sb = std::sin(x[1]), cb = std::cos(x[1]);
+    using std::cos, std::sin;  // unqualified: a recording scalar's own (the Taylor driver) by ADL
+    const S sa = sin(x[0]), ca = cos(x[0]), sb = sin(x[1]), cb = cos(x[1]);
     const S ad = x[2], bd = x[3];
     const S c = sphi_ * sb + cphi_ * ca * cb;  // cos γ
     const S inv_fb = S(1) / (Q_ - R_ * sb * sb), dfb = -2 * R_ * sb * cb;

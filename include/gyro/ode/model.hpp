@@ -31,9 +31,18 @@ using StateOf = typename M::State;
 template <class M>
 using MatrixOf = Eigen::Matrix<typename M::Scalar, M::kStateSize, M::kStateSize>;
 
+/// True for a scalar that records operations instead of computing them (the Taylor driver's taylor::Record,
+/// include/gyro/ode/taylor_tape.hpp): a model's templated rhs runs with it once to be decomposed.
+template <class S>
+inline constexpr bool kIsRecordingScalar = false;
+
+/// A model's Scalar: a floating-point type, or a recording scalar passing through the same templated rhs.
+template <class S>
+concept ModelScalar = std::floating_point<S> || kIsRecordingScalar<S>;
+
 template <class M>
 concept OdeModel = requires(const M& m, typename M::Scalar t, const typename M::State& x, typename M::State& dxdt) {
-  requires std::floating_point<typename M::Scalar>;
+  requires ModelScalar<typename M::Scalar>;
   { M::kStateSize } -> std::convertible_to<int>;
   requires(M::kStateSize > 0);
   requires std::same_as<typename M::State, Eigen::Matrix<typename M::Scalar, M::kStateSize, 1>>;

@@ -1,0 +1,183 @@
+#pragma once
+/// @file
+/// The Taylor-coefficient recurrences of the elementary operations (normalised coefficients, u(t0 + s) =
+/// Σ u_k s^k), called by the generated kernels order by order, and the root isolation of a polynomial on an
+/// interval (Descartes' rule of signs with bisection) that the Taylor driver's events use.
+
+#include <array>
+#include <cmath>
+#include <limits>
+
+namespace gyro::detail::taylor {
+
+/// The largest order a kernel's rows hold (kStride = kMaxOrder + 1 coefficients): Jorba–Zou's order for a
+/// tolerance of 1e-19 is 23.
+inline constexpr int kMaxOrder = 31;
+inline constexpr int kStride = kMaxOrder + 1;
+
+/// (u v)_k = Σ_{j=0}^{k} u_j v_{k−j}; two accumulators, so the sum is not one chain of dependent adds.
+template <class T>
+inline T cauchy(const T* u, const T* v, int k) {
+  T s0 = 0, s1 = 0;
+  int j = 0;
+  for (; j + 1 <= k; j += 2) {
+    s0 += u[j] * v[k - j];
+    s1 += u[j + 1] * v[k - j - 1];
+  }
+  if (j == k) s0 += u[k] * v[0];
+  return s0 + s1;
+}
+
+/// (u²)_k = 2 Σ_{j<k/2} u_j u_{k−j} (+ u_{k/2}² for even k): half the products of cauchy.
+template <class T>
+inline T square(const T* u, int k) {
+  T s = 0;
+  for (int j = 0; 2 * j < k; ++j) s += u[j] * u[k - j];
+  s += s;
+  if (k % 2 == 0) s += u[k / 2] * u[k / 2];
+  return s;
+}
+
+/// w = u / v: w_k = (u_k − Σ_{j=1}^{k} v_j w_{k−j}) / v_0.
+template <class T>
+inline T quotient(T uk, const T* v, const T* w, int k) {
+  T s0 = 0, s1 = 0;
+  int j = 1;
+  for (; j + 1 <= k; j += 2) {
+    s0 += v[j] * w[k - j];
+    s1 += v[j + 1] * w[k - j - 1];
+  }
+  if (j == k) s0 += v[k] * w[0];
+  return (uk - (s0 + s1)) / v[0];
+}
+
+/// s = sin u, c = cos u: s_k = (1/k) Σ_{j=1}^{k} j u_j c_{k−j}, c_k = −(1/k) Σ j u_j s_{k−j}.
+template <class T>
+inline void sin_cos(const T* u, T* s, T* c, int k, const T* inv) {
+  using std::cos;
+  using std::sin;
+  if (k == 0) {
+    s[0] = sin(u[0]);
+    c[0] = cos(u[0]);
+    return;
+  }
+  T ss = 0, cc = 0;
+  for (int j = 1; j <= k; ++j) {
+    const T ju = T(j) * u[j];
+    ss += ju * c[k - j];
+    cc += ju * s[k - j];
+  }
+  s[k] = ss * inv[k];
+  c[k] = -cc * inv[k];
+}
+
+/// w = exp u: w_k = (1/k) Σ_{j=1}^{k} j u_j w_{k−j}.
+template <class T>
+inline T exp_series(const T* u, const T* w, int k, const T* inv) {
+  using std::exp;
+  if (k == 0) return exp(u[0]);
+  T s = 0;
+  for (int j = 1; j <= k; ++j) s += T(j) * u[j] * w[k - j];
+  return s * inv[k];
+}
+
+/// 1/k for k = 0..kStride (inv[0] unused).
+template <class T>
+std::array<T, kStride + 1> reciprocals() {
+  std::array<T, kStride + 1> r{};
+  for (int k = 1; k <= kStride; ++k) r[static_cast<std::size_t>(k)] = T(1) / T(k);
+  return r;
+}
+
+/// Σ c_k s^k (Horner), n + 1 coefficients.
+template <class T>
+T horner(const T* c, int n, T s) {
+  T v = c[n];
+  for (int k = n - 1; k >= 0; --k) v = v * s + c[k];
+  return v;
+}
+
+/// Sign changes of c_0..c_n, zeros skipped.
+template <class T>
+int sign_changes(const T* c, int n) {
+  int changes = 0, last = 0;
+  for (int k = 0; k <= n; ++k) {
+    const int sg = c[k] > 0 ? 1 : (c[k] < 0 ? -1 : 0);
+    if (sg != 0 && last != 0 && sg != last) ++changes;
+    if (sg != 0) last = sg;
+  }
+  return changes;
+}
+
+/// Descartes' bound on the roots of p in (a, b): the sign changes of (1 + y)^n p((a + b y)/(1 + y)) (y in (0, ∞)).
+/// Exact when it is 0 or 1. p has n + 1 coefficients (n <= kMaxOrder).
+template <class T>
+int descartes_bound(const T* p, int n, T a, T b) {
+  std::array<T, kStride> q{};
+  // q(x) = p(a + (b − a) x): Taylor shift by a, then scaling
+  for (int k = 0; k <= n; ++k) q[static_cast<std::size_t>(k)] = p[k];
+  for (int i = 0; i < n; ++i)
+    for (int k = n - 1; k >= i; --k) q[static_cast<std::size_t>(k)] += a * q[static_cast<std::size_t>(k + 1)];
+  T scale = 1;
+  for (int k = 0; k <= n; ++k, scale *= (b - a)) q[static_cast<std::size_t>(k)] *= scale;
+  // (1 + y)^n q(1/(1 + y)): reverse, then Taylor shift by 1
+  for (int k = 0; 2 * k < n; ++k) std::swap(q[static_cast<std::size_t>(k)], q[static_cast<std::size_t>(n - k)]);
+  for (int i = 0; i < n; ++i)
+    for (int k = n - 1; k >= i; --k) q[static_cast<std::size_t>(k)] += q[static_cast<std::size_t>(k + 1)];
+  return sign_changes(q.data(), n);
+}
+
+/// The simple roots of the polynomial p (n + 1 coefficients) in (lo, hi], each isolated by Descartes' rule and
+/// bisection, then refined by the Illinois method to an interval of width <= tol; calls found(s, direction) in
+/// ascending s with s the first point at or past the crossing and direction +1 (rising) or −1 (falling).
+/// A root of even multiplicity is no crossing and is not reported.
+template <class T, class Found>
+void isolate_roots(const T* p, int n, T lo, T hi, T tol, Found&& found) {
+  struct Interval {
+    T a, b;
+    int depth;
+  };
+  std::array<Interval, 2 * 64> stack;
+  int top = 0;
+  stack[static_cast<std::size_t>(top++)] = {lo, hi, 0};
+  // depth-first, right half pushed first, so the roots come out in ascending order
+  while (top > 0) {
+    const Interval iv = stack[static_cast<std::size_t>(--top)];
+    const T ga = horner(p, n, iv.a), gb = horner(p, n, iv.b);
+    const int bound = descartes_bound(p, n, iv.a, iv.b);
+    if (bound == 0) continue;
+    const bool crossing = (ga < 0 && gb >= 0) || (ga > 0 && gb <= 0);
+    if (bound == 1 || iv.b - iv.a <= tol || iv.depth >= 60) {
+      if (!crossing) continue;
+      // Illinois (modified regula falsi) on [a, b]
+      T a = iv.a, b = iv.b, fa = ga, fb = gb;
+      int side = 0;
+      for (int it = 0; it < 200 && b - a > tol && fb != 0; ++it) {
+        T s = (a * fb - b * fa) / (fb - fa);
+        if (!(s > a && s < b)) s = T(0.5) * (a + b);
+        const T fs = horner(p, n, s);
+        if (fs == 0) {
+          b = s;
+          fb = 0;
+          break;
+        }
+        if ((fs < 0) == (fa < 0)) {
+          a = s, fa = fs;
+          if (side == -1) fb *= T(0.5);
+          side = -1;
+        } else {
+          b = s, fb = fs;
+          if (side == +1) fa *= T(0.5);
+          side = +1;
+        }
+      }
+      found(b, ga < 0 ? +1 : -1);
+      continue;
+    }
+    const T mid = T(0.5) * (iv.a + iv.b);
+    stack[static_cast<std::size_t>(top++)] = {mid, iv.b, iv.depth + 1};
+    stack[static_cast<std::size_t>(top++)] = {iv.a, mid, iv.depth + 1};
+  }
+}
+
+}  // namespace gyro::detail::taylor

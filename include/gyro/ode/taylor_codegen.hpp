@@ -1,0 +1,124 @@
+#pragma once
+/// @file
+/// The build-time half of the Taylor driver: emits, for a model recorded once (taylor_tape.hpp), C++ source of
+/// a `TaylorKernel<Model>` specialisation whose `series` computes the Taylor coefficients of the state to a
+/// given order as straight-line code over the DAG: one statement per node and order, no dispatch on the
+/// operation at run time. The parameters stay run-time values: every constant is read from an array the
+/// driver fills from a tape recorded with the model's own values (the kernel only fixes the structure, which
+/// `kSignature` identifies). A generator program (tools/taylor_generate.cpp) writes these into the build tree.
+
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "gyro/ode/taylor_tape.hpp"
+
+namespace gyro::taylor {
+
+/// Writes `template <class S> struct TaylorKernel<model_template<S>> { ... };` for `model` (any Scalar) to os.
+/// `model_template` is the model's class template as the generated file names it (e.g. "gyro::CardanGyro").
+template <class M>
+void emit_kernel(std::ostream& os, const std::string& model_template, const M& model) {
+  const Tape<double> tape = record<double>(model);
+  const int n_nodes = static_cast<int>(tape.nodes.size());
+  const int N = tape.state_count;
+  // live nodes: those the outputs depend on (a sin or cos keeps its partner)
+  std::vector<char> live(static_cast<std::size_t>(n_nodes), 0);
+  std::vector<int> work(tape.outputs.begin(), tape.outputs.end());
+  while (!work.empty()) {
+    const int n = work.back();
+    work.pop_back();
+    if (live[static_cast<std::size_t>(n)]) continue;
+    live[static_cast<std::size_t>(n)] = 1;
+    const Node& d = tape.node(n);
+    if (d.op == Op::constant || d.op == Op::state || d.op == Op::time) continue;
+    if (d.a >= 0) work.push_back(d.a);
+    if (d.b >= 0) work.push_back(d.b);
+  }
+  // rows: the state (0..N−1), time (N), then the live operation nodes; constants index c[]
+  std::vector<int> row(static_cast<std::size_t>(n_nodes), -1), cidx(static_cast<std::size_t>(n_nodes), -1);
+  int rows = N + 1, consts = 0;
+  for (int n = 0; n < n_nodes; ++n) {
+    const Node& d = tape.node(n);
+    const auto i = static_cast<std::size_t>(n);
+    if (d.op == Op::constant)
+      cidx[i] = consts++;
+    else if (d.op == Op::state)
+      row[i] = d.a;
+    else if (d.op == Op::time)
+      row[i] = N;
+    else if (live[i])
+      row[i] = rows++;
+  }
+  const auto W = [&](int n) { return "w[" + std::to_string(row[static_cast<std::size_t>(n)]) + "]"; };
+  const auto C = [&](int n) { return "c[" + std::to_string(cidx[static_cast<std::size_t>(n)]) + "]"; };
+  // the order-k coefficient of an output (a row, or a constant: c at k = 0, 0 above)
+  const auto coefficient = [&](int n) {
+    return tape.is_constant(n) ? "(k == 0 ? " + C(n) + " : T(0))" : W(n) + "[k]";
+  };
+
+  os << "template <class S>\nstruct TaylorKernel<" << model_template << "<S>> {\n";
+  os << "  static constexpr std::uint64_t kSignature = " << tape.signature() << "ull;\n";
+  os << "  static constexpr int kStateSize = " << N << ";\n";
+  os << "  static constexpr int kEventCount = " << tape.event_count << ";\n";
+  os << "  static constexpr int kRows = " << rows << ";\n";
+  os << "  static constexpr int kConstants = " << consts << ";\n";
+  os << "  static constexpr int kNodes = " << n_nodes << ";  // recorded, constants included\n";
+  os << "  /// The order-k coefficients of every live node, from the state's coefficients up to order k.\n";
+  os << "  template <class T>\n  static void nodes_at(const T* c, T (*w)[detail::taylor::kStride], const T* inv, "
+        "int k) {\n";
+  os << "    using namespace gyro::detail::taylor;\n    (void)c, (void)inv;\n";
+  for (int n = 0; n < n_nodes; ++n) {
+    const Node& d = tape.node(n);
+    if (row[static_cast<std::size_t>(n)] < 0 || d.op == Op::state || d.op == Op::time) continue;
+    const std::string w = W(n) + "[k]";
+    switch (d.op) {
+      case Op::add: os << "    " << w << " = " << W(d.a) << "[k] + " << W(d.b) << "[k];\n"; break;
+      case Op::sub: os << "    " << w << " = " << W(d.a) << "[k] - " << W(d.b) << "[k];\n"; break;
+      case Op::mul: os << "    " << w << " = cauchy(" << W(d.a) << ", " << W(d.b) << ", k);\n"; break;
+      case Op::square: os << "    " << w << " = square(" << W(d.a) << ", k);\n"; break;
+      case Op::div:
+        os << "    " << w << " = quotient(" << W(d.a) << "[k], " << W(d.b) << ", " << W(n) << ", k);\n";
+        break;
+      case Op::add_c: os << "    " << w << " = " << W(d.a) << "[k] + (k == 0 ? " << C(d.b) << " : T(0));\n"; break;
+      case Op::c_sub: os << "    " << w << " = (k == 0 ? " << C(d.b) << " : T(0)) - " << W(d.a) << "[k];\n"; break;
+      case Op::mul_c: os << "    " << w << " = " << C(d.b) << " * " << W(d.a) << "[k];\n"; break;
+      case Op::c_div:
+        os << "    " << w << " = quotient(k == 0 ? " << C(d.b) << " : T(0), " << W(d.a) << ", " << W(n)
+           << ", k);\n";
+        break;
+      case Op::sin: os << "    sin_cos(" << W(d.a) << ", " << W(n) << ", " << W(d.b) << ", k, inv);\n"; break;
+      case Op::cos: break;  // with its sin
+      case Op::exp: os << "    " << w << " = exp_series(" << W(d.a) << ", " << W(n) << ", k, inv);\n"; break;
+      default: break;
+    }
+  }
+  os << "  }\n";
+  os << "  /// The state's coefficients 1..p from row i's coefficient 0 (x_i) and the time row (t, 1, 0, ...):\n"
+        "  /// x_{k+1} = f_k / (k + 1), order by order.\n";
+  os << "  template <class T>\n  static void series(const T* c, T (*w)[detail::taylor::kStride], const T* inv, int "
+        "p) {\n";
+  os << "    for (int k = 0; k < p; ++k) {\n      nodes_at(c, w, inv, k);\n";
+  for (int i = 0; i < N; ++i)
+    os << "      w[" << i << "][k + 1] = inv[k + 1] * " << coefficient(tape.outputs[static_cast<std::size_t>(i)])
+       << ";\n";
+  os << "    }\n  }\n";
+  os << "  /// The order-k coefficient of event function i (after series and nodes_at(p) for k = p).\n";
+  os << "  template <class T>\n  static T event_coefficient(const T* c, const T (*w)[detail::taylor::kStride], int i, int "
+        "k) {\n    (void)c, (void)w, (void)i, (void)k;\n    switch (i) {\n";
+  for (int e = 0; e < tape.event_count; ++e)
+    os << "      case " << e << ": return " << coefficient(tape.outputs[static_cast<std::size_t>(N + e)]) << ";\n";
+  os << "      default: return T(0);\n    }\n  }\n};\n";
+}
+
+/// The opening of a generated header: what every kernel needs.
+inline void emit_prologue(std::ostream& os, const std::vector<std::string>& includes) {
+  os << "// Generated at build time by gyro's Taylor kernel generator (gyro/ode/taylor_codegen.hpp). Do not edit.\n"
+        "#pragma once\n#include <cstdint>\n#include \"gyro/ode/detail/taylor_series.hpp\"\n"
+        "#include \"gyro/ode/taylor_kernel.hpp\"\n";
+  for (const auto& inc : includes) os << "#include \"" << inc << "\"\n";
+  os << "namespace gyro {\n";
+}
+inline void emit_epilogue(std::ostream& os) { os << "}  // namespace gyro\n"; }
+
+}  // namespace gyro::taylor

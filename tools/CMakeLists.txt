@@ -1,0 +1,16 @@
+# Build-time generators. gyro::taylor: the compiled Taylor kernels of gyro's models (include/gyro/ode/taylor.hpp),
+# generated into the build tree by recording each model's rhs once (include/gyro/ode/taylor_codegen.hpp).
+add_executable(gyro_taylor_generate taylor_generate.cpp)
+target_link_libraries(gyro_taylor_generate PRIVATE gyro_core gyro_warnings)
+set(GYRO_TAYLOR_KERNELS ${PROJECT_BINARY_DIR}/include/gyro/generated/taylor_kernels.hpp)
+add_custom_command(OUTPUT ${GYRO_TAYLOR_KERNELS}
+                   COMMAND ${CMAKE_COMMAND} -E make_directory ${PROJECT_BINARY_DIR}/include/gyro/generated
+                   COMMAND gyro_taylor_generate ${GYRO_TAYLOR_KERNELS}
+                   DEPENDS gyro_taylor_generate
+                   COMMENT "Generating the Taylor kernels of gyro's models")
+add_custom_target(gyro_taylor_kernels DEPENDS ${GYRO_TAYLOR_KERNELS})
+# link gyro::taylor to include gyro/generated/taylor_kernels.hpp: the dependency makes it exist first
+add_library(gyro_taylor INTERFACE)
+add_library(gyro::taylor ALIAS gyro_taylor)
+target_link_libraries(gyro_taylor INTERFACE gyro_core)
+add_dependencies(gyro_taylor gyro_taylor_kernels)

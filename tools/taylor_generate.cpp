@@ -1,0 +1,24 @@
+// The Taylor kernel generator of gyro's models (include/gyro/ode/taylor_codegen.hpp): records each model's
+// right-hand side once and writes the header of its compiled Taylor-coefficient kernels.
+//   gyro_taylor_generate OUTPUT.hpp
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+#include "gyro/models/cardan_gyro.hpp"
+#include "gyro/ode/taylor_codegen.hpp"
+
+int main(int argc, char** argv) {
+  if (argc != 2) {
+    std::fprintf(stderr, "usage: %s OUTPUT.hpp\n", argv[0]);
+    return 2;
+  }
+  std::ostringstream os;
+  gyro::taylor::emit_prologue(os, {"gyro/models/cardan_gyro.hpp"});
+  // the structure does not depend on the parameter values: the defaults serve every parameter set
+  gyro::taylor::emit_kernel(os, "gyro::CardanGyro", gyro::CardanGyro<double>(gyro::CardanParameters{}));
+  gyro::taylor::emit_epilogue(os);
+  std::ofstream out(argv[1]);
+  out << os.str();
+  return out ? 0 : 1;
+}
