@@ -220,19 +220,20 @@ class TaylorIntegrator {
   static constexpr bool kEvents = Kernel::kEventCount > 0;
   static constexpr int kStride = detail::taylor::kStride;
 
-  /// Jorba–Zou's step from the last two coefficients' norms (see the file comment).
+  /// Jorba–Zou's step from the last two coefficients' norms (see the file comment), in logarithms: two logs
+  /// and one exp instead of two pows.
   Scalar step_size(int p, Scalar m) const {
     using std::exp;
-    using std::pow;
+    using std::log;
     Scalar n1 = 0, n2 = 0;
     for (int i = 0; i < N; ++i) {
       n1 = std::max(n1, std::abs(w_[i][p - 1]));
       n2 = std::max(n2, std::abs(w_[i][p]));
     }
     const Scalar inf = std::numeric_limits<Scalar>::infinity();
-    const Scalar r1 = n1 > 0 ? pow(m / n1, Scalar(1) / Scalar(p - 1)) : inf;
-    const Scalar r2 = n2 > 0 ? pow(m / n2, Scalar(1) / Scalar(p)) : inf;
-    return std::min(r1, r2) * exp(Scalar(-2) - Scalar(0.7) / Scalar(p - 1));
+    const Scalar l1 = n1 > 0 ? log(m / n1) * inv_[static_cast<std::size_t>(p - 1)] : inf;
+    const Scalar l2 = n2 > 0 ? log(m / n2) * inv_[static_cast<std::size_t>(p)] : inf;
+    return exp(std::min(l1, l2) - Scalar(2) - Scalar(0.7) * inv_[static_cast<std::size_t>(p - 1)]);
   }
 
   State polynomial(Scalar s) const {

@@ -15,6 +15,10 @@
 
 namespace gyro::taylor {
 
+/// The highest order whose double kernel is emitted unrolled (Jorba–Zou's order at ε = 1e-18 is 22; a run-time
+/// loop over the orders serves beyond, and long double).
+inline constexpr int kMaxUnrolledOrder = 22;
+
 /// Writes `template <class S> struct TaylorKernel<model_template<S>> { ... };` for `model` (any Scalar) to os.
 /// `model_template` is the model's class template as the generated file names it (e.g. "gyro::CardanGyro").
 template <class M>
@@ -64,44 +68,95 @@ void emit_kernel(std::ostream& os, const std::string& model_template, const M& m
   os << "  static constexpr int kRows = " << rows << ";\n";
   os << "  static constexpr int kConstants = " << consts << ";\n";
   os << "  static constexpr int kNodes = " << n_nodes << ";  // recorded, constants included\n";
+  // one statement per live node; `fixed`: the order is the template parameter K (unrolled recurrences)
+  const auto node_statements = [&](bool fixed) {
+    const std::string k = fixed ? "K" : "k";
+    const auto at = [&](int n) { return W(n) + "[" + k + "]"; };
+    const auto cst = [&](int n) { return "(" + k + " == 0 ? " + C(n) + " : T(0))"; };
+    const auto call = [&](const std::string& f, const std::string& args) {
+      return fixed ? f + "_k<K>(" + args + ")" : f + "(" + args + ", k)";
+    };
+    for (int n = 0; n < n_nodes; ++n) {
+      const Node& d = tape.node(n);
+      if (row[static_cast<std::size_t>(n)] < 0 || d.op == Op::state || d.op == Op::time) continue;
+      const std::string w = "    " + at(n) + " = ";
+      switch (d.op) {
+        case Op::add: os << w << at(d.a) << " + " << at(d.b) << ";\n"; break;
+        case Op::sub: os << w << at(d.a) << " - " << at(d.b) << ";\n"; break;
+        case Op::mul: os << w << call("cauchy", W(d.a) + ", " + W(d.b)) << ";\n"; break;
+        case Op::square: os << w << call("square", W(d.a)) << ";\n"; break;
+        case Op::div: os << w << call("quotient", at(d.a) + ", " + W(d.b) + ", " + W(n)) << ";\n"; break;
+        case Op::add_c: os << w << at(d.a) << " + " << cst(d.b) << ";\n"; break;
+        case Op::c_sub: os << w << cst(d.b) << " - " << at(d.a) << ";\n"; break;
+        case Op::mul_c: os << w << C(d.b) << " * " << at(d.a) << ";\n"; break;
+        case Op::c_div: os << w << call("quotient", cst(d.b) + ", " + W(d.a) + ", " + W(n)) << ";\n"; break;
+        case Op::sin:
+          os << "    "
+             << (fixed ? "sin_cos_k<K>(" + W(d.a) + ", " + W(n) + ", " + W(d.b) + ")"
+                       : "sin_cos(" + W(d.a) + ", " + W(n) + ", " + W(d.b) + ", k, inv)")
+             << ";\n";
+          break;
+        case Op::cos: break;  // with its sin
+        case Op::exp:
+          os << w << (fixed ? "exp_k<K>(" + W(d.a) + ", " + W(n) + ")" : "exp_series(" + W(d.a) + ", " + W(n) + ", k, inv)")
+             << ";\n";
+          break;
+        default: break;
+      }
+    }
+  };
+  const auto state_updates = [&](const std::string& indent, const std::string& k, const std::string& inv) {
+    for (int i = 0; i < N; ++i) {
+      const int o = tape.outputs[static_cast<std::size_t>(i)];
+      const std::string f =
+          tape.is_constant(o) ? "(" + k + " == 0 ? " + C(o) + " : T(0))" : W(o) + "[" + k + "]";
+      os << indent << "w[" << i << "][" << k << " + 1] = " << inv << " * " << f << ";\n";
+    }
+  };
   os << "  /// The order-k coefficients of every live node, from the state's coefficients up to order k.\n";
   os << "  template <class T>\n  static void nodes_at(const T* c, T (*w)[detail::taylor::kStride], const T* inv, "
         "int k) {\n";
   os << "    using namespace gyro::detail::taylor;\n    (void)c, (void)inv;\n";
-  for (int n = 0; n < n_nodes; ++n) {
-    const Node& d = tape.node(n);
-    if (row[static_cast<std::size_t>(n)] < 0 || d.op == Op::state || d.op == Op::time) continue;
-    const std::string w = W(n) + "[k]";
-    switch (d.op) {
-      case Op::add: os << "    " << w << " = " << W(d.a) << "[k] + " << W(d.b) << "[k];\n"; break;
-      case Op::sub: os << "    " << w << " = " << W(d.a) << "[k] - " << W(d.b) << "[k];\n"; break;
-      case Op::mul: os << "    " << w << " = cauchy(" << W(d.a) << ", " << W(d.b) << ", k);\n"; break;
-      case Op::square: os << "    " << w << " = square(" << W(d.a) << ", k);\n"; break;
-      case Op::div:
-        os << "    " << w << " = quotient(" << W(d.a) << "[k], " << W(d.b) << ", " << W(n) << ", k);\n";
-        break;
-      case Op::add_c: os << "    " << w << " = " << W(d.a) << "[k] + (k == 0 ? " << C(d.b) << " : T(0));\n"; break;
-      case Op::c_sub: os << "    " << w << " = (k == 0 ? " << C(d.b) << " : T(0)) - " << W(d.a) << "[k];\n"; break;
-      case Op::mul_c: os << "    " << w << " = " << C(d.b) << " * " << W(d.a) << "[k];\n"; break;
-      case Op::c_div:
-        os << "    " << w << " = quotient(k == 0 ? " << C(d.b) << " : T(0), " << W(d.a) << ", " << W(n)
-           << ", k);\n";
-        break;
-      case Op::sin: os << "    sin_cos(" << W(d.a) << ", " << W(n) << ", " << W(d.b) << ", k, inv);\n"; break;
-      case Op::cos: break;  // with its sin
-      case Op::exp: os << "    " << w << " = exp_series(" << W(d.a) << ", " << W(n) << ", k, inv);\n"; break;
-      default: break;
-    }
-  }
+  node_statements(false);
   os << "  }\n";
+  os << "  /// nodes_at for a compile-time order K: the recurrences unrolled.\n";
+  os << "  template <int K, class T>\n  [[gnu::noinline]] static void nodes_k(const T* c, T (*w)[detail::taylor::kStride]) "
+        "{\n    using namespace gyro::detail::taylor;\n    (void)c;\n";
+  node_statements(true);
+  state_updates("    ", "K", "(T(1) / T(K + 1))");
+  os << "  }\n";
+  // the same compiled for AVX2 + FMA, chosen at run time when the processor has them (the default build is
+  // x86-64 baseline): a fused multiply-add per term of the convolutions
+  os << "#if defined(__x86_64__) && !defined(__AVX2__)\n";
+  os << "  template <int K, class T>\n  [[gnu::noinline, gnu::target(\"avx2,fma\")]] static void nodes_k_fma(const T* c, "
+        "T (*w)[detail::taylor::kStride]) {\n    using namespace gyro::detail::taylor;\n    (void)c;\n";
+  node_statements(true);
+  state_updates("    ", "K", "(T(1) / T(K + 1))");
+  os << "  }\n";
+  os << "  template <int P, class T>\n  static void series_fixed_fma(const T* c, T (*w)[detail::taylor::kStride]) {\n"
+        "    [&]<int... K>(std::integer_sequence<int, K...>) { (nodes_k_fma<K>(c, w), ...); }"
+        "(std::make_integer_sequence<int, P>{});\n  }\n";
+  os << "  static bool has_fma() {\n    static const bool yes = __builtin_cpu_supports(\"avx2\") && "
+        "__builtin_cpu_supports(\"fma\");\n    return yes;\n  }\n";
+  os << "#else\n  static constexpr bool has_fma() { return false; }\n";
+  os << "  template <int P, class T>\n  static void series_fixed_fma(const T*, T (*)[detail::taylor::kStride]) {}\n";
+  os << "#endif\n";
+  os << "  template <int P, class T>\n  static void series_fixed(const T* c, T (*w)[detail::taylor::kStride]) {\n"
+        "    [&]<int... K>(std::integer_sequence<int, K...>) { (nodes_k<K>(c, w), ...); }"
+        "(std::make_integer_sequence<int, P>{});\n  }\n";
   os << "  /// The state's coefficients 1..p from row i's coefficient 0 (x_i) and the time row (t, 1, 0, ...):\n"
-        "  /// x_{k+1} = f_k / (k + 1), order by order.\n";
+        "  /// x_{k+1} = f_k / (k + 1), order by order; double at orders 2..kMaxUnrolledOrder unrolled.\n";
   os << "  template <class T>\n  static void series(const T* c, T (*w)[detail::taylor::kStride], const T* inv, int "
         "p) {\n";
+  os << "    if constexpr (std::is_same_v<T, double>) {\n      if (has_fma()) {\n        switch (p) {\n";
+  for (int P = 2; P <= kMaxUnrolledOrder; ++P)
+    os << "          case " << P << ": return series_fixed_fma<" << P << ">(c, w);\n";
+  os << "          default: break;\n        }\n      }\n      switch (p) {\n";
+  for (int P = 2; P <= kMaxUnrolledOrder; ++P)
+    os << "        case " << P << ": return series_fixed<" << P << ">(c, w);\n";
+  os << "        default: break;\n      }\n    }\n";
   os << "    for (int k = 0; k < p; ++k) {\n      nodes_at(c, w, inv, k);\n";
-  for (int i = 0; i < N; ++i)
-    os << "      w[" << i << "][k + 1] = inv[k + 1] * " << coefficient(tape.outputs[static_cast<std::size_t>(i)])
-       << ";\n";
+  state_updates("      ", "k", "inv[k + 1]");
   os << "    }\n  }\n";
   os << "  /// The order-k coefficient of event function i (after series and nodes_at(p) for k = p).\n";
   os << "  template <class T>\n  static T event_coefficient(const T* c, const T (*w)[detail::taylor::kStride], int i, int "
@@ -114,7 +169,7 @@ void emit_kernel(std::ostream& os, const std::string& model_template, const M& m
 /// The opening of a generated header: what every kernel needs.
 inline void emit_prologue(std::ostream& os, const std::vector<std::string>& includes) {
   os << "// Generated at build time by gyro's Taylor kernel generator (gyro/ode/taylor_codegen.hpp). Do not edit.\n"
-        "#pragma once\n#include <cstdint>\n#include \"gyro/ode/detail/taylor_series.hpp\"\n"
+        "#pragma once\n#include <cstdint>\n#include <type_traits>\n#include <utility>\n#include \"gyro/ode/detail/taylor_series.hpp\"\n"
         "#include \"gyro/ode/taylor_kernel.hpp\"\n";
   for (const auto& inc : includes) os << "#include \"" << inc << "\"\n";
   os << "namespace gyro {\n";

@@ -7,6 +7,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <utility>
 
 namespace gyro::detail::taylor {
 
@@ -79,6 +80,65 @@ inline T exp_series(const T* u, const T* w, int k, const T* inv) {
   T s = 0;
   for (int j = 1; j <= k; ++j) s += T(j) * u[j] * w[k - j];
   return s * inv[k];
+}
+
+/// The same recurrences at a compile-time order K, fully unrolled (the generated kernels' fixed-order path,
+/// straight-line code as heyoka's JIT emits it). Same accumulation order as the run-time forms above.
+template <int K, class T>
+[[gnu::always_inline]] inline T cauchy_k(const T* u, const T* v) {
+  return [&]<int... J>(std::integer_sequence<int, J...>) __attribute__((always_inline)) {
+    T s0 = 0, s1 = 0;
+    ((J % 2 == 0 ? s0 += u[J] * v[K - J] : s1 += u[J] * v[K - J]), ...);
+    return s0 + s1;
+  }(std::make_integer_sequence<int, K + 1>{});
+}
+template <int K, class T>
+[[gnu::always_inline]] inline T square_k(const T* u) {
+  T s = [&]<int... J>(std::integer_sequence<int, J...>) __attribute__((always_inline)) {
+    T a = 0;
+    ((a += u[J] * u[K - J]), ...);
+    return a;
+  }(std::make_integer_sequence<int, (K + 1) / 2>{});
+  s += s;
+  if constexpr (K % 2 == 0) s += u[K / 2] * u[K / 2];
+  return s;
+}
+template <int K, class T>
+[[gnu::always_inline]] inline T quotient_k(T uk, const T* v, const T* w) {
+  return [&]<int... J>(std::integer_sequence<int, J...>) __attribute__((always_inline)) {
+    T s0 = 0, s1 = 0;
+    (((J + 1) % 2 == 1 ? s0 += v[J + 1] * w[K - J - 1] : s1 += v[J + 1] * w[K - J - 1]), ...);
+    return (uk - (s0 + s1)) / v[0];
+  }(std::make_integer_sequence<int, K>{});
+}
+template <int K, class T>
+[[gnu::always_inline]] inline void sin_cos_k(const T* u, T* s, T* c) {
+  using std::cos;
+  using std::sin;
+  if constexpr (K == 0) {
+    s[0] = sin(u[0]);
+    c[0] = cos(u[0]);
+  } else {
+    [&]<int... J>(std::integer_sequence<int, J...>) __attribute__((always_inline)) {
+      T ss = 0, cc = 0;
+      ((ss += (T(J + 1) * u[J + 1]) * c[K - J - 1], cc += (T(J + 1) * u[J + 1]) * s[K - J - 1]), ...);
+      s[K] = ss * (T(1) / T(K));
+      c[K] = -cc * (T(1) / T(K));
+    }(std::make_integer_sequence<int, K>{});
+  }
+}
+template <int K, class T>
+[[gnu::always_inline]] inline T exp_k(const T* u, const T* w) {
+  using std::exp;
+  if constexpr (K == 0) {
+    return exp(u[0]);
+  } else {
+    return [&]<int... J>(std::integer_sequence<int, J...>) __attribute__((always_inline)) {
+      T s = 0;
+      ((s += T(J + 1) * u[J + 1] * w[K - J - 1]), ...);
+      return s * (T(1) / T(K));
+    }(std::make_integer_sequence<int, K>{});
+  }
 }
 
 /// 1/k for k = 0..kStride (inv[0] unused).
