@@ -73,9 +73,9 @@ def main():
                 ta.set_time(np.zeros(lanes))
                 ta.state[:] = np.repeat(np.array(x0).reshape(4, 1), lanes, axis=1)
                 t0 = time.perf_counter()
-                res = ta.propagate_until(t_end)
+                ta.propagate_until(t_end)
                 sec = time.perf_counter() - t0
-                steps = int(res[0][3]) if res else 0
+                steps = int(ta.propagate_res[0][3])
                 x = ta.state[:, 0]
             else:
                 ta.time = 0.0

@@ -3,6 +3,7 @@
 // process.
 //
 //   nutation_throughput [--cycles N] [--reps R] [--csv FILE] [--scaling] [--long] [--no-check]
+//                       [--python PATH] [--heyoka-script FILE] [--no-heyoka]
 //
 // Problem: P=1.2, Q=1.5, R=1.1, S=0.2, a=0, phi=0.5, omega=1, Omega=1e4, alpha0=0.3, beta0=0.2, zero rates;
 // one cycle = 2 pi / A with A = Omega cos(beta0) / sqrt(P f(beta0)); N = 2e4 cycles by default.
@@ -16,7 +17,14 @@
 // (atol = rtol) to the loosest tolerance meeting the target end error (1e-6, 1e-9); a method that cannot
 // meet a target is reported at its best error ("floor").
 //
-// Exit status 1 when one of issue 7's acceptance figures is missed (unless --no-check).
+// Issue 13 adds gyro's Taylor driver (include/gyro/ode/taylor.hpp) and heyoka (Taylor's method, LLVM JIT; PyPI
+// heyoka, installed into .venv by `scripts/setup.sh bench`), run by bench/heyoka_nutation.py as a co-process of
+// this program, so its runs interleave with gyro's; its JIT compile time is reported apart and not counted.
+// The 1e-11 target is run for the drivers that reach it fast (gyro dop853, gyro taylor, heyoka). Without
+// heyoka (no venv, no package) the benchmark says so and runs the rest. Each figure is the median of `reps`
+// interleaved repetitions; the load average is printed before and after (a shared machine).
+//
+// Exit status 1 when one of issue 7's or 13's acceptance figures is missed (unless --no-check).
 
 #include <arkode/arkode_erkstep.h>
 #include <cvode/cvode.h>
@@ -24,6 +32,8 @@
 #include <sunlinsol/sunlinsol_dense.h>
 #include <sunmatrix/sunmatrix_dense.h>
 #include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <array>
@@ -35,6 +45,8 @@
 #include <fstream>
 #include <functional>
 #include <limits>
+#include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -42,6 +54,8 @@
 #include "gyro/ode/arkode.hpp"
 #include "gyro/ode/cvode.hpp"
 #include "gyro/ode/dop853.hpp"
+#include "gyro/ode/taylor.hpp"
+#include "gyro/generated/taylor_kernels.hpp"
 
 namespace {
 
@@ -58,7 +72,104 @@ struct Run {
 struct Method {
   std::string name;
   std::function<Run(double rtol, double t_end)> run;
+  double min_target = 0;  ///< the smallest target error it is tuned to (the slow peers stop at 1e-9)
 };
+
+/// heyoka, run by bench/heyoka_nutation.py in a co-process: one command line in, one result line out.
+class HeyokaPeer {
+ public:
+  HeyokaPeer(const std::string& python, const std::string& script, const gyro::CardanParameters& p, double alpha0,
+             double beta0) {
+    if (access(python.c_str(), X_OK) != 0) {
+      status_ = "no Python at " + python + " (scripts/setup.sh bench installs .venv with heyoka)";
+      return;
+    }
+    int in[2], out[2];
+    if (pipe(in) != 0 || pipe(out) != 0) {
+      status_ = "pipe failed";
+      return;
+    }
+    pid_ = fork();
+    if (pid_ == 0) {
+      dup2(in[0], 0);
+      dup2(out[1], 1);
+      close(in[1]);
+      close(out[0]);
+      execl(python.c_str(), python.c_str(), script.c_str(), static_cast<char*>(nullptr));
+      _exit(127);
+    }
+    close(in[0]);
+    close(out[1]);
+    to_ = fdopen(in[1], "w");
+    from_ = fdopen(out[0], "r");
+    std::fprintf(to_, "init %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g\n", p.P, p.Q, p.R, p.S, p.a,
+                 p.phi, p.omega, p.Omega, alpha0, beta0);
+    std::fflush(to_);
+    const std::string reply = read_line();
+    if (reply.rfind("ok ", 0) == 0) {
+      available_ = true;
+      status_ = "heyoka " + reply.substr(3);
+    } else {
+      status_ = reply.empty() ? "the peer script did not start (" + python + " " + script + ")" : reply;
+    }
+  }
+  ~HeyokaPeer() {
+    if (to_) {
+      std::fprintf(to_, "quit\n");
+      std::fclose(to_);
+    }
+    if (from_) std::fclose(from_);
+    if (pid_ > 0) waitpid(pid_, nullptr, 0);
+  }
+  HeyokaPeer(const HeyokaPeer&) = delete;
+  HeyokaPeer& operator=(const HeyokaPeer&) = delete;
+  bool available() const { return available_; }
+  const std::string& status() const { return status_; }
+  /// One propagation to t_end at tolerance tol (lanes > 0: the batch integrator, lane 0's state; seconds for all
+  /// lanes together). The JIT compile of a new tolerance is added to jit_seconds, not to the run's time.
+  Run run(double tol, double t_end, int lanes = 0) {
+    if (lanes > 0)
+      std::fprintf(to_, "batch %.17g %.17g %d\n", tol, t_end, lanes);
+    else
+      std::fprintf(to_, "run %.17g %.17g\n", tol, t_end);
+    std::fflush(to_);
+    const std::string line = read_line();
+    Run r;
+    double jit = 0;
+    if (std::sscanf(line.c_str(), "%lf %lf %lf %lf %ld %lf %lf", &r.x[0], &r.x[1], &r.x[2], &r.x[3], &r.steps,
+                    &r.seconds, &jit) != 7)
+      throw std::runtime_error("heyoka peer: unexpected reply '" + line + "'");
+    r.rhs = r.steps;  // one Taylor expansion per step
+    jit_seconds_ += jit;
+    if (jit > 0) ++compiles_;
+    return r;
+  }
+  double jit_seconds() const { return jit_seconds_; }
+  int compiles() const { return compiles_; }
+
+ private:
+  std::string read_line() {
+    std::string s;
+    if (!from_) return s;
+    for (int c; (c = std::fgetc(from_)) != EOF && c != '\n';) s.push_back(static_cast<char>(c));
+    return s;
+  }
+  pid_t pid_ = -1;
+  FILE* to_ = nullptr;
+  FILE* from_ = nullptr;
+  bool available_ = false;
+  std::string status_;
+  double jit_seconds_ = 0;
+  int compiles_ = 0;
+};
+
+std::string load_average() {
+  double l[3] = {0, 0, 0};
+  if (getloadavg(l, 3) != 3) return "unknown";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.2f %.2f %.2f", l[0], l[1], l[2]);
+  return buf;
+}
 
 double now_seconds() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
@@ -236,7 +347,8 @@ int main(int argc, char** argv) {
   double cycles = 2e4;
   int reps = 3;
   std::string csv = "nutation_throughput.csv";
-  bool scaling = false, long_scaling = false, check = true;
+  bool scaling = false, long_scaling = false, check = true, use_heyoka = true;
+  std::string python = GYRO_BENCH_PYTHON, heyoka_script = GYRO_BENCH_HEYOKA_SCRIPT;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--cycles" && i + 1 < argc)
@@ -251,8 +363,16 @@ int main(int argc, char** argv) {
       scaling = long_scaling = true;
     else if (a == "--no-check")
       check = false;
+    else if (a == "--python" && i + 1 < argc)
+      python = argv[++i];
+    else if (a == "--heyoka-script" && i + 1 < argc)
+      heyoka_script = argv[++i];
+    else if (a == "--no-heyoka")
+      use_heyoka = false;
     else {
-      std::fprintf(stderr, "usage: %s [--cycles N] [--reps R] [--csv FILE] [--scaling] [--long] [--no-check]\n",
+      std::fprintf(stderr,
+                   "usage: %s [--cycles N] [--reps R] [--csv FILE] [--scaling] [--long] [--no-check] [--python PATH] "
+                   "[--heyoka-script FILE] [--no-heyoka]\n",
                    argv[0]);
       return 2;
     }
@@ -316,30 +436,58 @@ int main(int argc, char** argv) {
       {"plain CVODE adams", [&](double rtol, double te) { return plain_cvode(model, x0, rtol, te); }},
       {"Boost.Odeint rkf78", [&](double rtol, double te) { return boost_rkf78(model, x0, rtol, te); }},
   };
+  for (auto& m : methods) m.min_target = m.name == "gyro dop853" ? 1e-11 : 1e-9;
+  methods.push_back({"gyro taylor",
+                     [&](double rtol, double te) {
+                       gyro::TaylorOptions o;
+                       o.tolerances.rtol = rtol;
+                       o.tolerances.atol = rtol;
+                       return from_result(gyro::integrate_taylor(model, 0.0, x0, te, gyro::NoObserver{}, o));
+                     },
+                     1e-11});
+  std::printf("load average before: %s\n", load_average().c_str());
+  std::unique_ptr<HeyokaPeer> heyoka;
+  if (use_heyoka) heyoka = std::make_unique<HeyokaPeer>(python, heyoka_script, p, 0.3, 0.2);
+  if (heyoka && heyoka->available()) {
+    std::printf("peer: %s (taylor_adaptive, compact_mode=False), via %s\n", heyoka->status().c_str(),
+                heyoka_script.c_str());
+    methods.push_back({"heyoka", [&](double tol, double te) { return heyoka->run(tol, te); }, 1e-11});
+  } else {
+    std::printf("peer heyoka: not available (%s); running the rest\n",
+                use_heyoka ? heyoka->status().c_str() : "--no-heyoka");
+  }
 
   // the RHS cost is measured again between the timed runs (the least of all measurements is used), so that
   // on a shared machine the floor and the runs see the same conditions
   double rhs_ns = rhs_cost_ns(model, x0, 40'000);
 
   std::vector<Row> rows;
-  for (double target : {1e-6, 1e-9}) {
+  for (double target : {1e-6, 1e-9, 1e-11}) {
     std::vector<Tuned> tuned;
-    for (const auto& m : methods) {
-      const double start = target == 1e-6 ? 1e-4 : 1e-7;
+    std::vector<std::size_t> active;  // the methods tuned to this target
+    for (std::size_t k = 0; k < methods.size(); ++k) {
+      const auto& m = methods[k];
+      if (target < m.min_target) {
+        tuned.push_back({});
+        continue;
+      }
+      active.push_back(k);
+      const double start = target == 1e-6 ? 1e-4 : (target == 1e-9 ? 1e-7 : 1e-9);
       tuned.push_back(tune(m, target, t_end, ref, start));
       std::fprintf(stderr, "tuned %-24s target %.0e: rtol %.3e error %.3e%s\n", m.name.c_str(), target,
                    tuned.back().rtol, tuned.back().error, tuned.back().met ? "" : " (floor)");
     }
-    // timed runs, interleaved: the fastest of `reps`
-    std::vector<Run> best(methods.size());
+    // timed runs, interleaved: the median of `reps`
+    std::vector<std::vector<Run>> runs(methods.size());
     for (int rep = 0; rep < reps; ++rep)
-      for (std::size_t k = 0; k < methods.size(); ++k) {
-        const Run r = methods[k].run(tuned[k].rtol, t_end);
-        if (rep == 0 || r.seconds < best[k].seconds) best[k] = r;
+      for (std::size_t k : active) {
+        runs[k].push_back(methods[k].run(tuned[k].rtol, t_end));
         rhs_ns = std::min(rhs_ns, rhs_cost_ns(model, x0, 4'000));
       }
-    for (std::size_t k = 0; k < methods.size(); ++k) {
-      const Run& r = best[k];
+    for (std::size_t k : active) {
+      auto& rk = runs[k];
+      std::sort(rk.begin(), rk.end(), [](const Run& a, const Run& b) { return a.seconds < b.seconds; });
+      const Run& r = rk[rk.size() / 2];
       Row row;
       row.method = methods[k].name;
       row.target = target;
@@ -359,15 +507,20 @@ int main(int argc, char** argv) {
       if (r.method == name && r.target == target) return r;
     std::abort();
   };
+  const auto has = [&](const std::string& name, double target) {
+    return std::any_of(rows.begin(), rows.end(), [&](const Row& r) { return r.method == name && r.target == target; });
+  };
+  // the ratio columns need the peers at this target (the slow ones stop at 1e-9)
+  const auto ratio = [&](const Row& r, const std::string& peer) {
+    return has(peer, r.target) ? r.cycles_per_s / find(peer, r.target).cycles_per_s
+                               : std::numeric_limits<double>::quiet_NaN();
+  };
   std::printf("\n%-24s %7s %10s %7s %9s %9s %10s %9s %9s %8s %8s\n", "method", "target", "rtol", "met", "steps/cyc",
               "RHS/cyc", "cycles/s", "end err", "drift", "xCVODE", "xBoost");
-  for (const auto& r : rows) {
-    const double cv = find("plain CVODE adams", r.target).cycles_per_s;
-    const double bo = find("Boost.Odeint rkf78", r.target).cycles_per_s;
+  for (const auto& r : rows)
     std::printf("%-24s %7.0e %10.3e %7s %9.1f %9.1f %10.4g %9.2e %9.2e %8.2f %8.2f\n", r.method.c_str(), r.target,
                 r.rtol, r.met ? "yes" : "FLOOR", r.steps_per_cycle, r.rhs_per_cycle, r.cycles_per_s, r.error, r.drift,
-                r.cycles_per_s / cv, r.cycles_per_s / bo);
-  }
+                ratio(r, "plain CVODE adams"), ratio(r, "Boost.Odeint rkf78"));
   std::printf("one RHS evaluation: %.2f ns (least of the measurements between runs)\n", rhs_ns);
   const Row& d6 = find("gyro dop853", 1e-6);
   const double floor_cps = 1e9 / (rhs_ns * d6.rhs_per_cycle);
@@ -379,21 +532,49 @@ int main(int argc, char** argv) {
   out << "method,target_error,rtol,target_met,steps_per_cycle,rhs_per_cycle,cycles_per_s,end_error,"
          "first_integral_drift,ratio_plain_cvode,ratio_boost_rkf78\n";
   out.precision(std::numeric_limits<double>::max_digits10);
-  for (const auto& r : rows) {
-    const double cv = find("plain CVODE adams", r.target).cycles_per_s;
-    const double bo = find("Boost.Odeint rkf78", r.target).cycles_per_s;
+  for (const auto& r : rows)
     out << r.method << ',' << r.target << ',' << r.rtol << ',' << (r.met ? 1 : 0) << ',' << r.steps_per_cycle << ','
-        << r.rhs_per_cycle << ',' << r.cycles_per_s << ',' << r.error << ',' << r.drift << ',' << r.cycles_per_s / cv
-        << ',' << r.cycles_per_s / bo << '\n';
-  }
+        << r.rhs_per_cycle << ',' << r.cycles_per_s << ',' << r.error << ',' << r.drift << ','
+        << ratio(r, "plain CVODE adams") << ',' << ratio(r, "Boost.Odeint rkf78") << '\n';
   out << "floor," << 1e-6 << ",,," << ',' << d6.rhs_per_cycle << ',' << floor_cps << ",,,,\n";
   std::printf("CSV: %s\n", csv.c_str());
+
+  // issue 13: gyro's fastest driver at each target against heyoka
+  const bool with_heyoka = has("heyoka", 1e-6);
+  std::printf("\ngyro's fastest against heyoka (median cycles/s of %d interleaved runs; load average now %s):\n", reps,
+              load_average().c_str());
+  std::printf("%7s  %-12s %10s %9s  %10s %9s %10s  %8s\n", "target", "gyro best", "cycles/s", "end err", "heyoka tol",
+              "end err", "cycles/s", "ratio");
+  std::vector<double> ratios;
+  for (double target : {1e-6, 1e-9, 1e-11}) {
+    const Row* best = nullptr;
+    for (const auto& r : rows)
+      if (r.target == target && r.met && r.method.rfind("gyro ", 0) == 0 && (!best || r.cycles_per_s > best->cycles_per_s))
+        best = &r;
+    if (!best) {
+      std::printf("%7.0e  no gyro driver met the target\n", target);
+      ratios.push_back(0);
+      continue;
+    }
+    if (with_heyoka) {
+      const Row& h = find("heyoka", target);
+      ratios.push_back(best->cycles_per_s / h.cycles_per_s);
+      std::printf("%7.0e  %-12s %10.4g %9.2e  %10.3e %9.2e %10.4g  %8.2f\n", target, best->method.substr(5).c_str(),
+                  best->cycles_per_s, best->error, h.rtol, h.error, h.cycles_per_s, ratios.back());
+    } else {
+      std::printf("%7.0e  %-12s %10.4g %9.2e  (heyoka not available)\n", target, best->method.substr(5).c_str(),
+                  best->cycles_per_s, best->error);
+    }
+  }
+  if (heyoka && heyoka->available())
+    std::printf("heyoka JIT compile: %.2f s over %d tolerances (not in its cycles/s)\n", heyoka->jit_seconds(),
+                heyoka->compiles());
 
   if (scaling) {
     std::printf("\nscaling at the 1e-6 tolerances (cycles/s; max RSS):\n");
     std::vector<double> counts = {2e4, 2e5};
     if (long_scaling) counts.push_back(2e6);
-    for (const char* name : {"gyro dop853", "gyro cvode adams", "Boost.Odeint rkf78"}) {
+    for (const char* name : {"gyro dop853", "gyro taylor", "gyro cvode adams", "Boost.Odeint rkf78"}) {
       for (const auto& m : methods) {
         if (m.name != name) continue;
         const double rtol = find(name, 1e-6).rtol;
@@ -419,5 +600,14 @@ int main(int argc, char** argv) {
   require(fraction >= 0.7, "dop853 >= 70 % of the floor at 1e-6");
   require(find("gyro dop853", 1e-9).met, "dop853 reaches end error <= 1e-9");
   require(find("gyro cvode long_run", 1e-9).error <= 1e-8, "gyro cvode long_run reaches <= 1e-8");
+  std::printf("\nissue 13 acceptance:\n");
+  require(find("gyro taylor", 1e-11).met || find("gyro dop853", 1e-11).met, "gyro reaches end error <= 1e-11");
+  if (with_heyoka) {
+    require(ratios[0] >= 1, "gyro's fastest >= heyoka at 1e-6");
+    require(ratios[1] >= 1, "gyro's fastest >= heyoka at 1e-9");
+    require(ratios[2] >= 1, "gyro's fastest >= heyoka at 1e-11");
+  } else {
+    std::printf("SKIP: the heyoka ratios (heyoka not available)\n");
+  }
   return ok ? 0 : 1;
 }

@@ -1,6 +1,9 @@
 #!/usr/bin/env bash
 # Installs the Debian packages gyro needs, if any is missing (run as root, or with sudo available).
+# Usage: scripts/setup.sh [bench]   (bench: also the benchmarks' peers, scripts/requirements-bench.txt)
 set -euo pipefail
+with_bench=0
+if [ "${1:-}" = bench ]; then with_bench=1; fi
 packages=(cmake ninja-build g++ libeigen3-dev libsundials-dev catch2 libcli11-dev libtomlplusplus-dev libboost-dev)
 missing=()
 for p in "${packages[@]}"; do
@@ -37,4 +40,12 @@ if ! cmp -s "$requirements" "$stamp"; then
   echo "setup: installing the Python requirements into $venv" >&2
   "$venv/bin/python" -m pip install --quiet --disable-pip-version-check -r "$requirements"
   cp "$requirements" "$stamp"
+fi
+# the benchmarks' peers (heyoka), only when asked for: the default setup and test run do not need them
+bench_requirements=scripts/requirements-bench.txt
+bench_stamp=$venv/.requirements-bench.installed
+if [ "$with_bench" -eq 1 ] && ! cmp -s "$bench_requirements" "$bench_stamp"; then
+  echo "setup: installing the benchmark peers into $venv" >&2
+  "$venv/bin/python" -m pip install --quiet --disable-pip-version-check -r "$bench_requirements"
+  cp "$bench_requirements" "$bench_stamp"
 fi

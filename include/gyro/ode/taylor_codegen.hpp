@@ -54,7 +54,45 @@ void emit_kernel(std::ostream& os, const std::string& model_template, const M& m
     else if (live[i])
       row[i] = rows++;
   }
+  // the unrolled kernels' convolutions are dot products of contiguous rows: the second operand of each is also
+  // stored in reverse (rev: w[rev][31 − k] = w[row][k]), and the argument of sin, cos and exp as j·u_j (du)
+  const auto sz = static_cast<std::size_t>(n_nodes);
+  std::vector<int> rev(sz, -1), du(sz, -1), reversed_operand(sz, -1);
+  int fixed_rows = rows;
+  const auto need_rev = [&](int n) {
+    if (rev[static_cast<std::size_t>(n)] < 0) rev[static_cast<std::size_t>(n)] = fixed_rows++;
+  };
+  const auto need_du = [&](int n) {
+    if (du[static_cast<std::size_t>(n)] < 0) du[static_cast<std::size_t>(n)] = fixed_rows++;
+  };
+  for (int n = 0; n < n_nodes; ++n) {
+    const Node& d = tape.node(n);
+    if (row[static_cast<std::size_t>(n)] < 0) continue;
+    switch (d.op) {
+      case Op::mul: {
+        const int r = rev[static_cast<std::size_t>(d.a)] >= 0 && rev[static_cast<std::size_t>(d.b)] < 0 ? d.a : d.b;
+        need_rev(r);
+        reversed_operand[static_cast<std::size_t>(n)] = r;
+        break;
+      }
+      case Op::square: need_rev(d.a); break;
+      case Op::div:
+      case Op::c_div: need_rev(n); break;
+      case Op::sin: need_du(d.a), need_rev(n), need_rev(d.b); break;
+      case Op::exp: need_du(d.a), need_rev(n); break;
+      default: break;
+    }
+  }
   const auto W = [&](int n) { return "w[" + std::to_string(row[static_cast<std::size_t>(n)]) + "]"; };
+  const auto WR = [&](int n) { return "w[" + std::to_string(rev[static_cast<std::size_t>(n)]) + "]"; };
+  const auto WD = [&](int n) { return "w[" + std::to_string(du[static_cast<std::size_t>(n)]) + "]"; };
+  // the copies of node n's order-K coefficient that the unrolled kernels read
+  const auto copies = [&](int n) {
+    std::string out;
+    if (rev[static_cast<std::size_t>(n)] >= 0) out += "    " + WR(n) + "[31 - K] = " + W(n) + "[K];\n";
+    if (du[static_cast<std::size_t>(n)] >= 0) out += "    " + WD(n) + "[K] = T(K) * " + W(n) + "[K];\n";
+    return out;
+  };
   const auto C = [&](int n) { return "c[" + std::to_string(cidx[static_cast<std::size_t>(n)]) + "]"; };
   // the order-k coefficient of an output (a row, or a constant: c at k = 0, 0 above)
   const auto coefficient = [&](int n) {
@@ -65,17 +103,15 @@ void emit_kernel(std::ostream& os, const std::string& model_template, const M& m
   os << "  static constexpr std::uint64_t kSignature = " << tape.signature() << "ull;\n";
   os << "  static constexpr int kStateSize = " << N << ";\n";
   os << "  static constexpr int kEventCount = " << tape.event_count << ";\n";
-  os << "  static constexpr int kRows = " << rows << ";\n";
+  os << "  static constexpr int kRows = " << fixed_rows << ";  // " << rows << " rows, the rest their copies\n";
   os << "  static constexpr int kConstants = " << consts << ";\n";
   os << "  static constexpr int kNodes = " << n_nodes << ";  // recorded, constants included\n";
-  // one statement per live node; `fixed`: the order is the template parameter K (unrolled recurrences)
-  const auto node_statements = [&](bool fixed) {
-    const std::string k = fixed ? "K" : "k";
+  // the run-time-order statements, one per live node
+  const auto node_statements = [&]() {
+    const std::string k = "k";
     const auto at = [&](int n) { return W(n) + "[" + k + "]"; };
     const auto cst = [&](int n) { return "(" + k + " == 0 ? " + C(n) + " : T(0))"; };
-    const auto call = [&](const std::string& f, const std::string& args) {
-      return fixed ? f + "_k<K>(" + args + ")" : f + "(" + args + ", k)";
-    };
+    const auto call = [&](const std::string& f, const std::string& args) { return f + "(" + args + ", k)"; };
     for (int n = 0; n < n_nodes; ++n) {
       const Node& d = tape.node(n);
       if (row[static_cast<std::size_t>(n)] < 0 || d.op == Op::state || d.op == Op::time) continue;
@@ -91,18 +127,60 @@ void emit_kernel(std::ostream& os, const std::string& model_template, const M& m
         case Op::mul_c: os << w << C(d.b) << " * " << at(d.a) << ";\n"; break;
         case Op::c_div: os << w << call("quotient", cst(d.b) + ", " + W(d.a) + ", " + W(n)) << ";\n"; break;
         case Op::sin:
-          os << "    "
-             << (fixed ? "sin_cos_k<K>(" + W(d.a) + ", " + W(n) + ", " + W(d.b) + ")"
-                       : "sin_cos(" + W(d.a) + ", " + W(n) + ", " + W(d.b) + ", k, inv)")
-             << ";\n";
+          os << "    sin_cos(" << W(d.a) << ", " << W(n) << ", " << W(d.b) << ", k, inv);\n";
           break;
         case Op::cos: break;  // with its sin
         case Op::exp:
-          os << w << (fixed ? "exp_k<K>(" + W(d.a) + ", " + W(n) + ")" : "exp_series(" + W(d.a) + ", " + W(n) + ", k, inv)")
-             << ";\n";
+          os << w << "exp_series(" << W(d.a) << ", " << W(n) << ", k, inv);\n";
           break;
         default: break;
       }
+    }
+  };
+  // the unrolled (fixed-order) statements: dot products over contiguous rows
+  const auto fixed_statements = [&]() {
+    for (int n = 0; n < n_nodes; ++n) {
+      const Node& d = tape.node(n);
+      if ((d.op == Op::state || d.op == Op::time) && row[static_cast<std::size_t>(n)] >= 0) os << copies(n);
+    }
+    for (int n = 0; n < n_nodes; ++n) {
+      const Node& d = tape.node(n);
+      if (row[static_cast<std::size_t>(n)] < 0 || d.op == Op::state || d.op == Op::time) continue;
+      const std::string w = "    " + W(n) + "[K] = ";
+      const auto cst = [&](int m) { return "(K == 0 ? " + C(m) + " : T(0))"; };
+      switch (d.op) {
+        case Op::add: os << w << W(d.a) << "[K] + " << W(d.b) << "[K];\n"; break;
+        case Op::sub: os << w << W(d.a) << "[K] - " << W(d.b) << "[K];\n"; break;
+        case Op::mul: {
+          const int r = reversed_operand[static_cast<std::size_t>(n)], o = r == d.b ? d.a : d.b;
+          os << w << "conv_dot<K>(" << W(o) << ", &" << WR(r) << "[31 - K]);\n";
+          break;
+        }
+        case Op::square: os << w << "square_dot<K>(" << W(d.a) << ", &" << WR(d.a) << "[31 - K]);\n"; break;
+        case Op::div:
+          os << w << "(" << W(d.a) << "[K] - dot_last<K>(&" << W(d.b) << "[1], &" << WR(n) << "[32 - K])) / " << W(d.b)
+             << "[0];\n";
+          break;
+        case Op::c_div:
+          os << w << "(" << cst(d.b) << " - dot_last<K>(&" << W(d.a) << "[1], &" << WR(n) << "[32 - K])) / " << W(d.a)
+             << "[0];\n";
+          break;
+        case Op::add_c: os << w << W(d.a) << "[K] + " << cst(d.b) << ";\n"; break;
+        case Op::c_sub: os << w << cst(d.b) << " - " << W(d.a) << "[K];\n"; break;
+        case Op::mul_c: os << w << C(d.b) << " * " << W(d.a) << "[K];\n"; break;
+        case Op::sin:
+          os << "    sin_cos_dot<K>(" << W(d.a) << ", &" << WD(d.a) << "[1], &" << WR(n) << "[32 - K], &" << WR(d.b)
+             << "[32 - K], " << W(n) << ", " << W(d.b) << ");\n";
+          os << copies(d.b);
+          break;
+        case Op::cos: continue;  // with its sin (its copies too)
+        case Op::exp:
+          os << "    " << W(n) << "[K] = exp_dot<K>(" << W(d.a) << ", &" << WD(d.a) << "[1], &" << WR(n)
+             << "[32 - K]);\n";
+          break;
+        default: break;
+      }
+      os << copies(n);
     }
   };
   const auto state_updates = [&](const std::string& indent, const std::string& k, const std::string& inv) {
@@ -117,12 +195,12 @@ void emit_kernel(std::ostream& os, const std::string& model_template, const M& m
   os << "  template <class T>\n  static void nodes_at(const T* c, T (*w)[detail::taylor::kStride], const T* inv, "
         "int k) {\n";
   os << "    using namespace gyro::detail::taylor;\n    (void)c, (void)inv;\n";
-  node_statements(false);
+  node_statements();
   os << "  }\n";
   os << "  /// nodes_at for a compile-time order K: the recurrences unrolled.\n";
   os << "  template <int K, class T>\n  [[gnu::noinline]] static void nodes_k(const T* c, T (*w)[detail::taylor::kStride]) "
         "{\n    using namespace gyro::detail::taylor;\n    (void)c;\n";
-  node_statements(true);
+  fixed_statements();
   state_updates("    ", "K", "(T(1) / T(K + 1))");
   os << "  }\n";
   // the same compiled for AVX2 + FMA, chosen at run time when the processor has them (the default build is
@@ -130,7 +208,7 @@ void emit_kernel(std::ostream& os, const std::string& model_template, const M& m
   os << "#if defined(__x86_64__) && !defined(__AVX2__)\n";
   os << "  template <int K, class T>\n  [[gnu::noinline, gnu::target(\"avx2,fma\")]] static void nodes_k_fma(const T* c, "
         "T (*w)[detail::taylor::kStride]) {\n    using namespace gyro::detail::taylor;\n    (void)c;\n";
-  node_statements(true);
+  fixed_statements();
   state_updates("    ", "K", "(T(1) / T(K + 1))");
   os << "  }\n";
   os << "  template <int P, class T>\n  static void series_fixed_fma(const T* c, T (*w)[detail::taylor::kStride]) {\n"

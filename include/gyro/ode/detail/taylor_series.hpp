@@ -7,6 +7,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <type_traits>
 #include <utility>
 
 namespace gyro::detail::taylor {
@@ -82,63 +83,86 @@ inline T exp_series(const T* u, const T* w, int k, const T* inv) {
   return s * inv[k];
 }
 
-/// The same recurrences at a compile-time order K, fully unrolled (the generated kernels' fixed-order path,
-/// straight-line code as heyoka's JIT emits it). Same accumulation order as the run-time forms above.
-template <int K, class T>
-[[gnu::always_inline]] inline T cauchy_k(const T* u, const T* v) {
-  return [&]<int... J>(std::integer_sequence<int, J...>) __attribute__((always_inline)) {
-    T s0 = 0, s1 = 0;
-    ((J % 2 == 0 ? s0 += u[J] * v[K - J] : s1 += u[J] * v[K - J]), ...);
-    return s0 + s1;
-  }(std::make_integer_sequence<int, K + 1>{});
+/// Σ_{j<n} a_j b_j for a compile-time n: the unrolled kernels' convolutions, with b a row stored in reverse
+/// (see taylor_codegen.hpp), so both operands are contiguous. For double, in 4-wide vectors (GCC's vector
+/// extension: AVX2 in the kernels compiled for it, two SSE2 halves in the baseline build): the sum is
+/// reassociated, which changes a coefficient within its rounding only.
+template <int n, class T>
+[[gnu::always_inline]] inline T dot_k(const T* a, const T* b) {
+  if constexpr (n == 0) {
+    return T(0);
+  } else if constexpr (std::is_same_v<T, double> && n >= 4) {
+    using V = double __attribute__((vector_size(32)));
+    using Vu = double __attribute__((vector_size(32), aligned(8), may_alias));
+    V acc = *reinterpret_cast<const Vu*>(a) * *reinterpret_cast<const Vu*>(b);
+    [&]<int... C>(std::integer_sequence<int, C...>) __attribute__((always_inline)) {
+      ((acc += *reinterpret_cast<const Vu*>(a + 4 * (C + 1)) * *reinterpret_cast<const Vu*>(b + 4 * (C + 1))), ...);
+    }(std::make_integer_sequence<int, n / 4 - 1>{});
+    T s = (acc[0] + acc[2]) + (acc[1] + acc[3]);
+    [&]<int... J>(std::integer_sequence<int, J...>) __attribute__((always_inline)) {
+      ((s += a[n / 4 * 4 + J] * b[n / 4 * 4 + J]), ...);
+    }(std::make_integer_sequence<int, n % 4>{});
+    return s;
+  } else {
+    return [&]<int... J>(std::integer_sequence<int, J...>) __attribute__((always_inline)) {
+      T s0 = 0, s1 = 0;
+      ((J % 2 == 0 ? s0 += a[J] * b[J] : s1 += a[J] * b[J]), ...);
+      return s0 + s1;
+    }(std::make_integer_sequence<int, n>{});
+  }
 }
-template <int K, class T>
-[[gnu::always_inline]] inline T square_k(const T* u) {
-  T s = [&]<int... J>(std::integer_sequence<int, J...>) __attribute__((always_inline)) {
-    T a = 0;
-    ((a += u[J] * u[K - J]), ...);
-    return a;
-  }(std::make_integer_sequence<int, (K + 1) / 2>{});
-  s += s;
-  if constexpr (K % 2 == 0) s += u[K / 2] * u[K / 2];
-  return s;
+
+/// The unrolled kernels' recurrences at order K over dot_k; `r…` point into rows stored in reverse, `du1` at
+/// coefficient 1 of the row j·u_j. The coefficients written in this order (u_K, and the reversed copy's first
+/// element) are multiplied apart: a vector load spanning a store just made would wait for it (no store
+/// forwarding), so the vectors read only the older coefficients.
+/// Σ_{j<n} a_j b_j with a_{n−1} just written.
+template <int n, class T>
+[[gnu::always_inline]] inline T dot_last(const T* a, const T* b) {
+  if constexpr (n == 0)
+    return T(0);
+  else
+    return dot_k<n - 1>(a, b) + a[n - 1] * b[n - 1];
 }
+/// (u v)_K = Σ_{j=0}^{K} u_j rv_j with rv pointing at v_K in v's reversed copy (u_K and v_K just written).
 template <int K, class T>
-[[gnu::always_inline]] inline T quotient_k(T uk, const T* v, const T* w) {
-  return [&]<int... J>(std::integer_sequence<int, J...>) __attribute__((always_inline)) {
-    T s0 = 0, s1 = 0;
-    (((J + 1) % 2 == 1 ? s0 += v[J + 1] * w[K - J - 1] : s1 += v[J + 1] * w[K - J - 1]), ...);
-    return (uk - (s0 + s1)) / v[0];
-  }(std::make_integer_sequence<int, K>{});
+[[gnu::always_inline]] inline T conv_dot(const T* u, const T* rv) {
+  if constexpr (K == 0)
+    return u[0] * rv[0];
+  else
+    return dot_k<K - 1>(u + 1, rv + 1) + (u[0] * rv[0] + u[K] * rv[K]);
 }
+/// (u²)_K = 2 Σ_{j<(K+1)/2} u_j u_{K−j} (+ u_{K/2}² for even K), ru pointing at u_K in u's reversed copy.
 template <int K, class T>
-[[gnu::always_inline]] inline void sin_cos_k(const T* u, T* s, T* c) {
+[[gnu::always_inline]] inline T square_dot(const T* u, const T* ru) {
+  T h = 0;
+  if constexpr (K > 0) h = u[0] * ru[0] + dot_k<(K + 1) / 2 - 1>(u + 1, ru + 1);
+  if constexpr (K % 2 == 0)
+    return h + h + u[K / 2] * u[K / 2];
+  else
+    return h + h;
+}
+/// s_K = (1/K) Σ_{j=1}^{K} j u_j c_{K−j}, c_K = −(1/K) Σ j u_j s_{K−j}.
+template <int K, class T>
+[[gnu::always_inline]] inline void sin_cos_dot(const T* u, const T* du1, const T* rs, const T* rc, T* s, T* c) {
   using std::cos;
   using std::sin;
   if constexpr (K == 0) {
     s[0] = sin(u[0]);
     c[0] = cos(u[0]);
   } else {
-    [&]<int... J>(std::integer_sequence<int, J...>) __attribute__((always_inline)) {
-      T ss = 0, cc = 0;
-      ((ss += (T(J + 1) * u[J + 1]) * c[K - J - 1], cc += (T(J + 1) * u[J + 1]) * s[K - J - 1]), ...);
-      s[K] = ss * (T(1) / T(K));
-      c[K] = -cc * (T(1) / T(K));
-    }(std::make_integer_sequence<int, K>{});
+    s[K] = dot_last<K>(du1, rc) * (T(1) / T(K));
+    c[K] = -dot_last<K>(du1, rs) * (T(1) / T(K));
   }
 }
+/// w_K = (1/K) Σ_{j=1}^{K} j u_j w_{K−j}.
 template <int K, class T>
-[[gnu::always_inline]] inline T exp_k(const T* u, const T* w) {
+[[gnu::always_inline]] inline T exp_dot(const T* u, const T* du1, const T* rw) {
   using std::exp;
-  if constexpr (K == 0) {
+  if constexpr (K == 0)
     return exp(u[0]);
-  } else {
-    return [&]<int... J>(std::integer_sequence<int, J...>) __attribute__((always_inline)) {
-      T s = 0;
-      ((s += T(J + 1) * u[J + 1] * w[K - J - 1]), ...);
-      return s * (T(1) / T(K));
-    }(std::make_integer_sequence<int, K>{});
-  }
+  else
+    return dot_last<K>(du1, rw) * (T(1) / T(K));
 }
 
 /// 1/k for k = 0..kStride (inv[0] unused).
