@@ -62,6 +62,13 @@ inline DriverOptions driver_options(std::string_view name, const Tolerances& tol
   throw InvalidParameter("driver", "one of " + names, "'" + std::string(name) + "'");
 }
 
+/// `--driver auto` for the Cardan gyro: "taylor" or "dop853", whichever runs faster at this tolerance. The Taylor
+/// driver's steps are bounded by the series' radius of convergence (7–12 per nutation cycle at any tolerance),
+/// DOP853's grow as the tolerance loosens: at equal rtol (atol = rtol/100, 2000 cycles of the nutation
+/// benchmark's problem) DOP853 is 1.7× faster at 1e-6, even at 1e-8, and 1.6× slower at 1e-10 (docs/taylor.md).
+inline constexpr double kTaylorMaxRtol = 1e-9;
+inline std::string auto_driver(const Tolerances& tol) { return tol.rtol > kTaylorMaxRtol ? "dop853" : "taylor"; }
+
 /// Sets the output schedule of whichever driver `opt` holds.
 inline void set_output(DriverOptions& opt, const OutputSchedule& out) {
   std::visit([&](auto& o) { o.output = out; }, opt);

@@ -18,6 +18,8 @@
 #include "gyro/analysis/marked_points.hpp"
 #include "gyro/analysis/potential_trajectory.hpp"
 #include "gyro/models/cardan_gyro.hpp"
+#include "gyro/ode/taylor.hpp"
+#include "gyro/generated/taylor_kernels.hpp"
 #include "cli/driver.hpp"
 
 namespace {
@@ -268,14 +270,28 @@ int run(const Options& o) {
   tol.validate(4);
   if (!o.curve.empty()) return run_curve(o, gyro, ic, tol);
   if (o.driver == "averaged") return run_averaged(o, gyro, ic, t_end);
-  // dop853 is the fastest driver for this non-stiff model at every tolerance (bench/nutation_throughput)
-  const std::string driver = o.driver == "auto" ? "dop853" : o.driver;
-  gyro::cli::DriverOptions dopt = gyro::cli::driver_options(driver, tol);
-  gyro::cli::set_output(dopt, gyro::OutputSchedule::uniform(dt_out));
-  std::visit([&](auto& d) {
-    d.max_steps = o.max_steps;
-    d.validate(4);  // every option before any output
-  }, dopt);
+  // auto: the Taylor driver, the fastest for this model at the tolerances it is run at (bench/nutation_throughput,
+  // docs/benchmarks.md), or dop853 where it is (gyro::cli::auto_driver); --marks needs events, which have no
+  // Taylor kernel: dop853 then
+  const std::string driver = o.driver == "auto" ? (o.marks.empty() ? gyro::cli::auto_driver(tol) : "dop853") : o.driver;
+  if (driver == "taylor" && !o.marks.empty())
+    throw gyro::InvalidParameter("driver", "not taylor with --marks (the marked-point events have no Taylor kernel)",
+                                 "'taylor'");
+  gyro::TaylorOptions topt;
+  gyro::cli::DriverOptions dopt;
+  if (driver == "taylor") {
+    topt.tolerances = tol;
+    topt.output = gyro::OutputSchedule::uniform(dt_out);
+    topt.max_steps = o.max_steps;
+    topt.validate(4);
+  } else {
+    dopt = gyro::cli::driver_options(driver, tol);
+    gyro::cli::set_output(dopt, gyro::OutputSchedule::uniform(dt_out));
+    std::visit([&](auto& d) {
+      d.max_steps = o.max_steps;
+      d.validate(4);  // every option before any output
+    }, dopt);
+  }
 
   const double E0 = gyro.first_integral(0, x0);
   gyro::cli::CsvWriter csv(o.out, {"t", "alpha", "beta", "alpha_dot", "beta_dot", "first_integral_residual"});
@@ -308,7 +324,22 @@ int run(const Options& o) {
     // DOP853 polls the interrupt flag at every right-hand side (a run whose steps stall between outputs
     // stops too); the SUNDIALS drivers at every output
     const auto* dop = std::get_if<gyro::Dop853Options>(&dopt);
-    if (marks) {
+    if (driver == "taylor") {
+      // integrate_taylor's loop over an integrator that polls the interrupt flag at every step
+      struct InterruptibleTaylor : gyro::TaylorIntegrator<CardanGyro<double>> {
+        using TaylorIntegrator::TaylorIntegrator;
+        bool step() {
+          gyro::cli::throw_if_interrupted();
+          return TaylorIntegrator::step();
+        }
+      };
+      const gyro::detail::Stopwatch clock;
+      InterruptibleTaylor in(std::shared_ptr<const CardanGyro<double>>(std::shared_ptr<const CardanGyro<double>>(), &gyro),
+                             topt);
+      in.reset(0.0, x0);
+      in.set_stop_time(t_end);
+      res = gyro::detail::run_schedule(in, 0.0, x0, t_end, observer, topt.output, false, clock);
+    } else if (marks) {
       const auto model = gyro::marked_point_events(gyro);
       res = dop ? gyro::integrate_dop853(gyro::cli::InterruptibleModel(model), 0.0, x0, t_end, observer, *dop)
                 : gyro::cli::integrate(model, 0.0, x0, t_end, observer, dopt);
@@ -337,7 +368,7 @@ int run(const Options& o) {
   gyro::cli::Summary s;
   s.add("model", "cardan gyro (seed 000, eqs. 1.1-1.2)");
   s.add("scenario", o.scenario);
-  s.add("driver", o.driver == "auto" ? driver + " (auto: fastest for this non-stiff model)" : driver);
+  s.add("driver", o.driver == "auto" ? driver + " (auto: fastest for this model at this tolerance)" : driver);
   s.add("mu = omega/Omega", par.mu());
   s.add("t_end [s]", res.t);
   s.add("nutation frequency A [rad/s]", A);
@@ -388,7 +419,8 @@ const bool registered = gyro::cli::register_command(
        sub.add_option("--rtol", o->rtol, "relative tolerance")->capture_default_str();
        sub.add_option("--atol", o->atol, "absolute tolerance")->capture_default_str();
        sub.add_option("--driver", o->driver,
-                      "auto, dop853, cvode-adams, cvode-adams-fixed-point, cvode-bdf, "
+                      "auto (the fastest for the tolerance), taylor, dop853, cvode-adams, cvode-adams-fixed-point, "
+                      "cvode-bdf, "
                       "arkode-fehlberg78, arkode-verner65, arkode-dp745, or averaged "
                       "(marked-point averaging, section 5)")
            ->capture_default_str();

@@ -16,7 +16,7 @@ endfunction()
 gyro_cli_test("--version prints the version" 0 "^gyro ${PROJECT_VERSION}$" -- sh -c "${GYRO} --version 1>&2")
 gyro_cli_test("a direct run writes a valid CSV" 0 "status +completed" --csv ${OUT}/ok.csv 6
               -- ${GYRO} cardan --t-end 0.05 --out ${OUT}/ok.csv)
-gyro_cli_test("the earth scenario runs and reports its driver" 0 "driver +dop853"
+gyro_cli_test("the earth scenario runs and reports its driver" 0 "driver +taylor \\(auto"
               -- ${GYRO} cardan --scenario earth --t-end 1 --out ${OUT}/earth.csv)
 gyro_cli_test("Omega = 0 is rejected by name" 2 "Omega: expected a rotor rate != 0, got 0"
               -- ${GYRO} cardan --Omega 0 --out ${OUT}/x.csv)
@@ -35,9 +35,9 @@ gyro_cli_test("an unknown driver lists the valid ones" 2 "driver: expected one o
 gyro_cli_test("a negative tolerance is rejected by name" 2 "rtol: expected a finite value > 0, got -1"
               -- ${GYRO} cardan --rtol -1 --out ${OUT}/x.csv)
 gyro_cli_test("a solver failure names the solver's diagnosis" 3 "solver failure: integrate_dop853 failed with too many steps"
-              -- ${GYRO} cardan --max-steps 2000 --out ${OUT}/fail0.csv)
+              -- ${GYRO} cardan --driver dop853 --max-steps 2000 --out ${OUT}/fail0.csv)
 gyro_cli_test("a solver failure exits 3 and leaves a valid CSV" 3 "run stopped at t = .* complete rows written"
-              --csv ${OUT}/fail.csv 6 -- ${GYRO} cardan --max-steps 2000 --out ${OUT}/fail.csv)
+              --csv ${OUT}/fail.csv 6 -- ${GYRO} cardan --driver dop853 --max-steps 2000 --out ${OUT}/fail.csv)
 gyro_cli_test("SIGINT stops the run, exits 130 and leaves a valid CSV" 130 "interrupted at t ="
               --csv ${OUT}/int.csv 6 -- timeout --preserve-status -s INT 1 ${GYRO} cardan --Omega 1e5 --revolutions 50 --dt-out 1e-4 --out ${OUT}/int.csv)
 gyro_cli_test("the marked points CSV has the documented columns" 0 "marked points, first kind"

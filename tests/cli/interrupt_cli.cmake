@@ -102,9 +102,9 @@ gyro_interrupt_test("interrupt: fluid-top, a grid (rows)" TERM 1.5 10 ${OUT}/int
 gyro_interrupt_test("interrupt: horizon, SIGHUP" HUP 1.0 12 ${OUT}/int-hz.csv ${OUT}/int-hz.json
                     ${GYRO} horizon --t-end 1e9 --dt-out 60 --out ${OUT}/int-hz.csv --summary ${OUT}/int-hz.json)
 gyro_interrupt_test("interrupt: cardan --a 1e308 (stalled)" INT 0.9 6 ${OUT}/int-a.csv ${OUT}/int-a.json
-                    ${GYRO} cardan --a 1e308 --out ${OUT}/int-a.csv --summary ${OUT}/int-a.json)
+                    ${GYRO} cardan --driver dop853 --a 1e308 --out ${OUT}/int-a.csv --summary ${OUT}/int-a.json)
 gyro_interrupt_test("interrupt: cardan --omega 1e-300 (stalled)" TERM 1.0 6 ${OUT}/int-w.csv ${OUT}/int-w.json
-                    ${GYRO} cardan --omega 1e-300 --out ${OUT}/int-w.csv --summary ${OUT}/int-w.json)
+                    ${GYRO} cardan --driver dop853 --omega 1e-300 --out ${OUT}/int-w.csv --summary ${OUT}/int-w.json)
 # one Floquet point over a period of 6e300 s: its integration polls the flag at every right-hand side
 gyro_interrupt_test("interrupt: gyrocompass, one point of an endless period" INT 0.8 17 ${OUT}/int-gw.csv ${OUT}/int-gw.json
                     ${GYRO} gyrocompass --omega 1e-300 --out ${OUT}/int-gw.csv --summary ${OUT}/int-gw.json)
