@@ -12,6 +12,7 @@
 #include "gyro/generated/taylor_kernels.hpp"
 #include "gyro/models/cardan_gyro.hpp"
 #include "gyro/ode/dop853.hpp"
+#include "gyro/ode/taylor_ensemble.hpp"
 #include "ode/taylor_models.hpp"
 #include "taylor_test_kernels.hpp"
 
@@ -216,4 +217,41 @@ TEST_CASE("the Taylor driver rejects bad options with the value as given", "[ode
   o.fixed_step = 0;
   o.tolerances.rtol = -1;
   REQUIRE_THROWS_WITH(TaylorIntegrator<M>(M{}, o), Contains("rtol") && Contains("-1"));
+}
+
+TEST_CASE("the ensemble driver's lanes are independent of each other and equal the scalar driver's",
+          "[ode][taylor][ensemble]") {
+  // six Cardan gyros with their own Omega and start (two groups of four lanes, the last one padded). A trajectory's
+  // result is bit for bit the same whatever its neighbours (its own order and step in every lane); against the
+  // scalar driver (whose unrolled kernel sums the convolutions in another order) it differs by rounding: about
+  // ε|x| per step, accumulated over the steps (bound: 100 ε · steps · |x|).
+  using M = gyro::CardanGyro<double>;
+  std::vector<M> models;
+  std::vector<M::State> x0;
+  for (int j = 0; j < 6; ++j) {
+    gyro::CardanParameters p;
+    p.Omega = 100 + 40 * j, p.a = 0.01 * j;
+    models.emplace_back(p);
+    x0.push_back(gyro::CardanInitial::released(0.3 + 0.05 * j, 0.2 - 0.03 * j).state(models.back()));
+  }
+  TaylorOptions o;
+  o.tolerances.rtol = o.tolerances.atol = 1e-12;
+  const double t_end = 3.0;  // 50 to 120 nutation cycles
+  const auto all = gyro::integrate_taylor_ensemble<4>(std::span<const M>(models), std::span<const M::State>(x0), 0.0,
+                                                      t_end, o);
+  REQUIRE(all.size() == 6);
+  // trajectory 5 alone, and among other neighbours (lanes 4 and 5 of the first run; here lanes 0 and 3)
+  const std::vector<M> others = {models[5], models[0], models[1], models[5]};
+  const std::vector<M::State> others_x0 = {x0[5], x0[2], x0[3], x0[5]};
+  const auto mixed = gyro::integrate_taylor_ensemble<4>(std::span<const M>(others), std::span<const M::State>(others_x0),
+                                                        0.0, t_end, o);
+  CHECK(mixed[0].x == all[5].x);
+  CHECK(mixed[3].x == all[5].x);
+  CHECK(mixed[0].stats.steps == all[5].stats.steps);
+  for (int j = 0; j < 6; ++j) {
+    const auto r = gyro::integrate_taylor(models[std::size_t(j)], 0.0, x0[std::size_t(j)], t_end, gyro::NoObserver{}, o);
+    CHECK(all[std::size_t(j)].t == t_end);
+    const double bound = 100 * 2.2e-16 * double(r.stats.steps) * r.x.cwiseAbs().maxCoeff();
+    CHECK((all[std::size_t(j)].x - r.x).cwiseAbs().maxCoeff() < bound);
+  }
 }
