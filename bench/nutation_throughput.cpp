@@ -20,7 +20,8 @@
 // Issue 13 adds gyro's Taylor driver (include/gyro/ode/taylor.hpp) and heyoka (Taylor's method, LLVM JIT; PyPI
 // heyoka, installed into .venv by `scripts/setup.sh bench`), run by bench/heyoka_nutation.py as a co-process of
 // this program, so its runs interleave with gyro's; its JIT compile time is reported apart and not counted.
-// The 1e-11 target is run for the drivers that reach it fast (gyro dop853, gyro taylor, heyoka). Without
+// The 1e-11 target is run for the drivers that reach it fast (gyro dop853, gyro taylor, heyoka); batches of 4
+// trajectories compare gyro's ensemble driver with heyoka's batch mode per trajectory at 1e-9 and 1e-11. Without
 // heyoka (no venv, no package) the benchmark says so and runs the rest. Each figure is the median of `reps`
 // interleaved repetitions; the load average is printed before and after (a shared machine).
 //
@@ -55,6 +56,7 @@
 #include "gyro/ode/cvode.hpp"
 #include "gyro/ode/dop853.hpp"
 #include "gyro/ode/taylor.hpp"
+#include "gyro/ode/taylor_ensemble.hpp"
 #include "gyro/generated/taylor_kernels.hpp"
 
 namespace {
@@ -566,8 +568,47 @@ int main(int argc, char** argv) {
                   best->cycles_per_s, best->error);
     }
   }
+  // batches of 4 trajectories per trajectory: gyro's ensemble driver against heyoka's batch mode, each at the
+  // tolerance its scalar form was tuned to (identical trajectories: the end error is lane 0's)
+  std::printf("\nbatches of 4 trajectories, per trajectory (median of %d interleaved runs):\n", reps);
+  std::printf("%7s  %12s %9s  %12s %9s  %8s\n", "target", "ensemble c/s", "end err", "heyoka batch", "end err",
+              "ratio");
+  constexpr int kLanes = 4;
+  const std::vector<Model> lane_models(kLanes, model);
+  const std::vector<State> lane_x0(kLanes, x0);
+  std::vector<double> batch_ratios;
+  for (double target : {1e-9, 1e-11}) {
+    const Row& gt = find("gyro taylor", target);
+    std::vector<double> gs, hs;
+    State gx = x0, hx = x0;
+    for (int rep = 0; rep < reps; ++rep) {
+      gyro::TaylorOptions o;
+      o.tolerances.rtol = o.tolerances.atol = gt.rtol;
+      const double t0 = now_seconds();
+      const auto e = gyro::integrate_taylor_ensemble<kLanes>(std::span<const Model>(lane_models),
+                                                             std::span<const State>(lane_x0), 0.0, t_end, o);
+      gs.push_back((now_seconds() - t0) / kLanes);
+      gx = e[0].x;
+      if (with_heyoka) {
+        const Run h = heyoka->run(find("heyoka", target).rtol, t_end, kLanes);
+        hs.push_back(h.seconds / kLanes);
+        hx = h.x;
+      }
+    }
+    std::sort(gs.begin(), gs.end());
+    std::sort(hs.begin(), hs.end());
+    const double g_cps = cycles / gs[gs.size() / 2];
+    if (with_heyoka) {
+      const double h_cps = cycles / hs[hs.size() / 2];
+      batch_ratios.push_back(g_cps / h_cps);
+      std::printf("%7.0e  %12.4g %9.2e  %12.4g %9.2e  %8.2f\n", target, g_cps, (gx - ref).lpNorm<Eigen::Infinity>(),
+                  h_cps, (hx - ref).lpNorm<Eigen::Infinity>(), batch_ratios.back());
+    } else {
+      std::printf("%7.0e  %12.4g %9.2e  (heyoka not available)\n", target, g_cps, (gx - ref).lpNorm<Eigen::Infinity>());
+    }
+  }
   if (heyoka && heyoka->available())
-    std::printf("heyoka JIT compile: %.2f s over %d tolerances (not in its cycles/s)\n", heyoka->jit_seconds(),
+    std::printf("heyoka JIT compile: %.2f s over %d integrators (not in its cycles/s)\n", heyoka->jit_seconds(),
                 heyoka->compiles());
 
   if (scaling) {
@@ -606,6 +647,8 @@ int main(int argc, char** argv) {
     require(ratios[0] >= 1, "gyro's fastest >= heyoka at 1e-6");
     require(ratios[1] >= 1, "gyro's fastest >= heyoka at 1e-9");
     require(ratios[2] >= 1, "gyro's fastest >= heyoka at 1e-11");
+    require(batch_ratios[0] >= 1, "gyro's ensemble >= heyoka batch per trajectory at 1e-9");
+    require(batch_ratios[1] >= 1, "gyro's ensemble >= heyoka batch per trajectory at 1e-11");
   } else {
     std::printf("SKIP: the heyoka ratios (heyoka not available)\n");
   }
