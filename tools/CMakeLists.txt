@@ -8,7 +8,8 @@ add_custom_command(OUTPUT ${GYRO_TAYLOR_KERNELS}
                    COMMAND gyro_taylor_generate ${GYRO_TAYLOR_KERNELS}
                    DEPENDS gyro_taylor_generate
                    COMMENT "Generating the Taylor kernels of gyro's models")
-add_custom_target(gyro_taylor_kernels DEPENDS ${GYRO_TAYLOR_KERNELS})
+add_custom_target(gyro_taylor_kernels ALL DEPENDS ${GYRO_TAYLOR_KERNELS})
+install(FILES ${GYRO_TAYLOR_KERNELS} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/gyro/generated)
 # link gyro::taylor to include gyro/generated/taylor_kernels.hpp: the dependency makes it exist first
 add_library(gyro_taylor INTERFACE)
 add_library(gyro::taylor ALIAS gyro_taylor)

@@ -12,6 +12,8 @@
 #include "gyro/ode/model.hpp"
 #include "gyro/ode/piecewise.hpp"
 #include "gyro/ode/solve.hpp"
+#include "gyro/ode/taylor.hpp"  // its kernels: gyro/generated/taylor_kernels.hpp (target gyro::taylor)
+#include "gyro/ode/taylor_ensemble.hpp"
 
 // the instruments
 #include "gyro/models/base_motion.hpp"

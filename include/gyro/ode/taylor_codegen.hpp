@@ -226,13 +226,16 @@ void emit_kernel(std::ostream& os, const std::string& model_template, const M& m
         "  /// x_{k+1} = f_k / (k + 1), order by order; double at orders 2..kMaxUnrolledOrder unrolled.\n";
   os << "  template <class T>\n  static void series(const T* c, T (*w)[detail::taylor::kStride], const T* inv, int "
         "p) {\n";
+  // the sanitizer build (GYRO_SANITIZE) leaves the unrolled kernels out, as DOP853 its flattened stages: it checks
+  // the rows through the loop below, at a fraction of the compile time
+  os << "#if !defined(__SANITIZE_ADDRESS__)\n";
   os << "    if constexpr (std::is_same_v<T, double>) {\n      if (has_fma()) {\n        switch (p) {\n";
   for (int P = 2; P <= kMaxUnrolledOrder; ++P)
     os << "          case " << P << ": return series_fixed_fma<" << P << ">(c, w);\n";
   os << "          default: break;\n        }\n      }\n      switch (p) {\n";
   for (int P = 2; P <= kMaxUnrolledOrder; ++P)
     os << "        case " << P << ": return series_fixed<" << P << ">(c, w);\n";
-  os << "        default: break;\n      }\n    }\n";
+  os << "        default: break;\n      }\n    }\n#endif\n";
   os << "    for (int k = 0; k < p; ++k) {\n      nodes_at(c, w, inv, k);\n";
   state_updates("      ", "k", "inv[k + 1]");
   os << "    }\n  }\n";

@@ -9,7 +9,7 @@
 ///
 /// Measured (docs/taylor.md): slower per trajectory than the scalar driver (0.55× on the Cardan gyro), whose
 /// unrolled kernel already runs each convolution as 4-wide dot products; the lanes use the kernel's run-time
-/// order loop (the unrolled one on Lanes compiles for a minute and reached 0.75×). Kept for what it does
+/// order loop (the unrolled one on Lanes costs 15 s more to compile and reached 0.75×). Kept for what it does
 /// right (lanes independent, results equal to the scalar driver's within rounding) until a layout that wins.
 
 // GCC notes that a 32-byte vector passed by value would use another ABI with AVX: every use here is inline
@@ -49,7 +49,7 @@ struct Lanes {
   V v;
   Lanes() = default;
   Lanes(double s) : v(V{} + s) {}  // NOLINT: a constant of the kernel is the same in every lane
-  explicit Lanes(V x) : v(x) {}
+  explicit Lanes(const V& x) : v(x) {}
   double& operator[](int i) { return reinterpret_cast<double*>(&v)[i]; }
   double operator[](int i) const { return v[i]; }
   friend Lanes operator+(const Lanes& a, const Lanes& b) { return Lanes(a.v + b.v); }
