@@ -40,6 +40,7 @@
 #include <array>
 #include <boost/numeric/odeint.hpp>
 #include <chrono>
+#include <csignal>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -91,6 +92,7 @@ class HeyokaPeer {
       status_ = "pipe failed";
       return;
     }
+    std::signal(SIGPIPE, SIG_IGN);  // a peer that dies is reported, not a reason to die
     pid_ = fork();
     if (pid_ == 0) {
       dup2(in[0], 0);
