@@ -6,7 +6,7 @@ find_package(tomlplusplus 3.3 REQUIRED)  # --config (cli/config.cpp)
 file(GLOB GYRO_COMMAND_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/commands/*.cpp)
 add_library(gyro_cli_objects OBJECT cli/command.cpp cli/config.cpp cli/sweep_spec.cpp ${GYRO_COMMAND_SOURCES})
 target_include_directories(gyro_cli_objects PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(gyro_cli_objects PUBLIC gyro::gyro CLI11::CLI11 tomlplusplus::tomlplusplus gyro_warnings)
+target_link_libraries(gyro_cli_objects PUBLIC gyro::gyro gyro::taylor CLI11::CLI11 tomlplusplus::tomlplusplus gyro_warnings)
 if(GYRO_FUZZ)
   target_compile_options(gyro_cli_objects PRIVATE -fsanitize=fuzzer-no-link)  # coverage for libFuzzer
 endif()

@@ -60,6 +60,7 @@ if(TARGET test_earth)
   target_include_directories(test_earth SYSTEM PRIVATE ${GYRO_GEOGRAPHICLIB_INCLUDE})
 endif()
 
+include(${CMAKE_CURRENT_SOURCE_DIR}/ode/taylor_kernels.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_tests.cmake OPTIONAL)
 include(${CMAKE_CURRENT_SOURCE_DIR}/fmu/fmu_tests.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/nmea/nmea_tests.cmake)

@@ -53,7 +53,8 @@ for index, (name, start, options, stop, dt) in enumerate(cases):
     res = simulate_fmu(fmu, start_values=start, stop_time=stop, output_interval=dt, output=columns)
     out = f"{outdir}/fmu_vs_cli_{model}_{index}.csv"
     if model == "cardan":
-        cmd = [gyro, "cardan", *options, "--t-end", repr(stop), "--dt-out", repr(dt), "--out", out]
+        # the FMU integrates with DOP853; the CLI's --driver auto picks the Taylor driver at tight tolerances
+        cmd = [gyro, "cardan", "--driver", "dop853", *options, "--t-end", repr(stop), "--dt-out", repr(dt), "--out", out]
     else:
         cmd = [gyro, "gyrocompass", *options, "--t-end", repr(stop), "--dt-out", repr(dt), "--out", out]
     subprocess.run(cmd, check=True, stderr=subprocess.DEVNULL)
