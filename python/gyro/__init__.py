@@ -4,24 +4,32 @@ The functions mirror the CLI's subcommands: keyword arguments are the long optio
 defaults and validation; each returns a Result with ``.columns`` (the CSV's column names -> numpy float64
 arrays, the numbers ``gyro <subcommand>`` writes) and ``.summary`` (the JSON summary's keys and values).
 
-    cardan(...)       the Cardan gyro on a rotating base (Smolitsky 1967)
-    horizon(...)      the gyrohorizoncompass on a manoeuvring ship
-    gyrocompass(...)  the double-rotor gyrocompass in a circulation: a trajectory (t_end=...) or Floquet stability
+    cardan(...)          the Cardan gyro on a rotating base (Smolitsky 1967): a direct run, the averaged driver
+                         (driver="averaged") or a traced curve (curve="kinematic" | "potential" | "energy")
+    horizon(...)         the gyrohorizoncompass on a manoeuvring ship (Zhbanov 1962)
+    estimate_delta(...)  the imbalance delta from a fixed-base azimuth record (gyro horizon --estimate-delta)
+    gyrocompass(...)     the double-rotor gyrocompass in a circulation: a trajectory (t_end=...) or Floquet stability
+    fluid_top(...)       the fluid-filled top's cubic and stability verdict
 
 A bad value raises ValueError with gyro's own message ("beta0: expected |beta0| < pi/2, got 1.7"); a solver
 failure raises gyro.SolverError (a RuntimeError). Runs release the GIL and answer Ctrl-C (KeyboardInterrupt)
 within about 0.1 s. Units: SI (s, rad, rad/s, m, m/s) unless a name ends in _deg, _arcmin, _kn or _min.
-The models are classes too: CardanParameters, CardanGyro, GyrocompassParams, Gyrocompass.
+The models are classes too: CardanParameters, CardanGyro, GyrocompassParams, Gyrocompass, FluidTopParams,
+FluidTop. The figures of the papers: ``python -m gyro.figures OUTDIR`` (needs matplotlib).
 """
 
 from ._gyro import (
     CardanGyro,
     CardanParameters,
+    FluidTop,
+    FluidTopParams,
     Gyrocompass,
     GyrocompassParams,
     Result,
     SolverError,
     cardan,
+    estimate_delta,
+    fluid_top,
     gyrocompass,
     horizon,
 )
@@ -31,11 +39,15 @@ __version__ = "0.1.0"
 __all__ = [
     "CardanGyro",
     "CardanParameters",
+    "FluidTop",
+    "FluidTopParams",
     "Gyrocompass",
     "GyrocompassParams",
     "Result",
     "SolverError",
     "cardan",
+    "estimate_delta",
+    "fluid_top",
     "gyrocompass",
     "horizon",
 ]

@@ -1,17 +1,22 @@
 // gyro.cardan(...) and gyro.CardanGyro: the Cardan gyro (Smolitsky 1967, seed 000) as `gyro cardan` runs it
 // (apps/commands/cardan.cpp): the same options, defaults, validation, library calls, columns and summary keys.
-// The Python package integrates with DOP853 only (no SUNDIALS): --driver auto or dop853; the traced curves
-// (--curve) and the averaging driver (--driver averaged) are not bound yet.
+// The Python package integrates with DOP853 only (no SUNDIALS): --driver auto, dop853 or averaged (the
+// marked-point averaging driver, its micro-integrations DOP853 too); --curve traces the curves of sections 1 and 4.
 
 #include <nanobind/eigen/dense.h>
 
+#include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <numbers>
 #include <optional>
 #include <string>
 
 #include "common.hpp"
+#include "gyro/analysis/level_curves.hpp"
+#include "gyro/analysis/marked_point_averaging.hpp"
 #include "gyro/analysis/marked_points.hpp"
+#include "gyro/analysis/potential_trajectory.hpp"
 #include "gyro/models/cardan_gyro.hpp"
 #include "gyro/ode/dop853.hpp"
 
@@ -20,13 +25,201 @@ namespace {
 
 using State = CardanGyro<double>::State;
 
-Result cardan(const std::string& scenario, double P, double Q, double R, double S, double a, double phi, double omega,
-              double Omega, double alpha0, double beta0, const std::string& push, std::optional<double> chi1,
-              std::optional<double> chi2, std::optional<double> t_end_opt, std::optional<double> revolutions,
-              std::optional<double> dt_out_opt, double rtol, double atol, const std::string& driver, long max_steps, bool marks) {
+struct CardanOptions {
+  std::string scenario;
+  CardanParameters par;
+  double alpha0, beta0;
+  std::string push;
+  std::optional<double> chi1, chi2, t_end, revolutions, dt_out;
+  double rtol, atol;
+  std::string driver;
+  long max_steps;
+  bool marks;
+  std::string macro;  // driver="averaged"
+  double t1_periods;
+  int micro_cycles;
+  double macro_tol, micro_tol;
+  std::string curve;
+};
+
+/// The number as typed: the shortest decimal that reads back as the same double (the CLI's messages).
+std::string typed(double v) {
+  char b[32];
+  const auto r = std::to_chars(b, b + sizeof b, v);
+  return std::string(b, r.ptr);
+}
+
+/// curve=...: the kinematic trajectory (1.9) Phi = Phi0, the potential trajectory F = F0 (schedule D = cos beta
+/// + mu p/2), integrated by DOP853 over t_end (default the return time T), or the energy trajectory K = 0 traced
+/// by continuation; as `gyro cardan --curve` (apps/commands/cardan.cpp run_curve).
+Result run_curve(const CardanOptions& o, const CardanGyro<double>& gyro, const CardanInitial& ic,
+                 const Tolerances& tol) {
+  const auto& par = gyro.parameters();
+  if (o.driver != "auto" && o.driver != "dop853")
+    throw InvalidParameter("driver", "auto or dop853 with --curve (the curves are integrated by DOP853)",
+                           "'" + o.driver + "'");
+  if (o.marks) throw InvalidParameter("marks", "no --marks with --curve (a traced curve has no marked points)", "True");
+  Summary s;
+  s.add("model", "cardan gyro (seed 000), traced curve");
+  s.add("curve", o.curve);
+  s.add("mu = omega/Omega", par.mu());
+  s.add("alpha0 [rad]", o.alpha0);
+  s.add("beta0 [rad]", o.beta0);
+  s.add("return time T = 2pi/(omega Phi0) [s]", gyro.return_time());
+  nb::dict columns;
+  if (o.curve == "kinematic" || o.curve == "potential") {
+    const double span = o.t_end ? *o.t_end
+                        : o.revolutions ? *o.revolutions * 2 * std::numbers::pi / par.omega
+                                        : gyro.return_time();
+    detail::require_positive("t-end", span);
+    const double dt_out = o.dt_out.value_or(span / 1000);
+    detail::require_positive("dt-out", dt_out);
+    Dop853Options dop;
+    dop.tolerances = tol;
+    dop.max_steps = o.max_steps;
+    dop.output = OutputSchedule::uniform(dt_out);
+    Columns csv({"t", "alpha", "beta"});
+    const Eigen::Vector2d x0(o.alpha0, o.beta0);
+    double drift = 0;
+    SignalPoll poll;
+    const auto trace = [&](const auto& model, const char* invariant) {
+      const double I0 = model.first_integral(0.0, x0);
+      const Polled<std::decay_t<decltype(model)>> polled(model, poll);
+      const auto r = run_released([&] {
+        return integrate_dop853(
+            polled, 0.0, x0, span,
+            [&](double t, const Eigen::Vector2d& x) {
+              require_finite_state(t, x,
+                                   "the state is not finite at this output (tolerances too loose, or the "
+                                   "parameters beyond the model's range)");
+              csv.row({t, x[0], x[1]});
+              drift = std::max(drift, std::abs(model.first_integral(t, x) - I0));
+              poll.poll();
+              return true;
+            },
+            dop);
+      });
+      s.add("t_end [s]", r.t);
+      s.add(std::string("max |") + invariant + " - its start value|", drift);
+      s.add("steps", r.stats.steps);
+    };
+    if (o.curve == "kinematic") {
+      trace(KinematicTrajectory<double>(par), "Phi");
+    } else {
+      const PotentialTrajectory<double> pot(par, PotentialSchedule::half_p);
+      s.add("schedule", "alpha_dot = omega F_beta/(Omega D), beta_dot = -omega F_alpha/(Omega D), D = cos beta + mu p/2");
+      trace(pot, "F/Omega");
+    }
+    s.add("rows written", csv.rows());
+    columns = csv.to_dict();
+  } else if (o.curve == "energy") {
+    std::vector<Point2> pts;
+    try {
+      // the CLI's tracer settings (apps/commands/cardan.cpp): steps of 2e-3 rad keep the Newton correction
+      // converging across the strip beside the well's edge
+      LevelCurveOptions lo;
+      lo.step = 2e-3;
+      lo.max_points = 5000;
+      pts = energy_trajectory(gyro, ic, Point2(o.alpha0, o.beta0), 1e-2, lo);
+    } catch (const InvalidParameter&) {
+      const double K = energy_function_K(gyro, ic, o.alpha0, o.beta0);
+      throw InvalidParameter(
+          "curve", "a start with a zero of K within 0.01 rad along grad F for the energy trajectory K = 0 (section 4)",
+          "'" + o.curve + "' from (alpha0, beta0) = (" + typed(o.alpha0) + ", " + typed(o.beta0) + ") with chi = (" +
+              typed(ic.chi1) + ", " + typed(ic.chi2) + ")" + " (K = " + detail::format_value(K) +
+              " there and no sign change nearby)");
+    }
+    Columns csv({"alpha", "beta"});
+    for (const auto& q : pts) csv.row({q[0], q[1]});
+    s.add("points", static_cast<long>(pts.size()));
+    s.add("rows written", csv.rows());
+    columns = csv.to_dict();
+  } else {
+    throw InvalidParameter("curve", "kinematic, potential or energy", "'" + o.curve + "'");
+  }
+  s.add("status", "completed");
+  return Result{columns, s.to_dict()};
+}
+
+/// driver="averaged": the marked-point averaging driver (section 5), as `gyro cardan --driver averaged`
+/// (apps/commands/cardan.cpp run_averaged): the macro points as rows, the marked points met as .marks.
+Result run_averaged(const CardanOptions& o, const CardanGyro<double>& gyro, const CardanInitial& ic, double t_end) {
+  BasicAveragingOptions<PolledDop853Options> ao;
+  if (o.macro == "paper")
+    ao.macro = AveragingMacro::paper;
+  else if (o.macro != "adaptive")
+    throw InvalidParameter("macro", "paper or adaptive", "'" + o.macro + "'");
+  ao.t1_periods = o.t1_periods;
+  ao.micro_cycles = o.micro_cycles;
+  require_tolerance("macro-tol", o.macro_tol);
+  ao.macro_tol = o.macro_tol;
+  ao.fit_degree = std::min(3, o.micro_cycles);
+  SignalPoll poll;
+  PolledDop853Options micro;
+  require_tolerance("micro-tol", o.micro_tol);
+  micro.tolerances.rtol = micro.tolerances.atol = o.micro_tol;
+  micro.max_steps = o.max_steps;
+  micro.poll = &poll;
+  ao.micro = micro;
+  ao.validate();
+  const auto res = run_released([&] { return marked_point_average(gyro, ic, t_end, ao); });
+
+  Columns csv({"t", "alpha", "beta", "alpha_dot", "beta_dot", "first_integral_residual"});
+  const double E0 = gyro.first_integral(0, ic.state(gyro));
+  const auto row = [&](double t, double a, double b, double ad, double bd) {
+    csv.row({t, a, b, ad, bd, gyro.first_integral(t, CardanGyro<double>::State(a, b, ad, bd)) - E0});
+  };
+  for (const auto& m : res.macro_points) row(m.t, m.alpha, m.beta, m.alpha_dot, m.beta_dot);
+  const auto& f = res.final_point;
+  if (res.macro_points.empty() || f.t > res.macro_points.back().t) row(f.t, f.alpha, f.beta, f.alpha_dot, f.beta_dot);
+  Columns mk({"t", "alpha", "beta", "kind", "F"});
+  if (o.marks) {
+    std::vector<MarkedPoint<double>> all(res.first_kind);
+    all.insert(all.end(), res.second_kind.begin(), res.second_kind.end());
+    std::sort(all.begin(), all.end(), [](const auto& x, const auto& y) { return x.t < y.t; });
+    for (const auto& m : all) mk.row({m.t, m.alpha, m.beta, static_cast<double>(static_cast<int>(m.kind)), m.F});
+  }
+  Summary s;
+  s.add("model", "cardan gyro (seed 000), marked-point averaging (section 5)");
+  s.add("scenario", o.scenario);
+  s.add("driver", "averaged (" + o.macro + " macro step; micro: dop853)");
+  s.add("micro tolerance", o.micro_tol);
+  s.add("mu = omega/Omega", gyro.parameters().mu());
+  s.add("t_end [s]", t_end);
+  s.add("final first-kind point t [s]", f.t);
+  s.add("final alpha [rad]", f.alpha);
+  s.add("final beta [rad]", f.beta);
+  if (res.return_time)
+    s.add("return time t_N [s]", *res.return_time);
+  else
+    s.add("return time t_N [s]", "not reached");
+  s.add("return time T = 2pi/(omega Phi0) [s]", gyro.return_time());
+  s.add("strip width [rad]", res.strip_width);
+  s.add("macro steps", res.macro_steps);
+  s.add("rejected macro steps", res.rejected_macro_steps);
+  s.add("micro cycles integrated", res.micro_cycles);
+  s.add("nutation cycles skipped", res.skipped_cycles);
+  s.add("fallback", res.fallback.empty() ? "none" : res.fallback);
+  s.add("rows written", csv.rows());
+  s.add("wall time [s]", res.wall_seconds);
+  s.add("status", "completed");
+  Result r{csv.to_dict(), s.to_dict()};
+  if (o.marks) r.marks = mk.to_dict();
+  return r;
+}
+
+Result cardan(const CardanOptions& o) {
+  const std::string& scenario = o.scenario;
+  const std::string& push = o.push;
+  const std::string& driver = o.driver;
+  const auto &chi1 = o.chi1, &chi2 = o.chi2, &t_end_opt = o.t_end, &revolutions = o.revolutions,
+             &dt_out_opt = o.dt_out;
+  const double alpha0 = o.alpha0, beta0 = o.beta0, rtol = o.rtol, atol = o.atol;
+  const long max_steps = o.max_steps;
+  const bool marks = o.marks;
   if (scenario != "none" && scenario != "earth")
     throw InvalidParameter("scenario", "none or earth", "'" + scenario + "'");
-  CardanParameters par{P, Q, R, S, a, phi, omega, Omega};
+  CardanParameters par = o.par;
   if (scenario == "earth") par = CardanInertias::earth_instrument().parameters();
   const CardanGyro<double> gyro(par);
 
@@ -34,9 +227,9 @@ Result cardan(const std::string& scenario, double P, double Q, double R, double 
   if (chi1 || chi2) {
     if (!(chi1 && chi2)) throw InvalidParameter("chi1/chi2", "both --chi1 and --chi2", "only one");
     ic = {alpha0, beta0, *chi1, *chi2};
-  } else if (push == "compensating" || push.empty()) {
+  } else if (push == "compensating" || (push.empty() && driver != "averaged")) {
     ic = CardanInitial::compensating(gyro, alpha0, beta0);
-  } else if (push == "released") {
+  } else if (push == "released" || push.empty()) {  // the averaged driver's default: released
     ic = CardanInitial::released(alpha0, beta0);
   } else {
     throw InvalidParameter("push", "compensating or released", "'" + push + "'");
@@ -62,8 +255,10 @@ Result cardan(const std::string& scenario, double P, double Q, double R, double 
   tol.rtol = rtol;
   tol.atol = atol;
   tol.validate(4);
+  if (!o.curve.empty()) return run_curve(o, gyro, ic, tol);
+  if (driver == "averaged") return run_averaged(o, gyro, ic, t_end);
   if (driver != "auto" && driver != "dop853")
-    throw InvalidParameter("driver", "auto or dop853 (the Python package integrates with DOP853 only)",
+    throw InvalidParameter("driver", "auto, dop853 or averaged (the Python package integrates with DOP853 only)",
                            "'" + driver + "'");
   Dop853Options dop;
   dop.tolerances = tol;
@@ -140,8 +335,14 @@ Keyword arguments are the CLI's long options with '-' -> '_' and the same defaul
   push         'compensating' (default) or 'released';  chi1, chi2: alpha_dot(0)/omega, beta_dot(0)/omega (both)
   t_end [s]    (default one base revolution 2 pi/omega; earth: 600 s) or revolutions (in 2 pi/omega)
   dt_out [s]   output interval (None: t_end/1000);  rtol, atol: DOP853 tolerances;  max_steps: step limit
-  driver       'auto' or 'dop853' (the package integrates with DOP853 only)
+  driver       'auto', 'dop853' or 'averaged' (marked-point averaging, section 5; default push 'released')
   marks        True: also the marked points (zeros of dF/dt) in .marks: t, alpha, beta, kind (1 min, 2 max of F), F
+  macro        averaged: 'adaptive' (error-controlled macro step) or 'paper' (Euler step over t1);
+  t1_periods   averaged, paper: extrapolation span in nutation periods;  micro_cycles: cycles per micro-integration
+  macro_tol [rad] averaged, adaptive: macro tolerance;  micro_tol: rtol = atol of the micro-integrations
+  curve        'kinematic' (Phi = Phi0, columns t, alpha, beta), 'potential' (F = F0, D = cos beta + mu p/2;
+               t, alpha, beta) or 'energy' (K = 0 by continuation; alpha, beta) instead of a run; span t_end
+               (default the return time T)
 
 Returns a Result: .columns t [s], alpha, beta [rad], alpha_dot, beta_dot [rad/s], first_integral_residual
 [rad^2/s^2]; .summary the CLI's summary. Raises ValueError for a bad value, gyro.SolverError when DOP853 fails,
@@ -153,11 +354,26 @@ void bind_cardan(nb::module_& m) {
   using namespace nb::literals;
   const CardanParameters d;
   const CardanInitial ic0;
-  m.def("cardan", &cardan, nb::kw_only(), "scenario"_a = "none", "P"_a = d.P, "Q"_a = d.Q, "R"_a = d.R, "S"_a = d.S,
-        "a"_a = d.a, "phi"_a = d.phi, "omega"_a = d.omega, "Omega"_a = d.Omega, "alpha0"_a = ic0.alpha0,
-        "beta0"_a = ic0.beta0, "push"_a = "", "chi1"_a = nb::none(), "chi2"_a = nb::none(), "t_end"_a = nb::none(),
-        "revolutions"_a = nb::none(), "dt_out"_a = nb::none(), "rtol"_a = 1e-10, "atol"_a = 1e-12, "driver"_a = "auto",
-        "max_steps"_a = 1'000'000'000L, "marks"_a = false, kCardanDoc);
+  const AveragingOptions ad;
+  m.def(
+      "cardan",
+      [](const std::string& scenario, double P, double Q, double R, double S, double a, double phi, double omega,
+         double Omega, double alpha0, double beta0, const std::string& push, std::optional<double> chi1,
+         std::optional<double> chi2, std::optional<double> t_end, std::optional<double> revolutions,
+         std::optional<double> dt_out, double rtol, double atol, const std::string& driver, long max_steps,
+         bool marks, const std::string& macro, double t1_periods, int micro_cycles, double macro_tol,
+         double micro_tol, const std::string& curve) {
+        return cardan({scenario, CardanParameters{P, Q, R, S, a, phi, omega, Omega}, alpha0, beta0, push, chi1, chi2,
+                       t_end, revolutions, dt_out, rtol, atol, driver, max_steps, marks, macro, t1_periods,
+                       micro_cycles, macro_tol, micro_tol, curve});
+      },
+      nb::kw_only(), "scenario"_a = "none", "P"_a = d.P, "Q"_a = d.Q, "R"_a = d.R, "S"_a = d.S, "a"_a = d.a,
+      "phi"_a = d.phi, "omega"_a = d.omega, "Omega"_a = d.Omega, "alpha0"_a = ic0.alpha0, "beta0"_a = ic0.beta0,
+      "push"_a = "", "chi1"_a = nb::none(), "chi2"_a = nb::none(), "t_end"_a = nb::none(),
+      "revolutions"_a = nb::none(), "dt_out"_a = nb::none(), "rtol"_a = 1e-10, "atol"_a = 1e-12, "driver"_a = "auto",
+      "max_steps"_a = 1'000'000'000L, "marks"_a = false, "macro"_a = "adaptive", "t1_periods"_a = ad.t1_periods,
+      "micro_cycles"_a = ad.micro_cycles, "macro_tol"_a = ad.macro_tol, "micro_tol"_a = AveragingOptions::kMicroTolerance,
+      "curve"_a = "", kCardanDoc);
 
   nb::class_<CardanParameters>(m, "CardanParameters",
                                "Dimensionless parameters of the Cardan gyro (section 1 of Smolitsky 1967)")

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "gyro/errors.hpp"
+#include "gyro/ode/dop853.hpp"
 #include "gyro/ode/model.hpp"
 
 namespace gyro::py {
@@ -50,19 +51,30 @@ class SignalPoll {
   unsigned count_ = 0;
 };
 
-/// A model that forwards to `M` and ticks a SignalPoll in every right-hand side (same arithmetic: the
-/// numbers are those of M itself).
+/// A model that forwards to `M` (its events too) and ticks a SignalPoll in every right-hand side (same
+/// arithmetic: the numbers are those of M itself).
 template <OdeModel M>
 class Polled {
  public:
   using Scalar = typename M::Scalar;
   using State = typename M::State;
   static constexpr int kStateSize = M::kStateSize;
+  static constexpr int kEventCount = event_count<M>();
 
   Polled(const M& model, SignalPoll& poll) : model_(&model), poll_(&poll) {}
   void rhs(Scalar t, const State& x, State& dx) const {
     poll_->tick();
     model_->rhs(t, x, dx);
+  }
+  void events(Scalar t, const State& x, Eigen::Matrix<Scalar, kEventCount, 1>& g) const
+    requires HasEvents<M>
+  {
+    model_->events(t, x, g);
+  }
+  int event_direction(int i) const
+    requires HasEvents<M>
+  {
+    return model_->event_direction(i);
   }
   Scalar first_integral(Scalar t, const State& x) const
     requires HasFirstIntegral<M>
@@ -80,6 +92,21 @@ class Polled {
   const M* model_;
   SignalPoll* poll_;
 };
+
+/// DOP853 options that make a library driver's inner integrations poll for Ctrl-C (the averaging driver's
+/// micro-integrations): `integrate` with them (found by argument-dependent lookup from the library's generic
+/// `integrate(model, ..., options)` calls) runs integrate_dop853 unchanged on Polled(model). Bit for bit the same.
+struct PolledDop853Options : Dop853Options {
+  SignalPoll* poll = nullptr;
+};
+
+template <OdeModel M, class Observer>
+SolveResult<typename M::Scalar, M::kStateSize> integrate(const M& model, typename M::Scalar t0,
+                                                         const typename M::State& x0, typename M::Scalar t_end,
+                                                         Observer&& observer, const PolledDop853Options& opt) {
+  return integrate_dop853(Polled<M>(model, *opt.poll), t0, x0, t_end, std::forward<Observer>(observer),
+                          static_cast<const Dop853Options&>(opt));
+}
 
 /// Runs `f` with the GIL released; Ctrl-C inside it (Interrupted) is raised as the pending Python exception.
 template <class F>
@@ -165,5 +192,6 @@ struct Result {
 void bind_cardan(nb::module_& m);
 void bind_horizon(nb::module_& m);
 void bind_gyrocompass(nb::module_& m);
+void bind_fluid_top(nb::module_& m);
 
 }  // namespace gyro::py

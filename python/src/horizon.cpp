@@ -1,6 +1,7 @@
 // gyro.horizon(...): the gyrohorizoncompass on a manoeuvring ship (seed 002) as `gyro horizon` runs it
 // (apps/commands/horizon.cpp): the same options, defaults, validation, library calls, columns and summary keys.
-// Not bound yet: --estimate-delta, --nmea.
+// gyro.estimate_delta(t, azimuth_error, latitude_deg=...): `gyro horizon --estimate-delta FILE` on arrays instead
+// of the file. Not bound: --nmea.
 
 #include <algorithm>
 #include <chrono>
@@ -9,8 +10,11 @@
 #include <string>
 #include <utility>
 
+#include <nanobind/stl/vector.h>
+
 #include "common.hpp"
 #include "gyro/analysis/horizon_analysis.hpp"
+#include "gyro/analysis/imbalance_estimator.hpp"
 #include "gyro/models/base_motion.hpp"
 #include "gyro/models/heading.hpp"
 #include "gyro/models/horizon_compass.hpp"
@@ -46,10 +50,13 @@ AnyBaseTrajectory<double> make_base(const HorizonOptions& o, const EarthParamete
   throw InvalidParameter("manoeuvre", "none, speed-change, turn or circulation", "'" + o.manoeuvre + "'");
 }
 
+void validate_latitude_deg(double lat) {
+  detail::require_finite("latitude-deg", lat);
+  if (!(std::abs(lat) < 90)) throw InvalidParameter("latitude-deg", "|latitude-deg| < 90", detail::format_value(lat));
+}
+
 Result horizon(const HorizonOptions& o) {
-  detail::require_finite("latitude-deg", o.latitude_deg);
-  if (!(std::abs(o.latitude_deg) < 90))
-    throw InvalidParameter("latitude-deg", "|latitude-deg| < 90", detail::format_value(o.latitude_deg));
+  validate_latitude_deg(o.latitude_deg);
   if (o.route != "rhumb" && o.route != "great-circle")
     throw InvalidParameter("route", "rhumb or great-circle", "'" + o.route + "'");
   detail::require_finite("longitude-deg", o.longitude_deg);
@@ -144,6 +151,38 @@ Result horizon(const HorizonOptions& o) {
   return Result{csv.to_dict(), s.to_dict()};
 }
 
+/// `gyro horizon --estimate-delta FILE --latitude-deg LAT`: the same estimator on the record (t, azimuth_error);
+/// the summary is the CLI's, no columns.
+Result estimate_delta(std::vector<double> t, std::vector<double> azimuth_error, double latitude_deg) {
+  validate_latitude_deg(latitude_deg);
+  const AzimuthRecord rec{std::move(t), std::move(azimuth_error)};
+  SignalPoll poll;
+  const auto est = run_released([&] { return estimate_imbalance(rec, deg(latitude_deg)); });
+  Summary s;
+  s.add("delta [rad]", est.delta);
+  s.add("delta standard error [rad]", est.delta_std_error);
+  s.add("pulsation period T [h]", est.pulsation_period / 3600);
+  s.add("pulsation period standard error [h]", est.pulsation_period_std_error / 3600);
+  s.add("node spacing T/2 [h]", est.node_spacing / 3600);
+  s.add("schuler period [min]", est.schuler_period / 60);
+  s.add("fit rms residual [rad]", est.rms_residual);
+  s.add("samples", est.samples);
+  s.add("record duration [h]", est.duration / 3600);
+  s.add("latitude [deg]", latitude_deg);
+  return Result{nb::dict(), s.to_dict()};
+}
+
+constexpr const char* kEstimateDoc = R"(The generalized imbalance delta from a fixed-base azimuth record, as
+`gyro horizon --estimate-delta FILE --latitude-deg LAT` (Zhbanov 1962, inverting (6.6)).
+
+  t [s]              sample times, strictly increasing, at most a quarter Schuler period apart
+  azimuth_error [rad] the compass's azimuth error at those times (damping off), longer than a node spacing T/2
+  latitude_deg [deg] the base's latitude, 0 < |latitude_deg| < 90
+
+Returns a Result whose .summary is the CLI's: delta [rad] and its standard error, the pulsation period T [h],
+the node spacing T/2 [h], the Schuler period [min], the fit's rms residual [rad]; .columns is empty.
+Raises ValueError naming the bad sample or option.)";
+
 constexpr const char* kHorizonDoc = R"(The gyrohorizoncompass on a manoeuvring ship (seed 002), as `gyro horizon`.
 
 Keyword arguments are the CLI's long options with '-' -> '_' and the same defaults:
@@ -178,6 +217,8 @@ void bind_horizon(nb::module_& m) {
       "manoeuvre_duration"_a = 600.0, "turn_angle_deg"_a = 90.0, "turn_rate_deg_s"_a = 1.0, "delta"_a = 0.0,
       "detuning"_a = 0.0, "tilt0_arcmin"_a = 0.0, "tilt0_azimuth_deg"_a = 0.0, "start"_a = "ideal",
       "t_end"_a = 86400.0, "dt_out"_a = 60.0, "rtol"_a = 1e-11, kHorizonDoc);
+  m.def("estimate_delta", &estimate_delta, "t"_a, "azimuth_error"_a, nb::kw_only(), "latitude_deg"_a = 60.0,
+        kEstimateDoc);
 }
 
 }  // namespace gyro::py

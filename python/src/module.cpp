@@ -39,4 +39,5 @@ NB_MODULE(_gyro, m) {
   gyro::py::bind_cardan(m);
   gyro::py::bind_horizon(m);
   gyro::py::bind_gyrocompass(m);
+  gyro::py::bind_fluid_top(m);
 }

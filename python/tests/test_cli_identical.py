@@ -117,3 +117,46 @@ def test_gyrocompass_identical(gyro_cli, tmp_path, options):
     assert_identical(cols, r.columns)
     if "series" not in options:
         assert_summary(summary, r.summary)
+
+
+CARDAN_MODES = [
+    {"curve": "kinematic"},
+    {"curve": "potential", "t_end": 3.0, "dt_out": 0.01, "omega": 2.0, "Omega": 300.0},
+    {"curve": "energy", "push": "released", "omega": 1.0, "Omega": 50.0},
+    {"driver": "averaged", "t_end": 20.0},
+    {"driver": "averaged", "macro": "paper", "t1_periods": 50.0, "micro_cycles": 4, "t_end": 5.0,
+     "push": "compensating", "micro_tol": 1e-12},
+]
+
+
+@pytest.mark.parametrize("options", CARDAN_MODES, ids=lambda o: ",".join(f"{k}={v}" for k, v in o.items()))
+def test_cardan_modes_identical(gyro_cli, tmp_path, options):
+    marks = options.get("driver") == "averaged"
+    cols, summary, cli_marks = run_cli(gyro_cli, tmp_path, "cardan", options, marks=marks)
+    r = gyro.cardan(**options, marks=marks)
+    assert_identical(cols, r.columns)
+    assert_summary(summary, r.summary)
+    if marks:
+        assert_identical(cli_marks, r.marks)
+
+
+@pytest.mark.parametrize("options", [{}, {"omega_range": "0.5:6:12", "mu": 0.0, "R": 2.0}],
+                         ids=["defaults", "grid"])
+def test_fluid_top_identical(gyro_cli, tmp_path, options):
+    cols, summary, _ = run_cli(gyro_cli, tmp_path, "fluid-top", options)
+    r = gyro.fluid_top(**options)
+    assert_identical(cols, r.columns)
+    assert_summary(summary, r.summary)
+
+
+def test_estimate_delta_identical(gyro_cli, tmp_path):
+    # a fixed-base record one day long at 60 deg (longer than a node spacing T/2 = 13.9 h), every 5 min
+    rec = gyro.horizon(delta=1e-4, tilt0_arcmin=1.0, t_end=86400.0, dt_out=300.0).columns
+    f = tmp_path / "record.csv"
+    f.write_text("t,azimuth_error\n" + "".join(f"{float(t)!r},{float(a)!r}\n" for t, a in zip(rec["t"], rec["azimuth_error"])))
+    summary = tmp_path / "estimate.json"
+    subprocess.run([gyro_cli, "horizon", "--estimate-delta", str(f), "--latitude-deg", "60", "--summary",
+                    str(summary)], check=True, capture_output=True)
+    r = gyro.estimate_delta(rec["t"], rec["azimuth_error"], latitude_deg=60.0)
+    assert r.columns == {}
+    assert_summary(json.loads(summary.read_text()), r.summary)
