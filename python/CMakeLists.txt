@@ -23,7 +23,7 @@ get_filename_component(GYRO_ROOT "${CMAKE_CURRENT_SOURCE_DIR}/.." ABSOLUTE)
 # NOMINSIZE: -O3 as the CLI's Release build, not nanobind's default -Os (the integrations are the hot path;
 # neither changes a number: no -ffast-math, no FMA contraction on x86-64's baseline ISA)
 nanobind_add_module(_gyro NOMINSIZE
-  src/module.cpp src/cardan.cpp src/horizon.cpp src/gyrocompass.cpp src/fluid_top.cpp)
+  src/module.cpp src/cardan.cpp src/horizon.cpp src/gyrocompass.cpp src/fluid_top.cpp src/analysis.cpp)
 target_include_directories(_gyro PRIVATE "${GYRO_ROOT}/include" src)
 target_link_libraries(_gyro PRIVATE Eigen3::Eigen)
 target_compile_options(_gyro PRIVATE -Wall -Wextra)

@@ -14,40 +14,17 @@ arrays, the numbers ``gyro <subcommand>`` writes) and ``.summary`` (the JSON sum
 A bad value raises ValueError with gyro's own message ("beta0: expected |beta0| < pi/2, got 1.7"); a solver
 failure raises gyro.SolverError (a RuntimeError). Runs release the GIL and answer Ctrl-C (KeyboardInterrupt)
 within about 0.1 s. Units: SI (s, rad, rad/s, m, m/s) unless a name ends in _deg, _arcmin, _kn or _min.
-The models are classes too: CardanParameters, CardanGyro, GyrocompassParams, Gyrocompass, FluidTopParams,
-FluidTop. The figures of the papers: ``python -m gyro.figures OUTDIR`` (needs matplotlib).
+The library underneath: the models as classes (CardanParameters, CardanGyro, CardanInitial, GyrocompassParams,
+Gyrocompass, FluidTopParams, FluidTop), the Cardan analyses (stationary_points, potential_well_margin,
+energy_function_K, marked_point_rates), Floquet (floquet -> FloquetResult; stability_chart for 2-D charts) and
+the closed forms of Zhbanov (schuler_period, pulsation_period, pulsation_node_spacing, antinode_drift,
+delta_from_pulsation_period). The papers' figures: ``python -m gyro.figures OUTDIR`` (needs matplotlib).
 """
 
-from ._gyro import (
-    CardanGyro,
-    CardanParameters,
-    FluidTop,
-    FluidTopParams,
-    Gyrocompass,
-    GyrocompassParams,
-    Result,
-    SolverError,
-    cardan,
-    estimate_delta,
-    fluid_top,
-    gyrocompass,
-    horizon,
-)
+from . import _gyro
+from ._chart import stability_chart
+from ._gyro import *  # noqa: F403 (the extension's public names, listed in __all__)
 
 __version__ = "0.1.0"
 
-__all__ = [
-    "CardanGyro",
-    "CardanParameters",
-    "FluidTop",
-    "FluidTopParams",
-    "Gyrocompass",
-    "GyrocompassParams",
-    "Result",
-    "SolverError",
-    "cardan",
-    "estimate_delta",
-    "fluid_top",
-    "gyrocompass",
-    "horizon",
-]
+__all__ = sorted([n for n in dir(_gyro) if not n.startswith("_")] + ["stability_chart"])

@@ -193,5 +193,6 @@ void bind_cardan(nb::module_& m);
 void bind_horizon(nb::module_& m);
 void bind_gyrocompass(nb::module_& m);
 void bind_fluid_top(nb::module_& m);
+void bind_analysis(nb::module_& m);
 
 }  // namespace gyro::py

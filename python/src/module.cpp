@@ -40,4 +40,5 @@ NB_MODULE(_gyro, m) {
   gyro::py::bind_horizon(m);
   gyro::py::bind_gyrocompass(m);
   gyro::py::bind_fluid_top(m);
+  gyro::py::bind_analysis(m);
 }
