@@ -10,12 +10,12 @@ def _axis(spec):
     return f"{float(lo)!r}:{float(hi)!r}:{int(n)}"
 
 
-def stability_chart(*, mu, omega=None, p=None, **options):
+def stability_chart(axis, x, mu, **options):
     """The Floquet stability chart of the gyrocompass (2.1) on a grid, as 2-D arrays.
 
-    mu: (lo, hi, n) of the circulation parameter [-]; exactly one of omega=(lo, hi, n) [rad/s] (the circulation
-    frequency) or p=(lo, hi, n) [rad/s] (the compass frequency) is the other axis. The remaining keyword arguments
-    are gyro.gyrocompass's (g, nu, p or omega for the fixed one, speed_kn, circulation_min, latitude_deg, rtol,
+    axis: 'omega' (the circulation frequency [rad/s]) or 'p' (the compass frequency [rad/s]), with x = (lo, hi, n)
+    its grid; mu = (lo, hi, n) the grid of the circulation parameter [-]. The remaining keyword arguments are
+    gyro.gyrocompass's (g, nu, the fixed one of p and omega, speed_kn, circulation_min, latitude_deg, rtol,
     threads ...).
 
     Returns a dict of arrays of shape (n_mu, n_x): 'mu', 'x' (omega or p), 'p', 'omega', 'abs_lambda_max',
@@ -23,10 +23,9 @@ def stability_chart(*, mu, omega=None, p=None, **options):
     (1 where the paper's |Re lambda| < 1 calls the point stable), 'a', 'b' (the invariants (3.2)); and 'axis'
     ('omega' or 'p').
     """
-    if (omega is None) == (p is None):
-        raise ValueError("stability_chart: expected exactly one of omega=(lo, hi, n) or p=(lo, hi, n)")
-    axis = "omega" if omega is not None else "p"
-    spec = omega if omega is not None else p
+    if axis not in ("omega", "p"):
+        raise ValueError(f"axis: expected omega or p, got {axis!r}")
+    spec = x
     r = gyrocompass(mu_range=_axis(mu), **{f"{axis}_range": _axis(spec)}, **options)
     n_mu, n_x = int(mu[2]), int(spec[2])
     # gyro gyrocompass's rows run omega fastest, then mu, then p
