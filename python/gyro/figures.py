@@ -225,6 +225,7 @@ def _plt():
     import matplotlib
 
     matplotlib.use("Agg")
+    matplotlib.rcParams["svg.hashsalt"] = "gyro"  # the SVGs' ids fixed: regenerating changes only what changed
     import matplotlib.pyplot as plt
 
     return plt
@@ -301,7 +302,8 @@ def draw_smolitsky_fig3(outdir, **kw):
     fig, axes = plt.subplots(1, 2, figsize=(12, 5.4))
     for ax, detail in zip(axes, (False, True)):
         if detail:
-            ax.contourf(d["alpha"], d["beta"], d["margin"], levels=[0, np.inf], colors=["#e8f0ff"])
+            ax.contourf(d["alpha"], d["beta"], d["margin"], levels=[0, np.inf], colors=["#e8f0ff"],
+                        rasterized=True)
             ax.plot(c["alpha"], c["beta"], lw=0.3, color="0.55", label="trajectory")
         # the strip: the ring between the marked trajectories of the two kinds (closed curves over T)
         ring1 = np.c_[m["alpha"][k1], m["beta"][k1]]
@@ -366,7 +368,8 @@ def draw_vy_chart(outdir, **kw):
     d = vy_chart_data(**kw)
     x = d["p"] / d["omega"]
     fig, ax = plt.subplots(figsize=(9, 5))
-    ax.pcolormesh(x, d["mu"], d["kind"], cmap=ListedColormap(_KIND_COLORS), vmin=-0.5, vmax=2.5, shading="nearest")
+    ax.pcolormesh(x, d["mu"], d["kind"], cmap=ListedColormap(_KIND_COLORS), vmin=-0.5, vmax=2.5, shading="nearest",
+                  rasterized=True)  # an image inside the SVG: 6000 cells as paths would be 1.2 MB
     ax.contour(x, d["mu"], d["criterion_41"], levels=[0.5], colors="k", linewidths=1.2, linestyles="--")
     nu, w = kw.get("nu", 0.3), kw.get("omega", 1.0)
     ax.axvline(1 - nu / w, color="tab:blue", lw=0.6, ls=":")

@@ -11,6 +11,9 @@ NB_MODULE(_gyro, m) {
   // gyro::InvalidParameter derives from std::invalid_argument, which nanobind raises as ValueError with what();
   // the translator below makes that explicit. A solver failure is gyro.SolverError (a RuntimeError).
   static nb::exception<gyro::SolverError> solver_error(m, "SolverError", PyExc_RuntimeError);
+  solver_error.attr("__doc__") =
+      "A solver failure (a RuntimeError): the message names the call, the flag or reason and the time reached, "
+      "e.g. 'integrate_dop853 failed with too many steps (max_steps = 10) at t = ...'";
   nb::register_exception_translator([](const std::exception_ptr& p, void*) {
     try {
       std::rethrow_exception(p);

@@ -10,3 +10,10 @@ add_test(NAME "python: pip install . and pytest python/tests"
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_pytest.sh ${GYRO_PYTHON_VENV} ${PROJECT_SOURCE_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/work ${cli_arg})
 set_tests_properties("python: pip install . and pytest python/tests" PROPERTIES LABELS unit TIMEOUT 900)
+# the full figure set (python -m gyro.figures, every PNG and SVG) and any other slow-marked case: its own work
+# folder, so that it never races the default test's install
+add_test(NAME "python: python -m gyro.figures writes every figure (slow)"
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_pytest.sh ${GYRO_PYTHON_VENV} ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/work-slow ${cli_arg})
+set_tests_properties("python: python -m gyro.figures writes every figure (slow)" PROPERTIES
+                     LABELS slow TIMEOUT 900 ENVIRONMENT GYRO_PYTEST_MARK=slow)

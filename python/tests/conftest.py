@@ -23,3 +23,7 @@ def gyro_cli(request):
     if not (p.is_file() and os.access(p, os.X_OK)):
         raise pytest.UsageError(f"--gyro-cli / GYRO_CLI: expected an executable file, got '{path}'")
     return str(p.resolve())
+
+
+def pytest_configure(config):
+    config.addinivalue_line("markers", "slow: long runs (the full figure set), only in ctest's slow-labelled test")

@@ -1,9 +1,9 @@
 #!/bin/sh
-# run_pytest.sh PYTHON SOURCE_DIR WORK_DIR [GYRO_CLI]: ctest's Python test (python/tests/CMakeLists.txt).
+# run_pytest.sh PYTHON SOURCE_DIR WORK_DIR [GYRO_CLI]: ctest's Python tests (python/tests/CMakeLists.txt).
 # Builds and installs the package from SOURCE_DIR (pip install ., the venv's nanobind and scikit-build-core, no
 # build isolation, so no network) into WORK_DIR/site, a build-local target that leaves .venv as it is, then runs
 # pytest on python/tests with that site first on the path and GYRO_CLI set. Fails (never skips) when the venv's
-# python is missing.
+# python is missing. GYRO_PYTEST_MARK selects the tests by marker ("not slow": the default run; "slow").
 set -eu
 py=$1
 src=$2
@@ -20,4 +20,4 @@ mkdir -p "$work"
 export PYTHONPATH="$work/site${PYTHONPATH:+:$PYTHONPATH}"
 if [ -n "$cli" ]; then export GYRO_CLI="$cli"; fi
 cd "$work"
-exec "$py" -m pytest -q -p no:cacheprovider "$src/python/tests"
+exec "$py" -m pytest -q -p no:cacheprovider -m "${GYRO_PYTEST_MARK:-not slow}" "$src/python/tests"
