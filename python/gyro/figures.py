@@ -90,7 +90,7 @@ def smolitsky_fig3_data(*, Omega=200.0, alpha0=0.3, beta0=0.2, n=161):
 
 def smolitsky_day_data(*, t_end=SIDEREAL_DAY, Omega=2 * math.pi):
     """The Earth instrument (phi 60 deg, Earth rate) with its rotor slowed to Omega [rad/s] so that the direct
-    run over a day stays short (mu = 1.2e-5 at one turn per second, ~7.8e4 nutation cycles): the first-kind marked
+    run over a day stays short (mu = 1.2e-5 at one turn per second, 6.6e4 nutation cycles): the first-kind marked
     points of a direct run against the averaged driver's macro points, both from the released gyro."""
     e = gyro.CardanParameters.earth_instrument()
     opts = dict(P=e.P, Q=e.Q, R=e.R, S=e.S, a=e.a, phi=e.phi, omega=e.omega, Omega=Omega, push="released",
