@@ -143,25 +143,73 @@ Result run_curve(const CardanOptions& o, const CardanGyro<double>& gyro, const C
 
 /// driver="averaged": the marked-point averaging driver (section 5), as `gyro cardan --driver averaged`
 /// (apps/commands/cardan.cpp run_averaged): the macro points as rows, the marked points met as .marks.
-Result run_averaged(const CardanOptions& o, const CardanGyro<double>& gyro, const CardanInitial& ic, double t_end) {
+/// The averaging options of the CLI's --macro, --t1-periods, --micro-cycles, --macro-tol, --micro-tol,
+/// --max-steps (apps/commands/cardan.cpp run_averaged), the micro-integrations polling `poll`.
+BasicAveragingOptions<PolledDop853Options> averaging_options(const std::string& macro, double t1_periods,
+                                                             int micro_cycles, double macro_tol, double micro_tol,
+                                                             long max_steps, SignalPoll& poll) {
   BasicAveragingOptions<PolledDop853Options> ao;
-  if (o.macro == "paper")
+  if (macro == "paper")
     ao.macro = AveragingMacro::paper;
-  else if (o.macro != "adaptive")
-    throw InvalidParameter("macro", "paper or adaptive", "'" + o.macro + "'");
-  ao.t1_periods = o.t1_periods;
-  ao.micro_cycles = o.micro_cycles;
-  require_tolerance("macro-tol", o.macro_tol);
-  ao.macro_tol = o.macro_tol;
-  ao.fit_degree = std::min(3, o.micro_cycles);
-  SignalPoll poll;
+  else if (macro != "adaptive")
+    throw InvalidParameter("macro", "paper or adaptive", "'" + macro + "'");
+  ao.t1_periods = t1_periods;
+  ao.micro_cycles = micro_cycles;
+  require_tolerance("macro-tol", macro_tol);
+  ao.macro_tol = macro_tol;
+  ao.fit_degree = std::min(3, micro_cycles);
   PolledDop853Options micro;
-  require_tolerance("micro-tol", o.micro_tol);
-  micro.tolerances.rtol = micro.tolerances.atol = o.micro_tol;
-  micro.max_steps = o.max_steps;
+  require_tolerance("micro-tol", micro_tol);
+  micro.tolerances.rtol = micro.tolerances.atol = micro_tol;
+  if (max_steps < 1) throw InvalidParameter("max-steps", "an integer >= 1", std::to_string(max_steps));
+  micro.max_steps = max_steps;
   micro.poll = &poll;
   ao.micro = micro;
   ao.validate();
+  return ao;
+}
+
+/// The marked points' columns t, alpha, beta, alpha_dot, beta_dot, F.
+nb::dict marked_point_columns(const std::vector<MarkedPoint<double>>& pts) {
+  Columns c({"t", "alpha", "beta", "alpha_dot", "beta_dot", "F"});
+  for (const auto& m : pts) c.row({m.t, m.alpha, m.beta, m.alpha_dot, m.beta_dot, m.F});
+  return c.to_dict();
+}
+
+/// gyro.marked_point_average(gyro, initial, t_end, ...): the driver's whole result.
+nb::dict marked_point_average_py(const CardanGyro<double>& gyro, const CardanInitial& ic, double t_end,
+                                 const std::string& macro, double t1_periods, int micro_cycles, double macro_tol,
+                                 double micro_tol, long max_steps) {
+  SignalPoll poll;
+  const auto ao = averaging_options(macro, t1_periods, micro_cycles, macro_tol, micro_tol, max_steps, poll);
+  const auto res = run_released([&] { return marked_point_average(gyro, ic, t_end, ao); });
+  Columns mp({"t", "alpha", "beta", "alpha_dot", "beta_dot"});
+  for (const auto& m : res.macro_points) mp.row({m.t, m.alpha, m.beta, m.alpha_dot, m.beta_dot});
+  nb::dict d;
+  d["macro_points"] = mp.to_dict();
+  d["first_kind"] = marked_point_columns(res.first_kind);
+  d["second_kind"] = marked_point_columns(res.second_kind);
+  const auto& f = res.final_point;
+  nb::dict fp;
+  fp["t"] = f.t, fp["alpha"] = f.alpha, fp["beta"] = f.beta, fp["alpha_dot"] = f.alpha_dot,
+  fp["beta_dot"] = f.beta_dot, fp["F"] = f.F;
+  d["final_point"] = fp;
+  d["strip_width"] = res.strip_width;
+  d["return_time"] = res.return_time ? nb::cast(*res.return_time) : nb::none();
+  d["macro_steps"] = res.macro_steps;
+  d["rejected_macro_steps"] = res.rejected_macro_steps;
+  d["micro_cycles"] = res.micro_cycles;
+  d["skipped_cycles"] = res.skipped_cycles;
+  d["fallback"] = res.fallback;
+  d["wall_seconds"] = res.wall_seconds;
+  return d;
+}
+
+/// driver="averaged": the marked-point averaging driver (section 5), as `gyro cardan --driver averaged`
+/// (apps/commands/cardan.cpp run_averaged): the macro points as rows, the marked points met as .marks.
+Result run_averaged(const CardanOptions& o, const CardanGyro<double>& gyro, const CardanInitial& ic, double t_end) {
+  SignalPoll poll;
+  const auto ao = averaging_options(o.macro, o.t1_periods, o.micro_cycles, o.macro_tol, o.micro_tol, o.max_steps, poll);
   const auto res = run_released([&] { return marked_point_average(gyro, ic, t_end, ao); });
 
   Columns csv({"t", "alpha", "beta", "alpha_dot", "beta_dot", "first_integral_residual"});
@@ -374,6 +422,16 @@ void bind_cardan(nb::module_& m) {
       "max_steps"_a = 1'000'000'000L, "marks"_a = false, "macro"_a = "adaptive", "t1_periods"_a = ad.t1_periods,
       "micro_cycles"_a = ad.micro_cycles, "macro_tol"_a = ad.macro_tol, "micro_tol"_a = AveragingOptions::kMicroTolerance,
       "curve"_a = "", kCardanDoc);
+
+  m.def("marked_point_average", &marked_point_average_py, "gyro"_a, "initial"_a, "t_end"_a, nb::kw_only(),
+        "macro"_a = "adaptive", "t1_periods"_a = ad.t1_periods, "micro_cycles"_a = ad.micro_cycles,
+        "macro_tol"_a = ad.macro_tol, "micro_tol"_a = AveragingOptions::kMicroTolerance, "max_steps"_a = 1'000'000'000L,
+        "The marked-point averaging driver (section 5) from `initial` to t_end [s]: a dict with macro_points (the "
+        "first-kind marked trajectory: t [s], alpha, beta [rad], alpha_dot, beta_dot [rad/s] with the rates (4.1)), "
+        "first_kind and second_kind (the marked points met in its micro and direct integrations, with F [rad/s]), "
+        "final_point (the last first-kind point at or before t_end), strip_width [rad], return_time [s] or None, "
+        "macro_steps, rejected_macro_steps, micro_cycles, skipped_cycles, fallback ('' or why it integrated "
+        "directly), wall_seconds. The options are gyro.cardan's for driver='averaged'.");
 
   nb::class_<CardanParameters>(m, "CardanParameters",
                                "Dimensionless parameters of the Cardan gyro (section 1 of Smolitsky 1967)")
