@@ -23,10 +23,13 @@ get_filename_component(GYRO_ROOT "${CMAKE_CURRENT_SOURCE_DIR}/.." ABSOLUTE)
 # NOMINSIZE: -O3 as the CLI's Release build, not nanobind's default -Os (the integrations are the hot path;
 # neither changes a number: no -ffast-math, no FMA contraction on x86-64's baseline ISA)
 nanobind_add_module(_gyro NOMINSIZE
-  src/module.cpp src/cardan.cpp src/horizon.cpp src/gyrocompass.cpp src/fluid_top.cpp src/analysis.cpp)
+  src/module.cpp src/cardan.cpp src/horizon.cpp src/gyrocompass.cpp src/analysis.cpp)
 target_include_directories(_gyro PRIVATE "${GYRO_ROOT}/include" src)
 target_link_libraries(_gyro PRIVATE Eigen3::Eigen)
 target_compile_options(_gyro PRIVATE -Wall -Wextra)
+# every translation unit parses nanobind, its Eigen casters and Eigen: once, as a precompiled header
+target_precompile_headers(_gyro PRIVATE <nanobind/nanobind.h> <nanobind/ndarray.h> <nanobind/eigen/dense.h>
+                          <nanobind/stl/string.h> <nanobind/stl/optional.h> <Eigen/Dense>)
 
 install(TARGETS _gyro LIBRARY DESTINATION gyro)
 

@@ -1,11 +1,16 @@
 // The library's analyses as Python functions and classes: the Cardan gyro's initial conditions, stationary points,
-// potential well, K and the rates (4.1) at a marked point (include/gyro/analysis/cardan_analysis.hpp); Floquet
-// analysis of the gyrocompass (analysis/floquet.hpp); the closed forms of Zhbanov (analysis/horizon_analysis.hpp).
-// Thin wrappers: each calls the library function of the same name.
+// potential well, K and the rates (4.1) at a marked point (include/gyro/analysis/cardan_analysis.hpp); the closed
+// forms of Zhbanov (analysis/horizon_analysis.hpp); and gyro.fluid_top(...) with the fluid-filled top's classes, as
+// `gyro fluid-top` computes it (apps/commands/fluid_top.cpp: the same options, defaults, validation of every grid
+// point before any row, columns and summary keys). Thin wrappers over the library functions of the same names; one
+// translation unit for all of them, as each one's own would parse nanobind and Eigen again.
+// (Floquet is bound with the gyrocompass, gyrocompass.cpp, whose driver options it shares.)
 
 #include <nanobind/eigen/dense.h>
 #include <nanobind/stl/string_view.h>
 #include <nanobind/stl/vector.h>
+
+#include <complex>
 
 #include <cmath>
 #include <numbers>
@@ -14,17 +19,15 @@
 
 #include "common.hpp"
 #include "gyro/analysis/cardan_analysis.hpp"
-#include "gyro/analysis/floquet.hpp"
 #include "gyro/analysis/horizon_analysis.hpp"
+#include "gyro/analysis/grid_axis.hpp"
 #include "gyro/models/cardan_gyro.hpp"
-#include "gyro/models/gyrocompass.hpp"
+#include "gyro/models/fluid_top.hpp"
 
 namespace gyro::py {
 namespace {
 
 using G = CardanGyro<double>;
-using Gc = Gyrocompass<double>;
-using Floquet = FloquetResult<double, 4>;
 
 const char* stationary_name(StationaryType t) {
   switch (t) {
@@ -35,17 +38,53 @@ const char* stationary_name(StationaryType t) {
   return "?";
 }
 
-/// Floquet analysis of one gyrocompass point, DOP853 at rtol (atol rtol/100, as `gyro gyrocompass`), the GIL released.
-Floquet floquet_of(const Gc& model, double rtol, bool half_period) {
-  require_tolerance("rtol", rtol);
+Result fluid_top(const FluidTopParams& q, const std::string& omega_range) {
+  GridAxis ax{q.omega, q.omega, 1};
+  const bool grid = !omega_range.empty();
+  if (grid) ax = parse_grid_axis("omega-range", omega_range);
+  const auto top_at = [&](int i) {
+    auto qi = q;
+    qi.omega = grid ? ax[i] : q.omega;
+    return FluidTop(qi);
+  };
+  for (int i = 0; i < ax.n; ++i) (void)top_at(i);  // validates every point first, as the CLI
+  Columns csv({"omega", "stable", "discriminant", "root1_re", "root1_im", "root2_re", "root2_im", "root3_re",
+               "root3_im", "sleeping_top_margin"});
   SignalPoll poll;
-  BasicFloquetOptions<PolledDop853Options> opt;
-  opt.driver.tolerances.rtol = rtol;
-  opt.driver.tolerances.atol = rtol * 1e-2;
-  opt.driver.poll = &poll;
-  opt.use_half_period_symmetry = half_period;
-  return run_released([&] { return floquet(model, opt); });
+  run_released([&] {
+    for (int i = 0; i < ax.n; ++i) {
+      const FluidTop t = top_at(i);
+      const auto r = t.cubic_roots();
+      csv.row({t.params().omega, t.stable() ? 1.0 : 0.0, t.discriminant(), r[0].real(), r[0].imag(), r[1].real(),
+               r[1].imag(), r[2].real(), r[2].imag(), t.sleeping_top_margin()});
+      poll.tick();
+    }
+    return 0;
+  });
+  Summary s;
+  s.add("model", "fluid-filled top, sleeping motion (seed 002 fragment)");
+  if (ax.n == 1) {
+    const FluidTop t = top_at(0);
+    s.add("verdict", t.stable() ? "stable (three real roots)" : "unstable (complex roots)");
+    s.add("discriminant", t.discriminant());
+    s.add("sleeping-top margin (C+C2)^2 w^2 - 4AR", t.sleeping_top_margin());
+  } else {
+    s.add("points", long(ax.n));
+  }
+  s.add("rows written", csv.rows());
+  s.add("status", "completed");
+  return Result{csv.to_dict(), s.to_dict()};
 }
+
+constexpr const char* kFluidTopDoc = R"(The fluid-filled top's cubic and stability verdict (seed 002 fragment), as `gyro fluid-top`.
+
+Keyword arguments are the CLI's long options with the same defaults:
+  A, C [kg m^2] shell's equatorial and polar moments (> 0); A2, C2 [kg m^2] the fluid's (>= 0);
+  mu [-] cavity parameter (>= 0); R [N m] gravity-moment parameter; omega [rad/s] spin rate (> 0);
+  omega_range 'LO:HI:N': a grid in omega instead of the single omega.
+
+Returns a Result: .columns omega [rad/s], stable (1/0), discriminant, root1_re .. root3_im (lambda/omega [-]),
+sleeping_top_margin [(kg m^2)^2/s^2]; .summary the CLI's summary. Raises ValueError for a bad value.)";
 
 double rad(double deg_) { return deg_ * std::numbers::pi / 180; }
 
@@ -99,36 +138,6 @@ void bind_analysis(nb::module_& m) {
         "(alpha_dot, beta_dot) [rad/s] at a first-kind marked point at (alpha, beta): the rates (4.1)");
   m.def("d2F_dt2", &d2F_dt2<double>, "gyro"_a, "x"_a, "d2F/dt2 [rad/s^3] along the real trajectory at state x");
 
-  // ------------------------------------------------------------------ Floquet (Vasilenko & Yanishevsky 1968)
-  nb::class_<Floquet>(m, "FloquetResult", "The Floquet analysis of x' = A(t) x over one period")
-      .def_ro("period", &Floquet::period, "T = 2 pi/omega [s]")
-      .def_prop_ro("W", [](const Floquet& f) -> Eigen::Matrix4d { return f.W; }, "the monodromy matrix X(T) [-]")
-      .def_prop_ro("multipliers", [](const Floquet& f) -> Eigen::Vector4cd { return f.multipliers; },
-                   "the multipliers lambda (eigenvalues of W), by decreasing |lambda|")
-      .def_prop_ro("exponents", [](const Floquet& f) -> Eigen::Vector4cd { return f.exponents; },
-                   "log(lambda)/T [1/s]")
-      .def_ro("max_abs_multiplier", &Floquet::max_abs_multiplier, "max |lambda|")
-      .def_prop_ro("stability", [](const Floquet& f) { return std::string(to_string(f.stability)); },
-                   "the verdict: 'stable', 'unstable (real pair: parametric)' or 'unstable (complex quadruplet: "
-                   "combination)'")
-      .def_prop_ro("stable", [](const Floquet& f) { return f.stability == Stability::stable; })
-      .def_ro("criterion_41", &Floquet::criterion_41, "the paper's (4.1) |Re lambda| < 1 (insufficient)")
-      .def_prop_ro("a", [](const Floquet& f) { return f.invariants.a; }, "a = tr W/2 (3.2)")
-      .def_prop_ro("b", [](const Floquet& f) { return f.invariants.b; }, "b = (tr^2 W - tr W^2)/4 (3.2)")
-      .def_ro("liouville_residual", &Floquet::liouville_residual, "|det W/exp(int tr A) - 1|")
-      .def_ro("palindromy_residual", &Floquet::palindromy_residual, "max |c_k - c_(4-k)| of det(lambda E - W)")
-      .def_ro("symplecticity_residual", &Floquet::symplecticity_residual, "||W^T J W - J||/||J||");
-  m.def("floquet", &floquet_of, "model"_a, nb::kw_only(), "rtol"_a = 1e-12, "half_period"_a = true,
-        "Floquet analysis of a Gyrocompass: the monodromy W (from W = (S X(T/2))^2 with half_period), multipliers, "
-        "invariants a, b and the verdict from u = lambda + 1/lambda; DOP853 at rtol (atol rtol/100)");
-  m.def(
-      "palindromic_invariants",
-      [](const Eigen::Matrix4d& W) {
-        const auto inv = palindromic_invariants(W);
-        return nb::make_tuple(inv.a, inv.b);
-      },
-      "W"_a, "(a, b) = (tr W/2, (tr^2 W - tr W^2)/4) of a 4x4 monodromy (3.2)");
-
   // ------------------------------------------------------------------ the gyrohorizoncompass (Zhbanov 1962)
   const EarthParameters E;
   m.def("schuler_period", [E] { return schuler_period(E); }, "2 pi sqrt(R/g) [s] (3.8), R = 6.371e6 m, g = 9.81");
@@ -154,6 +163,50 @@ void bind_analysis(nb::module_& m) {
       "delta_from_pulsation_period",
       [E](double latitude_deg, double period) { return delta_from_pulsation_period(E, rad(latitude_deg), period); },
       "latitude_deg"_a, "period"_a, "inverts (6.6): delta [rad] from the pulsation period T [s]");
+}
+
+void bind_fluid_top(nb::module_& m) {
+  using namespace nb::literals;
+  const FluidTopParams d;
+  m.def(
+      "fluid_top",
+      [](double A, double C, double A2, double C2, double mu, double R, double omega, const std::string& omega_range) {
+        return fluid_top(FluidTopParams{A, C, A2, C2, mu, R, omega}, omega_range);
+      },
+      nb::kw_only(), "A"_a = d.A, "C"_a = d.C, "A2"_a = d.A2, "C2"_a = d.C2, "mu"_a = d.mu, "R"_a = d.R,
+      "omega"_a = d.omega, "omega_range"_a = "", kFluidTopDoc);
+
+  nb::class_<FluidTopParams>(m, "FluidTopParams", "Parameters of the fluid-filled top (seed 002 fragment)")
+      .def(
+          "__init__",
+          [](FluidTopParams* p, double A, double C, double A2, double C2, double mu, double R, double omega) {
+            new (p) FluidTopParams{A, C, A2, C2, mu, R, omega};
+          },
+          nb::kw_only(), "A"_a = d.A, "C"_a = d.C, "A2"_a = d.A2, "C2"_a = d.C2, "mu"_a = d.mu, "R"_a = d.R,
+          "omega"_a = d.omega)
+      .def_rw("A", &FluidTopParams::A, "equatorial moment of the shell [kg m^2] (> 0)")
+      .def_rw("C", &FluidTopParams::C, "polar moment of the shell [kg m^2] (> 0)")
+      .def_rw("A2", &FluidTopParams::A2, "equatorial moment of the fluid [kg m^2] (>= 0)")
+      .def_rw("C2", &FluidTopParams::C2, "polar moment of the fluid [kg m^2] (>= 0)")
+      .def_rw("mu", &FluidTopParams::mu, "cavity parameter [-] (>= 0)")
+      .def_rw("R", &FluidTopParams::R, "gravity-moment parameter [N m]")
+      .def_rw("omega", &FluidTopParams::omega, "spin rate [rad/s] (> 0)");
+
+  nb::class_<FluidTop>(m, "FluidTop",
+                       "The sleeping fluid-filled top linearised: z' = i B z, z = (P, Omega, Gamma); solutions\n"
+                       "exp(i lambda t) with lambda/omega the roots of the cubic; stable iff all three are real.")
+      .def(nb::init<const FluidTopParams&>(), "params"_a, "raises ValueError for bad parameters")
+      .def_prop_ro("params", &FluidTop::params)
+      .def_prop_ro("B", [](const FluidTop& t) -> Eigen::Matrix3d { return t.B(); }, "B [1/s] of z' = i B z")
+      .def("cubic", [](const FluidTop& t) -> Eigen::Vector4d { return t.cubic(); },
+           "the cubic's coefficients (c3, c2, c1, c0) in lambda1 = lambda/omega")
+      .def("discriminant", &FluidTop::discriminant, "the cubic's discriminant (>= 0: three real roots)")
+      .def("cubic_roots", [](const FluidTop& t) -> Eigen::Vector3cd { return t.cubic_roots(); },
+           "the roots lambda/omega [-] of the cubic, sorted by real then imaginary part")
+      .def("eigen_roots", [](const FluidTop& t) -> Eigen::Vector3cd { return t.eigen_roots(); },
+           "lambda/omega from the eigenvalues of B/omega (the independent route)")
+      .def("stable", &FluidTop::stable, "all roots real")
+      .def("sleeping_top_margin", &FluidTop::sleeping_top_margin, "(C + C2)^2 omega^2 - 4 A R (mu = 0: stable iff >= 0)");
 }
 
 }  // namespace gyro::py

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <functional>
 #include <numbers>
 #include <optional>
 #include <string>
@@ -49,6 +50,15 @@ std::string typed(double v) {
   return std::string(b, r.ptr);
 }
 
+/// A traced curve's 2-state model behind a std::function (see run_curve).
+struct Curve2 {
+  using Scalar = double;
+  static constexpr int kStateSize = 2;
+  using State = Eigen::Vector2d;
+  std::function<void(double, const State&, State&)> f;
+  void rhs(double t, const State& x, State& dx) const { f(t, x, dx); }
+};
+
 /// curve=...: the kinematic trajectory (1.9) Phi = Phi0, the potential trajectory F = F0 (schedule D = cos beta
 /// + mu p/2), integrated by DOP853 over t_end (default the return time T), or the energy trajectory K = 0 traced
 /// by continuation; as `gyro cardan --curve` (apps/commands/cardan.cpp run_curve).
@@ -82,33 +92,36 @@ Result run_curve(const CardanOptions& o, const CardanGyro<double>& gyro, const C
     const Eigen::Vector2d x0(o.alpha0, o.beta0);
     double drift = 0;
     SignalPoll poll;
-    const auto trace = [&](const auto& model, const char* invariant) {
-      const double I0 = model.first_integral(0.0, x0);
-      const Polled<std::decay_t<decltype(model)>> polled(model, poll);
-      const auto r = run_released([&] {
-        return integrate_dop853(
-            polled, 0.0, x0, span,
-            [&](double t, const Eigen::Vector2d& x) {
-              require_finite_state(t, x,
-                                   "the state is not finite at this output (tolerances too loose, or the "
-                                   "parameters beyond the model's range)");
-              csv.row({t, x[0], x[1]});
-              drift = std::max(drift, std::abs(model.first_integral(t, x) - I0));
-              poll.poll();
-              return true;
-            },
-            dop);
-      });
+    // both curves through one type-erased 2-state model and observer: one DOP853 instantiation, not two (the
+    // same arithmetic in the same order, so the CLI's numbers)
+    const auto trace = [&](const Curve2& model, const std::function<double(const Eigen::Vector2d&)>& invariant,
+                           const char* name) {
+      const double I0 = invariant(x0);
+      const Polled<Curve2> polled(model, poll);
+      const std::function<bool(double, const Eigen::Vector2d&)> observer = [&](double t, const Eigen::Vector2d& x) {
+        require_finite_state(t, x,
+                             "the state is not finite at this output (tolerances too loose, or the "
+                             "parameters beyond the model's range)");
+        csv.row({t, x[0], x[1]});
+        drift = std::max(drift, std::abs(invariant(x) - I0));
+        poll.poll();
+        return true;
+      };
+      const auto r = run_released([&] { return integrate_dop853(polled, 0.0, x0, span, observer, dop); });
       s.add("t_end [s]", r.t);
-      s.add(std::string("max |") + invariant + " - its start value|", drift);
+      s.add(std::string("max |") + name + " - its start value|", drift);
       s.add("steps", r.stats.steps);
     };
+    const auto traced = [&](const auto& m, const char* name) {
+      trace(Curve2{[&m](double t, const Eigen::Vector2d& x, Eigen::Vector2d& dx) { m.rhs(t, x, dx); }},
+            [&m](const Eigen::Vector2d& x) { return m.first_integral(0.0, x); }, name);
+    };
     if (o.curve == "kinematic") {
-      trace(KinematicTrajectory<double>(par), "Phi");
+      traced(KinematicTrajectory<double>(par), "Phi");
     } else {
       const PotentialTrajectory<double> pot(par, PotentialSchedule::half_p);
       s.add("schedule", "alpha_dot = omega F_beta/(Omega D), beta_dot = -omega F_alpha/(Omega D), D = cos beta + mu p/2");
-      trace(pot, "F/Omega");
+      traced(pot, "F/Omega");
     }
     s.add("rows written", csv.rows());
     columns = csv.to_dict();

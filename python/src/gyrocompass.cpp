@@ -2,8 +2,10 @@
 // Yanishevsky 1968, seed 001) as `gyro gyrocompass` runs it (apps/commands/gyrocompass.cpp): with t_end one
 // trajectory of (2.1); without it, Floquet stability at the base point or on a grid. The same options, defaults,
 // validation, library calls, columns and summary keys; Ctrl-C stops a Floquet grid too. Not bound yet: --resonances.
+// Also gyro.floquet on one model: the monodromy, multipliers, invariants and verdict (analysis/floquet.hpp).
 
 #include <nanobind/eigen/dense.h>
+#include <nanobind/stl/string_view.h>
 
 #include <algorithm>
 #include <atomic>
@@ -103,6 +105,23 @@ std::vector<StabilityPoint> stability_points_polled(const std::vector<Gyrocompas
   if (error) std::rethrow_exception(error);
   return results;
 }
+
+using Floquet = FloquetResult<double, 4>;
+
+/// Floquet analysis of one gyrocompass point, DOP853 at rtol (atol rtol/100, as `gyro gyrocompass`), the GIL
+/// released. With the grid's driver options (the same instantiation; a point takes milliseconds, so its flag is
+/// never raised).
+Floquet floquet_of(const Model& model, double rtol, bool half_period) {
+  require_tolerance("rtol", rtol);
+  const std::atomic<bool> never{false};
+  BasicFloquetOptions<FlaggedDop853Options> opt;
+  opt.driver.tolerances.rtol = rtol;
+  opt.driver.tolerances.atol = rtol * 1e-2;
+  opt.driver.stop = &never;
+  opt.use_half_period_symmetry = half_period;
+  return run_released([&] { return floquet(model, opt); });
+}
+
 
 Result trajectory(const GyrocompassOptions& o, const GyrocompassParams<double>& prm) {
   std::string grid;
@@ -340,6 +359,36 @@ void bind_gyrocompass(nb::module_& m) {
             return dx;
           },
           "t"_a, "x"_a, "dx/dt = A(t) x");
+
+  // ------------------------------------------------------------------ Floquet (Vasilenko & Yanishevsky 1968)
+  nb::class_<Floquet>(m, "FloquetResult", "The Floquet analysis of x' = A(t) x over one period")
+      .def_ro("period", &Floquet::period, "T = 2 pi/omega [s]")
+      .def_prop_ro("W", [](const Floquet& f) -> Eigen::Matrix4d { return f.W; }, "the monodromy matrix X(T) [-]")
+      .def_prop_ro("multipliers", [](const Floquet& f) -> Eigen::Vector4cd { return f.multipliers; },
+                   "the multipliers lambda (eigenvalues of W), by decreasing |lambda|")
+      .def_prop_ro("exponents", [](const Floquet& f) -> Eigen::Vector4cd { return f.exponents; },
+                   "log(lambda)/T [1/s]")
+      .def_ro("max_abs_multiplier", &Floquet::max_abs_multiplier, "max |lambda|")
+      .def_prop_ro("stability", [](const Floquet& f) { return std::string(to_string(f.stability)); },
+                   "the verdict: 'stable', 'unstable (real pair: parametric)' or 'unstable (complex quadruplet: "
+                   "combination)'")
+      .def_prop_ro("stable", [](const Floquet& f) { return f.stability == Stability::stable; })
+      .def_ro("criterion_41", &Floquet::criterion_41, "the paper's (4.1) |Re lambda| < 1 (insufficient)")
+      .def_prop_ro("a", [](const Floquet& f) { return f.invariants.a; }, "a = tr W/2 (3.2)")
+      .def_prop_ro("b", [](const Floquet& f) { return f.invariants.b; }, "b = (tr^2 W - tr W^2)/4 (3.2)")
+      .def_ro("liouville_residual", &Floquet::liouville_residual, "|det W/exp(int tr A) - 1|")
+      .def_ro("palindromy_residual", &Floquet::palindromy_residual, "max |c_k - c_(4-k)| of det(lambda E - W)")
+      .def_ro("symplecticity_residual", &Floquet::symplecticity_residual, "||W^T J W - J||/||J||");
+  m.def("floquet", &floquet_of, "model"_a, nb::kw_only(), "rtol"_a = 1e-12, "half_period"_a = true,
+        "Floquet analysis of a Gyrocompass: the monodromy W (from W = (S X(T/2))^2 with half_period), multipliers, "
+        "invariants a, b and the verdict from u = lambda + 1/lambda; DOP853 at rtol (atol rtol/100)");
+  m.def(
+      "palindromic_invariants",
+      [](const Eigen::Matrix4d& W) {
+        const auto inv = palindromic_invariants(W);
+        return nb::make_tuple(inv.a, inv.b);
+      },
+      "W"_a, "(a, b) = (tr W/2, (tr^2 W - tr W^2)/4) of a 4x4 monodromy (3.2)");
 }
 
 }  // namespace gyro::py

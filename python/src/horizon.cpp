@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <memory>
 #include <numbers>
 #include <string>
@@ -55,6 +56,10 @@ AnyBaseTrajectory<double> make_base(const HorizonOptions& o, const EarthParamete
   throw InvalidParameter("manoeuvre", "none, speed-change, turn or circulation", "'" + o.manoeuvre + "'");
 }
 
+using Compass = HorizonCompass<double>;
+/// The runs' observer, type-erased: gyro.horizon and HorizonCompass.run share one instantiation of the driver.
+using Observer = std::function<bool(double, const Compass::State&)>;
+
 void validate_latitude_deg(double lat) {
   detail::require_finite("latitude-deg", lat);
   if (!(std::abs(lat) < 90)) throw InvalidParameter("latitude-deg", "|latitude-deg| < 90", detail::format_value(lat));
@@ -83,7 +88,7 @@ Result horizon(const HorizonOptions& o) {
   p.earth = E;
   p.delta = o.delta;
   p.detuning = o.detuning;
-  const HorizonCompass<double> compass(p, make_base(o, E));
+  const Compass compass(p, make_base(o, E));
   const double tilt = deg(o.tilt0_arcmin / 60), az0 = deg(o.tilt0_azimuth_deg);
   const auto x0 = o.start == "steady" ? compass.steady_start(0)
                                       : compass.tilted_start(0, tilt * std::cos(az0), tilt * std::sin(az0));
@@ -98,12 +103,10 @@ Result horizon(const HorizonOptions& o) {
   hopt.dt_out = o.dt_out;
   hopt.rtol = o.rtol;
   SignalPoll poll;
-  const Polled<HorizonCompass<double>> polled(compass, poll);
+  const Polled<Compass> polled(compass, poll);
   const auto wall0 = std::chrono::steady_clock::now();
   run_released([&] {
-    return integrate_horizon(
-        polled, 0, x0, o.t_end,
-        [&](double t, const auto& x) {
+    return integrate_horizon(polled, 0, x0, o.t_end, Observer([&](double t, const Compass::State& x) {
           require_finite_state(t, x,
                                "the state is not finite at this output (tolerances too loose, or the parameters "
                                "beyond the model's range)");
@@ -125,8 +128,7 @@ Result horizon(const HorizonOptions& o) {
           max_hr = std::max(max_hr, std::abs(m_hr));
           poll.poll();
           return true;
-        },
-        hopt);
+        }), hopt);
   });
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
 
@@ -221,7 +223,6 @@ struct CallableBase {
 };
 
 using Base = AnyBaseTrajectory<double>;
-using Compass = HorizonCompass<double>;
 
 /// The compass's run from x0, as gyro.horizon's columns t, tilt_n, tilt_e, azimuth_error, norm_r_minus_1, h_dot_r.
 nb::dict compass_run(const Compass& compass, const Compass::State& x0, double t_end, double dt_out, double rtol) {
@@ -235,17 +236,14 @@ nb::dict compass_run(const Compass& compass, const Compass::State& x0, double t_
   SignalPoll poll;
   const Polled<Compass> polled(compass, poll);
   run_released([&] {
-    return integrate_horizon(
-        polled, 0, x0, t_end,
-        [&](double t, const auto& x) {
+    return integrate_horizon(polled, 0, x0, t_end, Observer([&](double t, const Compass::State& x) {
           require_finite_state(t, x, "the state is not finite at this output");
           const auto ob = horizon_observables(compass.base().sample(t), x);
           const auto [m_norm, m_hr] = compass.monitors(x);
           csv.row({t, ob.tilt_n, ob.tilt_e, ob.azimuth_error, m_norm, m_hr});
           poll.poll();
           return true;
-        },
-        hopt);
+        }), hopt);
   });
   return csv.to_dict();
 }
