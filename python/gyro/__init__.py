@@ -16,8 +16,8 @@ failure raises gyro.SolverError (a RuntimeError). Runs release the GIL and answe
 within about 0.1 s. Units: SI (s, rad, rad/s, m, m/s) unless a name ends in _deg, _arcmin, _kn or _min.
 The library underneath: the models as classes (CardanParameters, CardanGyro, CardanInitial, GyrocompassParams,
 Gyrocompass, FluidTopParams, FluidTop), the Cardan analyses (stationary_points, potential_well_margin,
-energy_function_K, marked_point_rates, marked_point_average), the horizon compass (BaseTrajectory: a ship track or a Python callable;
-HorizonCompass), Floquet (floquet -> FloquetResult; stability_chart for 2-D charts) and
+energy_function_K, marked_point_rates, marked_point_average), the horizon compass (BaseTrajectory: a ship track
+or a Python callable; HorizonCompass), Floquet (floquet -> FloquetResult; stability_chart for 2-D charts) and
 the closed forms of Zhbanov (schuler_period, pulsation_period, pulsation_node_spacing, antinode_drift,
 delta_from_pulsation_period). The papers' figures: ``python -m gyro.figures OUTDIR`` (needs matplotlib).
 """

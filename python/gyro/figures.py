@@ -111,7 +111,7 @@ def vy_chart_data(*, nu=0.3, omega=1.0, p=(0.05, 2.0, 196), mu=(0.0, 0.3, 31)):
     return gyro.stability_chart("p", p, mu, nu=nu, omega=omega)
 
 
-def vy_example_data(*, ratio=(0.05, 3.0, 591), mu_factor=1.0):
+def vy_example_data(*, ratio=(0.05, 3.0, 591)):
     """The paper's example: 30 kn, a 4-minute circulation at 70 deg (mu = 0.097): max |lambda| on a p/omega grid."""
     omega = 2 * math.pi / 240
     lo, hi, n = ratio
@@ -351,10 +351,12 @@ def draw_smolitsky_day(outdir, **kw):
     gap = math.hypot(di["alpha"][-1] - av["alpha"][-1], di["beta"][-1] - av["beta"][-1])
     p = d["params"]
     return _save(fig, outdir, "smolitsky_averaged_day",
-                 f"Marked trajectory of the first kind over {p['t_end'] / 3600:.2f} h: the Earth instrument (phi 60 deg, "
+                 f"Marked trajectory of the first kind over {p['t_end'] / 3600:.2f} h: the Earth instrument "
+                 f"(phi 60 deg, "
                  f"omega = U) with Omega {p['Omega']:.4g} rad/s (mu = {d['mu']:.2g}), released from (0.3, 0.2); direct "
-                 f"DOP853 (rtol 1e-10, {d['direct_summary']['wall time [s]']:.2f} s) against marked-point averaging "
-                 f"({d['averaged_summary']['wall time [s]']:.3f} s); final points {gap:.1e} rad apart.")
+                 f"DOP853 (rtol 1e-10, {d['direct_summary']['steps']} steps) against marked-point averaging "
+                 f"({d['averaged_summary']['macro steps']} macro steps, "
+                 f"{d['averaged_summary']['micro cycles integrated']} cycles integrated); final points {gap:.1e} rad apart.")
 
 
 _KIND_COLORS = ["#ffffff", "#d62728", "#1f77b4"]  # stable, real pair, complex quadruplet
@@ -445,8 +447,8 @@ def draw_zhbanov_drift(outdir, **kw):
     ax.legend(fontsize=7, loc="lower left")
     return _save(fig, outdir, "zhbanov_antinode_drift",
                  f"Zhbanov (6.7): course 090 at {d['latitude_deg']:g} deg, delta = {d['delta']:g}, "
-                 f"{d['speed']:g} -> {d['speed_final']:g} m/s over {d['duration']:g} s, both runs from the quasi-steady "
-                 f"start; (6.7) with v1 = U R cos(phi) + v: {d['predicted']:.3g} rad.")
+                 f"{d['speed']:g} -> {d['speed_final']:g} m/s over {d['duration']:g} s, both runs from the "
+                 f"quasi-steady start; (6.7) with v1 = U R cos(phi) + v: {d['predicted']:.3g} rad.")
 
 
 def draw_zhbanov_turn(outdir, **kw):
@@ -473,8 +475,8 @@ def draw_zhbanov_turn(outdir, **kw):
     axes[1].set_ylabel("azimuth error [arcmin]")
     return _save(fig, outdir, "zhbanov_turn",
                  f"Zhbanov: a {d['turn_angle_deg']:g} deg starboard turn at {d['turn_rate_deg_s']:g} deg/s from "
-                 f"t = {d['turn_at'] / 3600:g} h (dotted) at {d['speed']:g} m/s, {d['latitude_deg']:g} deg, ideal start "
-                 f"(1.5): the ideal compass stays on the vertical to round-off; one with H/(a m R) off by "
+                 f"t = {d['turn_at'] / 3600:g} h (dotted) at {d['speed']:g} m/s, {d['latitude_deg']:g} deg, ideal "
+                 f"start (1.5): the ideal compass stays on the vertical to round-off; one with H/(a m R) off by "
                  f"{d['detuning']:g} swings from the start and again after the turn.")
 
 
