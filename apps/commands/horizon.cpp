@@ -293,7 +293,7 @@ int estimate(const Options& o) {
   s.add("fit rms residual [rad]", est.rms_residual);
   s.add("samples", est.samples);
   s.add("record duration [h]", est.duration / 3600);
-  s.add("latitude [deg]", latitude * 180 / std::numbers::pi);
+  s.add("latitude [deg]", own ? *own * 180 / std::numbers::pi : o.latitude_deg);  // as typed when given
   s.add("latitude from", own ? "the record" : "--latitude-deg");
   // the report is the result: written whole and checked (a full standard output is an I/O error, exit 4)
   std::ostringstream report;

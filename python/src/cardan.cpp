@@ -361,7 +361,12 @@ Result cardan(const CardanOptions& o) {
   Summary s;
   s.add("model", "cardan gyro (seed 000, eqs. 1.1-1.2)");
   s.add("scenario", scenario);
-  s.add("driver", driver == "auto" ? "dop853 (auto: fastest for this non-stiff model)" : driver);
+  // the package has DOP853 only: its auto is DOP853 where the CLI's picks its Taylor driver, at rtol <= 1e-9
+  // (gyro::cli::auto_driver, apps/cli/driver.hpp; docs/python.md); above, both say the same
+  constexpr double kCliTaylorMaxRtol = 1e-9;
+  s.add("driver", driver != "auto"            ? driver
+                  : rtol > kCliTaylorMaxRtol ? std::string("dop853 (auto: fastest for this model at this tolerance)")
+                                             : std::string("dop853 (auto: the Python package's driver)"));
   s.add("mu = omega/Omega", par.mu());
   s.add("t_end [s]", res.t);
   s.add("nutation frequency A [rad/s]", A);

@@ -168,6 +168,10 @@ Result estimate_delta(std::vector<double> t, std::vector<double> azimuth_error, 
   Summary s;
   s.add("delta [rad]", est.delta);
   s.add("delta standard error [rad]", est.delta_std_error);
+  s.add("delta fit standard error [rad]", est.delta_fit_std_error);
+  s.add("delta model error [rad]", est.delta_model_error);
+  s.add("detection z = A^2 N/(4 sigma^2)", est.detection_z);
+  s.add("detection threshold (false alarm 1e-3)", est.detection_threshold);
   s.add("pulsation period T [h]", est.pulsation_period / 3600);
   s.add("pulsation period standard error [h]", est.pulsation_period_std_error / 3600);
   s.add("node spacing T/2 [h]", est.node_spacing / 3600);
@@ -176,6 +180,7 @@ Result estimate_delta(std::vector<double> t, std::vector<double> azimuth_error, 
   s.add("samples", est.samples);
   s.add("record duration [h]", est.duration / 3600);
   s.add("latitude [deg]", latitude_deg);
+  s.add("latitude from", "--latitude-deg");
   return Result{nb::dict(), s.to_dict()};
 }
 
@@ -186,9 +191,11 @@ constexpr const char* kEstimateDoc = R"(The generalized imbalance delta from a f
   azimuth_error [rad] the compass's azimuth error at those times (damping off), longer than a node spacing T/2
   latitude_deg [deg] the base's latitude, 0 < |latitude_deg| < 90
 
-Returns a Result whose .summary is the CLI's: delta [rad] and its standard error, the pulsation period T [h],
-the node spacing T/2 [h], the Schuler period [min], the fit's rms residual [rad]; .columns is empty.
-Raises ValueError naming the bad sample or option.)";
+Returns a Result whose .summary is the CLI's: delta [rad] and its uncertainty (the fit's standard error and the
+first-order theory's model error in quadrature, both also given), the detection test's z and threshold, the
+pulsation period T [h], the node spacing T/2 [h], the Schuler period [min], the fit's rms residual [rad];
+.columns is empty. Raises ValueError naming the bad sample or option, and for a record without a significant
+pulsation (docs/horizon-compass.md).)";
 
 constexpr const char* kHorizonDoc = R"(The gyrohorizoncompass on a manoeuvring ship (seed 002), as `gyro horizon`.
 
@@ -357,7 +364,7 @@ void bind_horizon(nb::module_& m) {
       "detuning"_a = 0.0, "tilt0_arcmin"_a = 0.0, "tilt0_azimuth_deg"_a = 0.0, "start"_a = "ideal",
       "t_end"_a = 86400.0, "dt_out"_a = 60.0, "rtol"_a = 1e-11, kHorizonDoc);
   bind_horizon_classes(m);
-  m.def("estimate_delta", &estimate_delta, "t"_a, "azimuth_error"_a, nb::kw_only(), "latitude_deg"_a = 60.0,
+  m.def("estimate_delta", &estimate_delta, "t"_a, "azimuth_error"_a, nb::kw_only(), "latitude_deg"_a,
         kEstimateDoc);
 }
 

@@ -42,13 +42,15 @@ def assert_summary(cli_summary, summary):
             assert summary[k] == v, k
 
 
+# driver dop853: the package integrates with DOP853 (the CLI's --driver auto picks its Taylor driver at
+# rtol <= 1e-9, which the package does not have; at rtol 1e-8 auto is dop853 in both)
 CARDAN = [
-    {},
-    {"push": "released", "t_end": 2.0, "dt_out": 1e-3},
+    {"driver": "dop853"},
+    {"push": "released", "t_end": 2.0, "dt_out": 1e-3, "driver": "dop853"},
     {"chi1": 0.5, "chi2": -0.25, "revolutions": 0.5, "rtol": 1e-8, "atol": 1e-10, "Omega": -3000.0},
-    {"scenario": "earth", "t_end": 0.05},
+    {"scenario": "earth", "t_end": 0.05, "driver": "dop853"},
     {"P": 1.3, "Q": 1.7, "R": 0.9, "S": 0.1, "a": 0.05, "phi": 0.9, "omega": 2.0, "Omega": 500.0,
-     "alpha0": -0.4, "beta0": 0.6},
+     "alpha0": -0.4, "beta0": 0.6, "driver": "dop853"},
 ]
 
 
@@ -62,7 +64,7 @@ def test_cardan_identical(gyro_cli, tmp_path, options):
 
 
 def test_cardan_marks_identical(gyro_cli, tmp_path):
-    options = {"push": "released", "t_end": 1.0}
+    options = {"push": "released", "t_end": 1.0, "driver": "dop853"}
     cols, summary, marks = run_cli(gyro_cli, tmp_path, "cardan", options, marks=True)
     r = gyro.cardan(**options, marks=True)
     assert_identical(cols, r.columns)
@@ -95,7 +97,7 @@ GYROCOMPASS = [
     {"t_end": 50.0, "dt_out": 0.3, "x1_0": 0.1, "x4_0": -0.02, "mu": 0.3, "omega": 1.7, "atol": 1e-12},
     {},
     {"omega_range": "0.5:2.5:7", "mu": 0.2, "series": "", "threads": 1},
-    {"speed_kn": 30.0, "circulation_min": 4.0, "latitude_deg": 70.0, "p": 0.02, "g": 9.81},
+    {"speed_kn": 30.0, "circulation_min": 4.0, "latitude_deg": 70.0, "p": 0.02, "gravity": 9.81},
 ]
 
 

@@ -41,7 +41,7 @@ import gyro
         (lambda: gyro.fluid_top(mu=-0.1), "mu: expected a finite value >= 0, got -0.10000000000000001"),
         (lambda: gyro.fluid_top(omega_range="0:2:5"), "omega: expected a finite value > 0, got 0"),
         (lambda: gyro.fluid_top(omega_range="1:2"), "omega-range: expected LO:HI:N with finite LO < HI and N >= 2, got '1:2'"),
-        (lambda: gyro.estimate_delta([0.0, 1.0], [0.0, 0.0, 1.0]), "record: expected as many times as azimuth errors, got 2 and 3"),
+        (lambda: gyro.estimate_delta([0.0, 1.0], [0.0, 0.0, 1.0], latitude_deg=60.0), "record: expected as many times as azimuth errors, got 2 and 3"),
         (lambda: gyro.estimate_delta([0.0], [0.0], latitude_deg=90.0), "latitude-deg: expected |latitude-deg| < 90, got 90"),
         (lambda: gyro.cardan(scenario="moon"), "scenario: expected none or earth, got 'moon'"),
         (lambda: gyro.horizon(latitude_deg=95.0), "latitude-deg: expected |latitude-deg| < 90, got 95"),

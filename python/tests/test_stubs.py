@@ -36,7 +36,9 @@ def test_package_exports_the_extension_and_the_chart():
 
 
 # what only the CLI has: its files, config, help; and the options the package does not bind (yet)
-CLI_ONLY = {"config", "help", "out", "summary", "marks", "nmea", "nmea-rate", "estimate-delta"}
+CLI_ONLY = {"config", "help", "out", "summary", "marks", "nmea", "nmea-rate", "estimate-delta",
+            # not yet in the package (docs/python.md): the ellipsoidal Earth, logged tracks and helm schedules
+            "earth", "trajectory", "track-smoothing-s", "track-max-gap-s", "helm", "helm-smoothing-s"}
 
 
 @pytest.mark.parametrize("sub, fn", [("cardan", "cardan"), ("horizon", "horizon"), ("gyrocompass", "gyrocompass"),
