@@ -4,6 +4,7 @@
 /// Σ u_k s^k), called by the generated kernels order by order, and the root isolation of a polynomial on an
 /// interval (Descartes' rule of signs with bisection) that the Taylor driver's events use.
 
+#include <cstring>
 #include <array>
 #include <cmath>
 #include <limits>
@@ -93,10 +94,15 @@ template <int n, class T>
     return T(0);
   } else if constexpr (std::is_same_v<T, double> && n >= 4) {
     using V = double __attribute__((vector_size(32)));
-    using Vu = double __attribute__((vector_size(32), aligned(8), may_alias));
-    V acc = *reinterpret_cast<const Vu*>(a) * *reinterpret_cast<const Vu*>(b);
+    // unaligned loads (the rows are 8-byte aligned): memcpy, which both compilers turn into one vmovupd (an
+    // under-aligned vector typedef is honoured by GCC only: clang's UBSan reports the 32-byte load misaligned);
+    // into locals, not returned by a helper (a 32-byte vector return changes the ABI without AVX)
+    V x, y;
+    std::memcpy(&x, a, sizeof x);
+    std::memcpy(&y, b, sizeof y);
+    V acc = x * y;
     [&]<int... C>(std::integer_sequence<int, C...>) __attribute__((always_inline)) {
-      ((acc += *reinterpret_cast<const Vu*>(a + 4 * (C + 1)) * *reinterpret_cast<const Vu*>(b + 4 * (C + 1))), ...);
+      ((std::memcpy(&x, a + 4 * (C + 1), sizeof x), std::memcpy(&y, b + 4 * (C + 1), sizeof y), acc += x * y), ...);
     }(std::make_integer_sequence<int, n / 4 - 1>{});
     T s = (acc[0] + acc[2]) + (acc[1] + acc[3]);
     [&]<int... J>(std::integer_sequence<int, J...>) __attribute__((always_inline)) {
