@@ -14,9 +14,11 @@
 #include <chrono>
 #include <cstdio>
 #include <exception>
+#include <string>
 #include <utility>
 
 #include "cli/run_context.hpp"
+#include "gyro/errors.hpp"
 #include "gyro/ode/dop853.hpp"
 
 namespace gyro::cli {
@@ -26,6 +28,18 @@ namespace gyro::cli {
 void install_signal_handlers();
 /// True once SIGINT, SIGTERM or SIGHUP arrived: stop the run at the next poll, keep what was written.
 bool interrupted();
+
+/// Bounds on what one run may ask for (README "Exit status"): threads, and grid points held in memory.
+inline constexpr unsigned kMaxThreads = 256;
+inline constexpr long kMaxGridPoints = 10'000'000;
+/// A thread count in [lowest, kMaxThreads] (0, where lowest is 0: all cores).
+/// @throws InvalidParameter naming the option as typed.
+inline void require_thread_count(const std::string& option, unsigned n, unsigned lowest) {
+  if (n < lowest || n > kMaxThreads)
+    throw InvalidParameter(option, "an integer in " + std::to_string(lowest) + ".." + std::to_string(kMaxThreads) +
+                                       (lowest == 0 ? " (0: all cores)" : ""),
+                           std::to_string(n));
+}
 
 /// Thrown by a poll inside a loop that cannot return early; the command catches it (exit 130).
 class Interrupted : public std::exception {

@@ -172,6 +172,7 @@ int run_gyrocompass(const Options& o) {
                                  "--latitude-deg)", "'" + o.earth + "'");
   }
   (void)gyro::Gyrocompass<double>(base);  // validates before anything is written
+  gyro::cli::require_thread_count("threads", o.threads, 0);
   gyro::cli::require_tolerance("rtol", o.rtol);
   if (o.t_end) return run_trajectory(o, base);
   // the trajectory's own options, named as typed, mean nothing to the stability analysis
@@ -189,10 +190,27 @@ int run_gyrocompass(const Options& o) {
     for (int i = 0; i < a.n; ++i) v.push_back(a[i]);
     return v;
   };
-  std::optional<gyro::GridAxis> omega_axis, p_axis;
-  if (!o.omega_range.empty()) omega_axis = gyro::parse_grid_axis("omega-range", o.omega_range), omegas = axis_values(*omega_axis);
-  if (!o.mu_range.empty()) mus = axis_values(gyro::parse_grid_axis("mu-range", o.mu_range));
-  if (!o.p_range.empty()) p_axis = gyro::parse_grid_axis("p-range", o.p_range), ps = axis_values(*p_axis);
+  std::optional<gyro::GridAxis> omega_axis, mu_axis, p_axis;
+  if (!o.omega_range.empty()) omega_axis = gyro::parse_grid_axis("omega-range", o.omega_range);
+  if (!o.mu_range.empty()) mu_axis = gyro::parse_grid_axis("mu-range", o.mu_range);
+  if (!o.p_range.empty()) p_axis = gyro::parse_grid_axis("p-range", o.p_range);
+  // the grid's points are held in memory (40 bytes each) before the integrations: bounded, and checked before
+  // anything is allocated (a larger study is a `gyro sweep`, which holds nothing per point)
+  {
+    double total = 1;
+    std::string named;
+    for (const auto& [name, ax] : {std::pair{"omega-range", &omega_axis}, std::pair{"mu-range", &mu_axis},
+                                   std::pair{"p-range", &p_axis}})
+      if (*ax) total *= (*ax)->n, named += (named.empty() ? "" : " x ") + std::string(name);
+    if (total > gyro::cli::kMaxGridPoints)
+      throw gyro::InvalidParameter(named,
+                                   "at most " + std::to_string(gyro::cli::kMaxGridPoints) +
+                                       " grid points in all (held in memory; larger studies: gyro sweep)",
+                                   gyro::detail::format_value(total) + " points");
+  }
+  if (omega_axis) omegas = axis_values(*omega_axis);
+  if (mu_axis) mus = axis_values(*mu_axis);
+  if (p_axis) ps = axis_values(*p_axis);
   if (omegas.front() <= 0)
     throw gyro::InvalidParameter("omega-range", "LO > 0", gyro::detail::format_value(omegas.front()));
   if (ps.front() <= 0) throw gyro::InvalidParameter("p-range", "LO > 0", gyro::detail::format_value(ps.front()));
@@ -232,7 +250,8 @@ int run_gyrocompass(const Options& o) {
   // interrupt stops it after the chunk in progress's integrations (each polls the flag)
   const unsigned threads = o.threads ? o.threads : std::max(1u, std::thread::hardware_concurrency());
   const std::size_t chunk = 4 * static_cast<std::size_t>(threads);
-  std::vector<gyro::StabilityPoint> results;
+  std::optional<gyro::StabilityPoint> first;  // the single point's result (nothing is kept per grid point)
+  long done = 0;
   bool stopped = false;
   for (std::size_t k0 = 0; k0 < pts.size() && !stopped; k0 += chunk) {
     std::vector<gyro::StabilityPoint> part;
@@ -262,7 +281,8 @@ int run_gyrocompass(const Options& o) {
         row.insert(row.end(), {pa.a, pa.b, co.a, co.b});
       }
       csv.row(row);
-      results.push_back(r);
+      if (!first) first = r;
+      ++done;
     }
   }
   csv.close();
@@ -271,14 +291,14 @@ int run_gyrocompass(const Options& o) {
   s.add("model", "double-rotor gyrocompass in a circulation (seed 001, eq. 2.1)");
   s.add("g", base.g);
   s.add("nu_rad_s", "nu [rad/s]", base.nu);
-  s.add("points", long(results.size()));
-  if (results.size() == 1 && pts.size() == 1) {
+  s.add("points", done);
+  if (done == 1 && pts.size() == 1) {
     s.add("p_rad_s", "p [rad/s]", base.p);
     s.add("mu", base.mu);
     s.add("omega_rad_s", "omega [rad/s]", base.omega);
-    s.add("abs_lambda_max", "max |lambda|", results[0].max_abs_multiplier);
-    s.add("verdict", std::string(gyro::to_string(results[0].stability)));
-    s.add("criterion_41", "criterion (4.1) (insufficient)", results[0].criterion_41 ? "stable" : "unstable");
+    s.add("abs_lambda_max", "max |lambda|", first->max_abs_multiplier);
+    s.add("verdict", std::string(gyro::to_string(first->stability)));
+    s.add("criterion_41", "criterion (4.1) (insufficient)", first->criterion_41 ? "stable" : "unstable");
   }
   s.add("unstable_points", "unstable points", unstable);
   s.add("unstable_points_41_stable", "unstable points that (4.1) calls stable", missed_by_41);
@@ -311,7 +331,7 @@ int run_gyrocompass(const Options& o) {
     }
   }
   if (stopped)
-    std::cerr << "gyro gyrocompass: interrupted after " << results.size() << " of " << pts.size() << " points\n";
+    std::cerr << "gyro gyrocompass: interrupted after " << done << " of " << pts.size() << " points\n";
   // a completed grid's summary has no "status" (python/src/gyrocompass.cpp reproduces its keys); an
   // interrupted one says so
   if (stopped) s.add("status", "interrupted");

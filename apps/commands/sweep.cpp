@@ -304,7 +304,7 @@ int run_sweep(const SweepOptions& o) {
   const SweepSpec& spec = *loaded;
   if (o.out.empty()) throw gyro::InvalidParameter("out", "a file path (the sweep's CSV)", "none");
   if (o.resume && o.out == "-") throw gyro::InvalidParameter("out", "a file with --resume", "'-'");
-  if (o.threads < 1) throw gyro::InvalidParameter("threads", "an integer >= 1", std::to_string(o.threads));
+  gyro::cli::require_thread_count("threads", o.threads, 1);
   const auto [k, n] = shard_of(o.shard);
   const long lo = spec.points() * (k - 1) / n, hi = spec.points() * k / n;
   const std::string banner = spec.banner() + "\n", header = header_of(spec);

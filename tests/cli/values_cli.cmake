@@ -80,3 +80,11 @@ gyro_cli_test("values: gyrocompass physical options with --mu are a conflict" 2 
               -- ${GYRO} gyrocompass --speed-kn 30 --circulation-min 4 --latitude-deg 70 --p 0.02 --mu 0.1 --out ${OUT}/x.csv)
 gyro_cli_test("values: fluid-top --omega with --omega-range is a conflict" 2 "--omega(-range)? excludes --omega"
               -- ${GYRO} fluid-top --omega 2 --omega-range 1:2:3 --out ${OUT}/x.csv)
+gyro_cli_test("values: gyrocompass --threads 5000 is refused, not a std::terminate under a memory limit" 2
+              "threads: expected an integer in 0..256 \\(0: all cores\\), got 5000"
+              -- ${GYRO} gyrocompass --threads 5000 --out ${OUT}/x.csv)
+gyro_cli_test("values: gyrocompass grids beyond 1e7 points are refused before anything is allocated" 2
+              "omega-range x mu-range: expected at most 10000000 grid points in all .*got 100000000 points"
+              -- ${GYRO} gyrocompass --omega-range 0.5:1:100000 --mu-range 0:0.3:1000 --out ${OUT}/x.csv)
+gyro_cli_test("values: sweep --threads 0 is refused by name" 2 "threads: expected an integer in 1..256, got 0"
+              -- ${GYRO} sweep --spec ${CMAKE_CURRENT_SOURCE_DIR}/../examples/sweeps/gyrocompass_atlas.toml --threads 0 --out ${OUT}/x.csv)
