@@ -20,6 +20,7 @@
 #include "cli/run_context.hpp"
 #include "gyro/errors.hpp"
 #include "gyro/ode/dop853.hpp"
+#include "gyro/ode/polled_model.hpp"
 
 namespace gyro::cli {
 
@@ -51,55 +52,17 @@ inline void throw_if_interrupted() {
   if (interrupted()) throw Interrupted();
 }
 
-/// A model whose right-hand side polls the interrupt flag and throws Interrupted: a run of it stops within a
-/// step even when its steps get tiny between two outputs (a stalled run). For every driver: the SUNDIALS ones
-/// park an exception from a callback on the compiled side and rethrow it once CVODE/ARKODE returns (no
-/// exception crosses their C frames, include/gyro/ode/detail/sundials.hpp). It forwards the model's Jacobian,
-/// first integral, projection and events, so the same arithmetic as the model's runs, bit for bit.
+/// The interrupt flag as a PolledModel's poll (gyro/ode/polled_model.hpp).
+struct InterruptPoll {
+  void operator()() const { throw_if_interrupted(); }
+};
+/// A model whose right-hand side (and Jacobian) polls the interrupt flag and throws Interrupted: a run of it,
+/// with any driver, stops within a step even when its steps stall between outputs. Bit for bit the model's
+/// arithmetic (PolledModel forwards every capability).
 template <OdeModel M>
-class InterruptibleModel {
+class InterruptibleModel : public PolledModel<M, InterruptPoll> {
  public:
-  using Scalar = typename M::Scalar;
-  using State = typename M::State;
-  static constexpr int kStateSize = M::kStateSize;
-  static constexpr int kEventCount = event_count<M>();
-  static constexpr bool kExpensiveRhs = requires { requires M::kExpensiveRhs; };
-
-  explicit InterruptibleModel(const M& model) : m_(&model) {}
-  void rhs(Scalar t, const State& x, State& dxdt) const {
-    throw_if_interrupted();
-    m_->rhs(t, x, dxdt);
-  }
-  void events(Scalar t, const State& x, Eigen::Matrix<Scalar, kEventCount, 1>& g) const
-    requires HasEvents<M>
-  {
-    m_->events(t, x, g);
-  }
-  int event_direction(int i) const
-    requires HasEvents<M>
-  {
-    return m_->event_direction(i);
-  }
-  void jacobian(Scalar t, const State& x, MatrixOf<M>& J) const
-    requires HasJacobian<M>
-  {
-    throw_if_interrupted();
-    m_->jacobian(t, x, J);
-  }
-  Scalar first_integral(Scalar t, const State& x) const
-    requires HasFirstIntegral<M>
-  {
-    return m_->first_integral(t, x);
-  }
-  void project(Scalar t, State& x) const
-    requires HasProjection<M>
-  {
-    m_->project(t, x);
-  }
-  const M& model() const { return *m_; }
-
- private:
-  const M* m_;
+  explicit InterruptibleModel(const M& model) : PolledModel<M, InterruptPoll>(model, {}) {}
 };
 
 /// DOP853 options that make a library loop interruptible: `integrate` with them (found by argument-dependent

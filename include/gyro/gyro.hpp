@@ -11,6 +11,7 @@
 #include "gyro/ode/dop853.hpp"
 #include "gyro/ode/model.hpp"
 #include "gyro/ode/piecewise.hpp"
+#include "gyro/ode/polled_model.hpp"
 #include "gyro/ode/solve.hpp"
 #include "gyro/ode/taylor.hpp"  // its kernels: gyro/generated/taylor_kernels.hpp (target gyro::taylor)
 #include "gyro/ode/taylor_ensemble.hpp"

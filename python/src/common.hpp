@@ -17,6 +17,7 @@
 #include "gyro/errors.hpp"
 #include "gyro/ode/dop853.hpp"
 #include "gyro/ode/model.hpp"
+#include "gyro/ode/polled_model.hpp"
 
 namespace gyro::py {
 
@@ -51,46 +52,16 @@ class SignalPoll {
   unsigned count_ = 0;
 };
 
-/// A model that forwards to `M` (its events too) and ticks a SignalPoll in every right-hand side (same
-/// arithmetic: the numbers are those of M itself).
+/// A model that ticks a SignalPoll in every right-hand side and is otherwise `M` (PolledModel: every capability
+/// forwarded, the same arithmetic, bit for bit).
+struct TickPoll {
+  SignalPoll* poll;
+  void operator()() const { poll->tick(); }
+};
 template <OdeModel M>
-class Polled {
+class Polled : public PolledModel<M, TickPoll> {
  public:
-  using Scalar = typename M::Scalar;
-  using State = typename M::State;
-  static constexpr int kStateSize = M::kStateSize;
-  static constexpr int kEventCount = event_count<M>();
-
-  Polled(const M& model, SignalPoll& poll) : model_(&model), poll_(&poll) {}
-  void rhs(Scalar t, const State& x, State& dx) const {
-    poll_->tick();
-    model_->rhs(t, x, dx);
-  }
-  void events(Scalar t, const State& x, Eigen::Matrix<Scalar, kEventCount, 1>& g) const
-    requires HasEvents<M>
-  {
-    model_->events(t, x, g);
-  }
-  int event_direction(int i) const
-    requires HasEvents<M>
-  {
-    return model_->event_direction(i);
-  }
-  Scalar first_integral(Scalar t, const State& x) const
-    requires HasFirstIntegral<M>
-  {
-    return model_->first_integral(t, x);
-  }
-  decltype(auto) base() const
-    requires requires(const M& m) { m.base(); }
-  {
-    return model_->base();
-  }
-  const M& model() const { return *model_; }
-
- private:
-  const M* model_;
-  SignalPoll* poll_;
+  Polled(const M& model, SignalPoll& poll) : PolledModel<M, TickPoll>(model, TickPoll{&poll}) {}
 };
 
 /// DOP853 options that make a library driver's inner integrations poll for Ctrl-C (the averaging driver's

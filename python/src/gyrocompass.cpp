@@ -51,21 +51,16 @@ struct FlaggedDop853Options : Dop853Options {
   const std::atomic<bool>* stop = nullptr;
 };
 
-template <OdeModel M>
-class Flagged {
- public:
-  using Scalar = typename M::Scalar;
-  using State = typename M::State;
-  static constexpr int kStateSize = M::kStateSize;
-  Flagged(const M& model, const std::atomic<bool>* stop) : model_(&model), stop_(stop) {}
-  void rhs(Scalar t, const State& x, State& dx) const {
-    if (stop_->load(std::memory_order_relaxed)) throw Interrupted{};
-    model_->rhs(t, x, dx);
+struct StopPoll {
+  const std::atomic<bool>* stop;
+  void operator()() const {
+    if (stop->load(std::memory_order_relaxed)) throw Interrupted{};
   }
-
- private:
-  const M* model_;
-  const std::atomic<bool>* stop_;
+};
+template <OdeModel M>
+class Flagged : public PolledModel<M, StopPoll> {
+ public:
+  Flagged(const M& model, const std::atomic<bool>* stop) : PolledModel<M, StopPoll>(model, StopPoll{stop}) {}
 };
 
 template <OdeModel M, class Observer>
