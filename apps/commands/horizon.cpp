@@ -266,8 +266,8 @@ int estimate(const Options& o) {
   std::ifstream in(o.estimate_delta);
   if (!in) throw gyro::InvalidParameter("estimate-delta", "a readable CSV file", "'" + o.estimate_delta + "'");
   const auto rec = gyro::cli::read_azimuth_record(in, o.estimate_delta);
-  gyro::validate_record(rec);  // a moving base is refused before the latitude is compared
-  // the latitude: the record's own (a `gyro horizon` CSV has it), else --latitude-deg; both must agree
+  // the latitude: the record's own (a `gyro horizon` CSV has it; estimate_imbalance checks that it is constant),
+  // else --latitude-deg; both must agree
   const std::optional<double> own = gyro::record_latitude(rec);
   if (!own && !o.latitude_given)
     throw gyro::InvalidParameter("latitude-deg", "the record's latitude (the record has no latitude_deg column)",
