@@ -59,6 +59,11 @@ class CsvWriter {
     file_.close();
   }
   long rows() const { return context_ ? captured_ : file_.records(); }
+  const std::string& path() const { return file_.path(); }
+  /// Checkpoints (cli/checkpoint.hpp): RecordFile::track_prefix, mark and resume_at.
+  void track_prefix() { file_.track_prefix(); }
+  OutputMark mark() { return file_.mark(); }
+  void resume_at(const OutputMark& m) { file_.resume_at(m); }
   std::size_t columns() const { return columns_.size(); }
 
  private:

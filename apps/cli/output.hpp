@@ -13,6 +13,7 @@
 #include <array>
 #include <cerrno>
 #include <chrono>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <exception>
@@ -52,7 +53,7 @@ inline void record_io_error(const std::string& message) {
 
 /// The options main checks as output paths before the run, in every subcommand that has them. (horizon's
 /// --nmea checks its own path and collision for now; adding it here replaces that check by this one.)
-inline constexpr std::array<std::string_view, 3> kOutputOptions = {"--out", "--marks", "--summary"};
+inline constexpr std::array<std::string_view, 4> kOutputOptions = {"--out", "--marks", "--summary", "--checkpoint"};
 
 struct OutputPath {
   std::string option;  ///< as typed, without the dashes ("out", "marks")
@@ -150,6 +151,51 @@ inline int write_all(int fd, const char* data, std::size_t size, std::size_t& wr
 
 }  // namespace detail
 
+/// FNV-1a (64 bit) of `data`, continuing from `h`: the hash a checkpoint keeps of an output's prefix.
+inline constexpr std::uint64_t kFnvOffset = 14695981039346656037ull;
+inline std::uint64_t fnv1a(std::uint64_t h, std::string_view data) {
+  for (const unsigned char c : data) h = (h ^ c) * 1099511628211ull;
+  return h;
+}
+
+/// How far an output had come at a checkpoint: its bytes (whole records), records, and the FNV-1a of those bytes.
+struct OutputMark {
+  std::uint64_t bytes = 0, records = 0, hash = kFnvOffset;
+};
+
+/// Checks that the file at `path` begins with the prefix `m` records (at least m.bytes long, those bytes hashing
+/// to m.hash). Returns "" or what differs, naming the file.
+inline std::string check_prefix(const std::string& path, const OutputMark& m) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return "'" + path + "' cannot be read: " + std::strerror(errno);
+  struct stat st {};
+  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+    ::close(fd);
+    return "'" + path + "' is not a regular file";
+  }
+  if (static_cast<std::uint64_t>(st.st_size) < m.bytes) {
+    ::close(fd);
+    return "'" + path + "' is shorter (" + std::to_string(st.st_size) + " bytes) than at the checkpoint (" +
+           std::to_string(m.bytes) + " bytes)";
+  }
+  std::uint64_t h = kFnvOffset, left = m.bytes;
+  std::vector<char> buf(1 << 16);
+  while (left > 0) {
+    const ssize_t n = ::read(fd, buf.data(), static_cast<std::size_t>(std::min<std::uint64_t>(left, buf.size())));
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      ::close(fd);
+      return "'" + path + "' cannot be read back";
+    }
+    h = fnv1a(h, std::string_view(buf.data(), static_cast<std::size_t>(n)));
+    left -= static_cast<std::uint64_t>(n);
+  }
+  ::close(fd);
+  if (h != m.hash)
+    return "'" + path + "' differs in its first " + std::to_string(m.bytes) + " bytes from what the run had written";
+  return {};
+}
+
 /// An output file of whole records (CSV rows, NMEA sentences). Not opened until its first block is written
 /// (or close()), so a run that fails before its first record leaves an existing file as it was. Records are
 /// buffered and written in blocks of whole records: the first at once, then at least once a second while records
@@ -222,6 +268,7 @@ class RecordFile {
       throw IoError(path_, "writing", err);
     }
     committed_ += written;
+    if (hashing_) hash_ = fnv1a(hash_, buffer_);
     buffer_.clear();
   }
   /// Writes what is buffered and closes the file. @throws IoError.
@@ -238,6 +285,35 @@ class RecordFile {
   }
   long records() const { return records_; }
   const std::string& path() const { return path_; }
+
+  /// Checkpoints: from now on the bytes written are hashed (call before the first record), so mark() can say
+  /// what the file holds.
+  void track_prefix() { hashing_ = true; }
+  /// Writes the buffered records and returns how far the file has come. @throws IoError.
+  OutputMark mark() {
+    flush();
+    return {committed_, static_cast<std::uint64_t>(records_), hash_};
+  }
+  /// Resuming: continues the file a checkpoint marked (check_prefix passed): it is cut back to m.bytes (the records
+  /// written after the checkpoint are written again) and appended to; the header is not written again.
+  /// @throws IoError naming the file.
+  void resume_at(const OutputMark& m) {
+    fd_ = ::open(path_.c_str(), O_WRONLY | O_CLOEXEC);
+    if (fd_ < 0) {
+      failed_ = true;
+      throw IoError(path_, "opening", errno);
+    }
+    owned_ = true;
+    if (::ftruncate(fd_, static_cast<off_t>(m.bytes)) != 0 || ::lseek(fd_, 0, SEEK_END) < 0) {
+      failed_ = true;
+      throw IoError(path_, "cutting back", errno);
+    }
+    buffer_.clear();  // the header, already in the file
+    committed_ = m.bytes;
+    records_ = static_cast<long>(m.records);
+    hash_ = m.hash;
+    hashing_ = true;
+  }
 
  private:
   void open() {
@@ -260,6 +336,8 @@ class RecordFile {
   bool owned_ = false, closed_ = false, failed_ = false;
   long records_ = 0;
   std::size_t committed_ = 0;
+  bool hashing_ = false;
+  std::uint64_t hash_ = kFnvOffset;
   int exceptions_;
   RunContext* context_;
   std::chrono::steady_clock::time_point last_flush_ = std::chrono::steady_clock::now();

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "cli/checkpoint.hpp"
 #include "cli/command.hpp"
 #include "cli/csv.hpp"
 #include "cli/run_control.hpp"
@@ -48,6 +49,7 @@ struct Options {
   int micro_cycles = 3;
   std::string curve;  // --curve: kinematic, potential or energy (empty: a run of the equations of motion)
   std::vector<const CLI::Option*> instrument;  // --P ... --Omega, which --scenario earth sets
+  gyro::cli::CheckpointOptions checkpoint;     // --checkpoint, --checkpoint-every, --resume
 };
 
 using gyro::cli::require_finite_state;
@@ -71,6 +73,10 @@ int run_curve(const Options& o, const CardanGyro<double>& gyro, const CardanInit
   if (!o.marks.empty())
     throw gyro::InvalidParameter("marks", "no --marks with --curve (a traced curve has no marked points)",
                                  "'" + o.marks + "'");
+  if (!o.checkpoint.path.empty() || !o.checkpoint.resume.empty())
+    throw gyro::InvalidParameter(o.checkpoint.path.empty() ? "resume" : "checkpoint",
+                                 "no checkpoints with --curve (a traced curve is a short run)",
+                                 "'" + (o.checkpoint.path.empty() ? o.checkpoint.resume : o.checkpoint.path) + "'");
   gyro::cli::Summary s;
   s.add("model", "cardan gyro (seed 000), traced curve");
   s.add("curve", o.curve);
@@ -168,22 +174,47 @@ int run_averaged(const Options& o, const CardanGyro<double>& gyro, const CardanI
   micro.tolerances.rtol = micro.tolerances.atol = o.micro_tol;
   micro.max_steps = o.max_steps;
   ao.micro = micro;
+  // checkpoints after each accepted macro step (the driver's state then, gyro/analysis/marked_point_averaging.hpp)
+  std::optional<gyro::cli::Checkpoint> resumed;
+  if (!o.checkpoint.resume.empty()) {
+    resumed = gyro::cli::read_checkpoint(o.checkpoint.resume, "cardan", "averaged");
+    ao.resume_from = resumed->state;
+  }
+  if (!o.checkpoint.path.empty()) ao.on_checkpoint = [](std::vector<unsigned char>) {};  // set below; validated now
   ao.validate();  // every option before any output (the outputs open at their first row)
   gyro::cli::CsvWriter csv(o.out, {"t", "alpha", "beta", "alpha_dot", "beta_dot", "first_integral_residual"});
   std::unique_ptr<gyro::cli::CsvWriter> marks;
   if (!o.marks.empty())
     marks = std::make_unique<gyro::cli::CsvWriter>(o.marks, std::vector<std::string>{"t", "alpha", "beta", "kind", "F"},
                                                    "marks");
+  std::vector<gyro::cli::CsvWriter*> outputs{&csv};
+  if (marks) outputs.push_back(marks.get());
+  if (resumed) gyro::cli::resume_outputs(o.checkpoint.resume, *resumed, outputs);
+  gyro::cli::Checkpointer checkpointer(o.checkpoint, "cardan", "averaged", outputs, resumed ? resumed->wall_seconds : 0);
   const double E0 = gyro.first_integral(0, ic.state(gyro));
+  double t_row = resumed ? resumed->t : 0;
   const auto row = [&](double t, double a, double b, double ad, double bd) {
     csv.row({t, a, b, ad, bd, gyro.first_integral(t, CardanGyro<double>::State(a, b, ad, bd)) - E0});
+    t_row = t;
   };
   // a row per macro point as the driver finds it, so an interrupted run keeps every row up to there
   ao.on_macro_point = [&](const gyro::MacroPoint& m) { row(m.t, m.alpha, m.beta, m.alpha_dot, m.beta_dot); };
+  // the last macro step's checkpoint, written when due; an interrupt inside a macro step writes it then
+  std::optional<gyro::cli::Checkpoint> pending;
+  if (checkpointer.enabled())
+    ao.on_checkpoint = [&](std::vector<unsigned char> state) {
+      pending = checkpointer.snapshot(t_row, {}, std::move(state));
+      const auto due = checkpointer.due();
+      if (due == gyro::CheckpointAction::none) return;
+      checkpointer.write(*pending);
+      pending.reset();
+      if (due == gyro::CheckpointAction::save_and_stop) throw gyro::cli::Interrupted();
+    };
   gyro::AveragingResult res;
   try {
     res = gyro::marked_point_average(gyro, ic, t_end, ao);
   } catch (const gyro::cli::Interrupted&) {
+    if (pending) checkpointer.write(*pending);
     // the marked points are sorted and written when the run completes: an interrupted run's marks CSV keeps
     // its header
     csv.close();
@@ -195,6 +226,8 @@ int run_averaged(const Options& o, const CardanGyro<double>& gyro, const CardanI
     s.add("driver", "averaged (" + o.macro + " macro step; micro: dop853)");
     s.add("t_end [s]", t_end);
     s.add("rows written", csv.rows());
+    if (resumed) s.add("resumed at t [s]", resumed->t);
+    if (checkpointer.enabled()) s.add("checkpoints written", checkpointer.written());
     return gyro::cli::finish_run("cardan", s, true, o.summary);
   }
   const auto& f = res.final_point;
@@ -230,7 +263,9 @@ int run_averaged(const Options& o, const CardanGyro<double>& gyro, const CardanI
   s.add("nutation cycles skipped", res.skipped_cycles);
   s.add("fallback", res.fallback.empty() ? "none" : res.fallback);
   s.add("rows written", csv.rows());
-  s.add("wall time [s]", res.wall_seconds);
+  if (resumed) s.add("resumed at t [s]", resumed->t);
+  if (checkpointer.enabled()) s.add("checkpoints written", checkpointer.written());
+  s.add("wall time [s]", res.wall_seconds + (resumed ? resumed->wall_seconds : 0));
   return gyro::cli::finish_run("cardan", s, false, o.summary);
 }
 
@@ -278,6 +313,9 @@ int run(const Options& o) {
   tol.rtol = o.rtol;
   tol.atol = o.atol;
   tol.validate(4);
+  std::vector<gyro::cli::OutputPath> csvs{{"out", o.out}};
+  if (!o.marks.empty()) csvs.push_back({"marks", o.marks});
+  gyro::cli::validate_checkpoint_options(o.checkpoint, csvs);
   if (!o.curve.empty()) return run_curve(o, gyro, ic, tol);
   if (o.driver == "averaged") return run_averaged(o, gyro, ic, t_end);
   // auto: the Taylor driver, the fastest for this model at the tolerances it is run at (bench/nutation_throughput,
@@ -287,6 +325,12 @@ int run(const Options& o) {
   if (driver == "taylor" && !o.marks.empty())
     throw gyro::InvalidParameter("driver", "not taylor with --marks (the marked-point events have no Taylor kernel)",
                                  "'taylor'");
+  const bool checkpointing = !o.checkpoint.path.empty() || !o.checkpoint.resume.empty();
+  if (checkpointing && driver != "taylor" && driver != "dop853")
+    throw gyro::InvalidParameter("driver",
+                                 "taylor, dop853 or averaged with --checkpoint or --resume (a SUNDIALS driver's saved "
+                                 "state replays its run from the start)",
+                                 "'" + driver + "'");
   gyro::TaylorOptions topt;
   gyro::cli::DriverOptions dopt;
   if (driver == "taylor") {
@@ -303,16 +347,46 @@ int run(const Options& o) {
     }, dopt);
   }
 
+  // a checkpoint holds the run's driver, its options (checked on --resume) and these figures of the summary
+  const std::string run_kind = "direct " + driver;
+  std::optional<gyro::cli::Checkpoint> resumed;
+  if (!o.checkpoint.resume.empty()) resumed = gyro::cli::read_checkpoint(o.checkpoint.resume, "cardan", run_kind);
+  constexpr std::size_t kFigures = 7;  // n_first, n_second, t_last, x_last
+  if (resumed && resumed->figures.size() != kFigures)
+    throw gyro::InvalidParameter("resume", "a checkpoint of this run", "'" + o.checkpoint.resume + "' (corrupt figures)");
+
   const double E0 = gyro.first_integral(0, x0);
   gyro::cli::CsvWriter csv(o.out, {"t", "alpha", "beta", "alpha_dot", "beta_dot", "first_integral_residual"});
   std::unique_ptr<gyro::cli::CsvWriter> marks;
   if (!o.marks.empty())
     marks = std::make_unique<gyro::cli::CsvWriter>(o.marks, std::vector<std::string>{"t", "alpha", "beta", "kind", "F"},
                                                    "marks");
+  std::vector<gyro::cli::CsvWriter*> outputs{&csv};
+  if (marks) outputs.push_back(marks.get());
+  if (resumed) gyro::cli::resume_outputs(o.checkpoint.resume, *resumed, outputs);
+  gyro::cli::Checkpointer checkpointer(o.checkpoint, "cardan", run_kind, outputs, resumed ? resumed->wall_seconds : 0);
   gyro::cli::Progress progress(0, t_end);
   long n_first = 0, n_second = 0;
   double t_last = 0;
   CardanGyro<double>::State x_last = x0;
+  if (resumed) {
+    const auto& f = resumed->figures;
+    n_first = static_cast<long>(f[0]), n_second = static_cast<long>(f[1]), t_last = f[2];
+    x_last = CardanGyro<double>::State(f[3], f[4], f[5], f[6]);
+  }
+  // checkpoints between two steps (gyro/ode/schedule.hpp); an interrupt then stops the run at the next one
+  gyro::ScheduleCheckpoints sched;
+  if (resumed) sched.resume = resumed->state;
+  double t_boundary = 0;
+  sched.due = [&](double t) {
+    t_boundary = t;
+    return checkpointer.due();
+  };
+  sched.save = [&](std::vector<unsigned char> state) {
+    checkpointer.write(t_boundary,
+                       {double(n_first), double(n_second), t_last, x_last[0], x_last[1], x_last[2], x_last[3]},
+                       std::move(state));
+  };
   auto observer = gyro::observe(
       [&](double t, const CardanGyro<double>::State& x) {
         require_finite_state(t, x);
@@ -320,7 +394,7 @@ int run(const Options& o) {
         t_last = t;
         x_last = x;
         progress.update(t);
-        return !gyro::cli::interrupted();
+        return checkpointing || !gyro::cli::interrupted();  // checkpointing: stopped between two steps
       },
       [&](const gyro::Event<double, 4>& e) {
         const auto m = gyro::to_marked_point(gyro, e);
@@ -334,7 +408,32 @@ int run(const Options& o) {
     // every driver polls the interrupt flag: DOP853 and the SUNDIALS drivers at every right-hand side (a run
     // whose steps stall between outputs stops too; InterruptibleModel, bit for bit the model's arithmetic),
     // the Taylor driver at every step (its kernel is generated from the model itself)
-    if (driver == "taylor") {
+    // a non-owning pointer: the gyro outlives the run
+    const auto shared = std::shared_ptr<const CardanGyro<double>>(std::shared_ptr<const CardanGyro<double>>(), &gyro);
+    if (checkpointing) {
+      // integrate_taylor's and integrate_dop853's loop, checkpointed between steps; the interrupt is polled there
+      const gyro::detail::Stopwatch clock;
+      const auto run_loop = [&](auto& in) {
+        if (!resumed) {
+          in.reset(0.0, x0);
+          in.set_stop_time(t_end);
+        }
+        return gyro::detail::run_schedule(in, 0.0, x0, t_end, observer, gyro::OutputSchedule::uniform(dt_out), false, clock,
+                                          {}, &sched);
+      };
+      if (driver == "taylor") {
+        gyro::TaylorIntegrator<CardanGyro<double>> in(shared, topt);
+        res = run_loop(in);
+      } else if (marks) {
+        const auto model = gyro::marked_point_events(gyro);
+        gyro::Dop853Integrator<std::decay_t<decltype(model)>> in(model, std::get<gyro::Dop853Options>(dopt));
+        res = run_loop(in);
+      } else {
+        gyro::Dop853Integrator<CardanGyro<double>> in(shared, std::get<gyro::Dop853Options>(dopt));
+        res = run_loop(in);
+      }
+      res.stats.wall_seconds = checkpointer.wall_seconds();
+    } else if (driver == "taylor") {
       // integrate_taylor's loop over an integrator that polls the interrupt flag at every step
       struct InterruptibleTaylor : gyro::TaylorIntegrator<CardanGyro<double>> {
         using TaylorIntegrator::TaylorIntegrator;
@@ -344,8 +443,7 @@ int run(const Options& o) {
         }
       };
       const gyro::detail::Stopwatch clock;
-      InterruptibleTaylor in(std::shared_ptr<const CardanGyro<double>>(std::shared_ptr<const CardanGyro<double>>(), &gyro),
-                             topt);
+      InterruptibleTaylor in(shared, topt);
       in.reset(0.0, x0);
       in.set_stop_time(t_end);
       res = gyro::detail::run_schedule(in, 0.0, x0, t_end, observer, topt.output, false, clock);
@@ -393,6 +491,8 @@ int run(const Options& o) {
     s.add("marked points, second kind", n_second);
   }
   s.add("rows written", csv.rows());
+  if (resumed) s.add("resumed at t [s]", resumed->t);
+  if (!o.checkpoint.path.empty()) s.add("checkpoints written", checkpointer.written());
   s.add("wall time [s]", res.stats.wall_seconds);
   const bool stopped = res.termination != gyro::Termination::reached_end;
   std::cerr << (stopped ? "gyro cardan: interrupted at t = " + std::to_string(res.t) + " s\n" : "");
@@ -446,6 +546,7 @@ const bool registered = gyro::cli::register_command(
        sub.add_option("--out", o->out, "trajectory CSV (- = stdout)")->capture_default_str();
        sub.add_option("--marks", o->marks, "marked points CSV: t,alpha,beta,kind,F (kind 1: min of F, 2: max)");
        sub.add_option("--summary", o->summary, "write the summary as JSON");
+       gyro::cli::add_checkpoint_options(sub, o->checkpoint);
        sub.add_option("--curve", o->curve,
                       "write a traced curve instead of a run: kinematic (Phi = Phi0, with t), potential (F = F0 "
                       "with the schedule D = cos beta + mu p/2, with t) or energy (K = 0, no t); CSV "

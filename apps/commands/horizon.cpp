@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "cli/azimuth_record.hpp"
+#include "cli/checkpoint.hpp"
 #include "cli/command.hpp"
 #include "cli/csv.hpp"
 #include "cli/nmea.hpp"
@@ -61,6 +62,7 @@ struct Options {
   std::string helm;              // a schedule of helm commands (CSV t,speed,course_deg); empty: none
   double helm_smoothing = 60;    // [s]
   bool t_end_given = false;
+  gyro::cli::CheckpointOptions checkpoint;  // --checkpoint, --checkpoint-every, --resume
 };
 
 /// The helm commands of --helm FILE: a CSV whose header names t [s], speed [m/s] and course_deg, one command a row.
@@ -330,6 +332,11 @@ int run(Options o) {
     throw gyro::InvalidParameter("tilt0-arcmin", "0 with --start steady", gyro::detail::format_value(o.tilt0_arcmin));
 
   const OutputPlan plan = output_plan(o);
+  gyro::cli::validate_checkpoint_options(o.checkpoint, {{"out", o.out}});
+  const bool checkpointing = !o.checkpoint.path.empty() || !o.checkpoint.resume.empty();
+  if (checkpointing && !o.nmea.empty())
+    throw gyro::InvalidParameter("nmea", "no NMEA output with --checkpoint or --resume (sentences sent cannot be taken back)",
+                                 "'" + o.nmea + "'");
 
   const gyro::EarthParameters E = earth_model(o);
   TrackReport track;
@@ -359,6 +366,34 @@ int run(Options o) {
   hopt.dt_out = plan.dt;
   hopt.rtol = o.rtol;
   const auto wall0 = std::chrono::steady_clock::now();
+  // a checkpoint holds the options (checked on --resume) and the summary's running figures
+  std::optional<gyro::cli::Checkpoint> resumed;
+  if (!o.checkpoint.resume.empty()) resumed = gyro::cli::read_checkpoint(o.checkpoint.resume, "horizon", "dop853");
+  const auto figures = [&] {
+    return std::vector<double>{t_last, max_tilt, max_az, max_norm, max_hr, max_heading_error, max_corrected,
+                               last_heading.indicated, last_heading.true_heading, last_heading.error,
+                               last_heading.speed_error, last_heading.compass_north_azimuth};
+  };
+  if (resumed) {
+    const auto& f = resumed->figures;
+    if (f.size() != figures().size())
+      throw gyro::InvalidParameter("resume", "a checkpoint of this run", "'" + o.checkpoint.resume + "' (corrupt figures)");
+    t_last = f[0], max_tilt = f[1], max_az = f[2], max_norm = f[3], max_hr = f[4], max_heading_error = f[5];
+    max_corrected = f[6];
+    last_heading = {f[7], f[8], f[9], f[10], f[11]};
+    gyro::cli::resume_outputs(o.checkpoint.resume, *resumed, {&csv});
+  }
+  gyro::cli::Checkpointer checkpointer(o.checkpoint, "horizon", "dop853", {&csv}, resumed ? resumed->wall_seconds : 0);
+  gyro::ScheduleCheckpoints sched;
+  if (resumed) sched.resume = resumed->state;
+  double t_boundary = 0;
+  sched.due = [&](double t) {
+    t_boundary = t;
+    return checkpointer.due();
+  };
+  sched.save = [&](std::vector<unsigned char> state) { checkpointer.write(t_boundary, figures(), std::move(state)); };
+  // checkpointing: an interrupt stops the run at the next step boundary (a checkpoint), not at an output
+  const auto go_on = [&] { return checkpointing || !gyro::cli::interrupted(); };
   try {
     gyro::integrate_horizon(
         compass, 0, x0, o.t_end,
@@ -381,7 +416,7 @@ int run(Options o) {
           }
           if (!((on_grid && k % plan.csv_every == 0) || t == o.t_end)) {
             progress.update(t);
-            return !gyro::cli::interrupted();
+            return go_on();
           }
           const auto ob = gyro::horizon_observables(b, x);
           const auto [m_norm, m_hr] = compass.monitors(x);
@@ -397,9 +432,9 @@ int run(Options o) {
           max_norm = std::max(max_norm, std::abs(m_norm));
           max_hr = std::max(max_hr, std::abs(m_hr));
           progress.update(t);
-          return !gyro::cli::interrupted();
+          return go_on();
         },
-        hopt);
+        hopt, checkpointing ? &sched : nullptr);
   } catch (const gyro::SolverError&) {
     progress.finish();
     if (nmea) nmea->flush();
@@ -409,7 +444,8 @@ int run(Options o) {
   progress.finish();
   csv.close();  // checked before the summary: an I/O error is exit 4, never a "completed" summary
   if (nmea) nmea->close();
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  const double wall = checkpointing ? checkpointer.wall_seconds()
+                                    : std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   const bool stopped = gyro::cli::interrupted() && t_last < o.t_end;
 
   const double phi = deg(o.latitude_deg);
@@ -453,6 +489,8 @@ int run(Options o) {
     s.add("nmea sentences written", nmea->sentences());
     if (nmea->udp()) s.add("nmea datagrams refused", nmea->refused());
   }
+  if (resumed) s.add("resumed at t [s]", resumed->t);
+  if (!o.checkpoint.path.empty()) s.add("checkpoints written", checkpointer.written());
   s.add("wall time [s]", wall);
   if (stopped) std::cerr << "gyro horizon: interrupted at t = " << t_last << " s\n";
   return gyro::cli::finish_run("horizon", s, stopped, o.summary);
@@ -505,6 +543,7 @@ const bool registered = gyro::cli::register_command(
                       "CSV t,tilt_n,tilt_e,azimuth_error,...,indicated_heading_deg,... [s, rad, deg] (- = stdout)")
            ->capture_default_str();
        sub.add_option("--summary", o->summary, "write the summary as JSON");
+       gyro::cli::add_checkpoint_options(sub, o->checkpoint);
        sub.add_option("--nmea", o->nmea,
                       "write NMEA 0183 $HEHDT, $HETHS (mode S) and $HEROT of the indicated heading to FILE (- = stdout, "
                       "then --out must be a file) or to udp://A.B.C.D:PORT, a datagram per sentence");

@@ -205,6 +205,120 @@ TEST_CASE("the Taylor driver agrees with long-double DOP853 on the Cardan gyro",
   CHECK(std::abs(g.first_integral(0, rd.x) - e0) < 1e-12 * double(rd.stats.steps) * std::abs(e0) * 10);
 }
 
+TEST_CASE("the Taylor integrator's save and restore continue bit for bit", "[ode][taylor][save]") {
+  gyro::CardanParameters p;
+  p.Omega = 100, p.a = 0.05;
+  const gyro::CardanGyro<double> g(p);
+  using G = gyro::CardanGyro<double>;
+  const auto x0 = gyro::CardanInitial::released(0.3, 0.2).state(g);
+  TaylorOptions o;
+  o.tolerances.rtol = o.tolerances.atol = 1e-12;
+  TaylorIntegrator<G> in(g, o);
+  in.reset(0.0, x0);
+  in.set_stop_time(4.0);
+  const auto x_mid = in.advance_to(1.234);
+  const auto bytes = in.save();
+  const auto straight = in.advance_to(4.0);
+  const auto steps = in.stats().steps;
+
+  TaylorIntegrator<G> other(g, o);
+  other.reset(0.0, G::State::Zero());
+  other.restore(bytes);
+  CHECK(other.dense(1.234) == x_mid);  // the last step's Taylor polynomial came along
+  CHECK(other.advance_to(4.0) == straight);
+  CHECK(other.stats().steps == steps);
+  CHECK(other.time() == in.time());
+
+  auto bad = bytes;
+  bad[0] = 'x';
+  CHECK_THROWS_WITH(other.restore(bad), Contains("saved state"));
+  bad = bytes;
+  bad.pop_back();
+  CHECK_THROWS_WITH(other.restore(bad), Contains("truncated"));
+  CHECK(other.time() == in.time());  // a refused restore changes nothing
+  using M = gyro::test::Oscillator<double>;
+  TaylorIntegrator<M> osc(M{}, o);
+  CHECK_THROWS_WITH(osc.restore(bytes), Contains("saved state"));
+
+  // the events of the last step come along too
+  osc.reset(0.0, M::State(0, 1));
+  osc.set_stop_time(10.0);
+  while (osc.events().empty()) osc.step();
+  TaylorIntegrator<M> osc2(M{}, o);
+  osc2.reset(0.0, M::State(1, 1));
+  osc2.restore(osc.save());
+  REQUIRE(osc2.events().size() == osc.events().size());
+  CHECK(osc2.events()[0].t == osc.events()[0].t);
+  CHECK(osc2.events()[0].x == osc.events()[0].x);
+  CHECK(osc2.advance_to(10.0) == osc.advance_to(10.0));
+}
+
+namespace {
+/// A run_schedule loop of `Integrator` over the Cardan gyro with uniform outputs, checkpointed at every 7th step
+/// boundary and stopped at the 40th, then a second loop resumed from the last checkpoint: the outputs of the two,
+/// one after the other, must be an uninterrupted run's.
+template <class Integrator, class Options>
+void check_resumed_schedule(const Options& o) {
+  gyro::CardanParameters p;
+  p.Omega = 100, p.a = 0.05;
+  using G = gyro::CardanGyro<double>;
+  const G g(p);
+  const auto x0 = gyro::CardanInitial::released(0.3, 0.2).state(g);
+  const double t_end = 6;
+  const auto run = [&](const gyro::ScheduleCheckpoints* cp, std::vector<std::pair<double, G::State>>& out) {
+    Integrator in(g, o);
+    in.reset(0.0, x0);
+    in.set_stop_time(t_end);
+    auto obs = [&](double t, const G::State& x) { out.emplace_back(t, x); };
+    const gyro::detail::Stopwatch clock;
+    return gyro::detail::run_schedule(in, 0.0, x0, t_end, obs, o.output, false, clock, {}, cp);
+  };
+  std::vector<std::pair<double, G::State>> straight, resumed;
+  const auto ref = run(nullptr, straight);
+  std::vector<unsigned char> saved;
+  long boundary = 0, saves = 0;
+  gyro::ScheduleCheckpoints cp;
+  cp.due = [&](double) {
+    ++boundary;
+    if (boundary == 40) return gyro::CheckpointAction::save_and_stop;
+    return boundary % 7 == 0 ? gyro::CheckpointAction::save : gyro::CheckpointAction::none;
+  };
+  cp.save = [&](std::vector<unsigned char> b) { saved = std::move(b), ++saves; };
+  const auto first = run(&cp, resumed);
+  REQUIRE(first.termination == gyro::Termination::observer_stop);
+  CHECK(saves == 6);
+  CHECK(first.stats.steps == 40);
+  gyro::ScheduleCheckpoints again;
+  again.resume = saved;
+  const auto second = run(&again, resumed);
+  CHECK(second.termination == gyro::Termination::reached_end);
+  CHECK(second.stats.steps == ref.stats.steps);  // the restored statistics count the whole run
+  CHECK(second.x == ref.x);
+  REQUIRE(resumed.size() == straight.size());
+  for (std::size_t k = 0; k < straight.size(); ++k) {
+    CHECK(resumed[k].first == straight[k].first);
+    CHECK(resumed[k].second == straight[k].second);
+  }
+  again.resume[0] = 'x';
+  std::vector<std::pair<double, G::State>> none;
+  CHECK_THROWS_WITH(run(&again, none), Contains("saved state"));
+}
+}  // namespace
+
+TEST_CASE("a run_schedule loop resumed from a checkpoint continues bit for bit (Taylor, DOP853)",
+          "[ode][taylor][save]") {
+  // the outputs of a run stopped at a checkpoint and resumed from it are those of the uninterrupted run, exactly:
+  // the checkpoint is a boundary between steps and the integrators' state is restored bit for bit
+  TaylorOptions t;
+  t.tolerances.rtol = t.tolerances.atol = 1e-12;
+  t.output = gyro::OutputSchedule::uniform(0.01);
+  check_resumed_schedule<TaylorIntegrator<gyro::CardanGyro<double>>>(t);
+  gyro::Dop853Options d;
+  d.tolerances.rtol = d.tolerances.atol = 1e-12;
+  d.output = gyro::OutputSchedule::uniform(0.01);
+  check_resumed_schedule<gyro::Dop853Integrator<gyro::CardanGyro<double>>>(d);
+}
+
 TEST_CASE("the Taylor driver rejects bad options with the value as given", "[ode][taylor][errors]") {
   using M = gyro::test::Oscillator<double>;
   TaylorOptions o;

@@ -20,11 +20,18 @@
 ///   estimate (the user gives `macro_tol`); a stage outside G_ω⁺ returns NaN, which makes the driver
 ///   reject and shrink the step — the "halve" of the paper done by the controller.
 /// Near t_end both methods hand over to a direct integration, so the final first-kind point is a real one.
+///
+/// Checkpoints (adaptive method): after each accepted macro step `on_checkpoint` gets the driver's complete state
+/// (the macro integrator's save(), the branch reference of α, the result so far); a run given it as `resume_from`
+/// recomputes the short start (the first marked point, the return section: the same numbers), restores the state
+/// and continues with the very macro steps the saving run took next, bit for bit.
 
 #include <Eigen/Dense>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <functional>
 #include <limits>
 #include <memory>
@@ -77,6 +84,12 @@ struct BasicAveragingOptions {
   /// Called with each point of the marked trajectory as it is appended to AveragingResult::macro_points, so a
   /// caller can stream them (and keep them when an exception, e.g. an interrupt, ends the run early) [none]
   std::function<void(const MacroPoint&)> on_macro_point;
+  /// Adaptive method: called after each accepted macro step, once its point went to on_macro_point, with the
+  /// driver's complete state then (see the file comment) [none]
+  std::function<void(std::vector<unsigned char>)> on_checkpoint;
+  /// Adaptive method: a state on_checkpoint gave, for the same gyro, start, t_end and options: the run continues
+  /// from there (the points up to it are not reported again) [empty: a fresh run]
+  std::vector<unsigned char> resume_from;
 
   /// rtol = atol of the default micro-integrator: the marked points drift by ~μ × the nutation amplitude
   /// per cycle, and the drift is fitted from a few cycles, so the micro-integrations must be much tighter
@@ -96,6 +109,8 @@ struct BasicAveragingOptions {
     if (fit_degree < 1 || fit_degree > micro_cycles)
       throw InvalidParameter("fit_degree", "1..micro-cycles", std::to_string(fit_degree));
     detail::require_positive("handover_periods", handover_periods);
+    if ((on_checkpoint || !resume_from.empty()) && macro != Macro::adaptive)
+      throw InvalidParameter("macro", "adaptive with checkpoints (the paper's method has none)", "paper");
   }
 };
 
@@ -103,7 +118,8 @@ struct BasicAveragingOptions {
 using AveragingOptions = BasicAveragingOptions<>;
 
 struct AveragingResult {
-  /// the marked trajectory of the first kind (macro steps); after a fallback in mid-run, the points before it
+  /// the marked trajectory of the first kind (macro steps); after a fallback in mid-run, the points before it;
+  /// in a resumed run, the checkpoint's last point and those after it
   std::vector<MacroPoint> macro_points;
   std::vector<MarkedPoint<double>> first_kind;   ///< first-kind points met in direct/micro integrations
   std::vector<MarkedPoint<double>> second_kind;  ///< second-kind points met in direct/micro integrations
@@ -319,6 +335,8 @@ class MarkedPointFlow {
   void set_alpha_reference(double a) { alpha_ref_ = a; }
   /// The cycles and strip width of the micro-integrations the right-hand side ran so far.
   const MicroTally& tally() const { return tally_; }
+  /// A resumed run's tally so far (checkpoints).
+  void set_tally(const MicroTally& t) { tally_ = t; }
 
  private:
   const MarkedPointStepper<Options>& st_;
@@ -345,6 +363,73 @@ struct AddTallyOnExit {
   ~AddTallyOnExit() { flow.tally().add_to(res); }
 };
 
+/// The adaptive driver's state between two macro steps, as bytes (the conventions of Dop853Integrator::save).
+struct AveragingCheckpoint {
+  static constexpr char kMagic[8] = {'g', 'y', 'r', 'o', 'A', 'V', 'G', '1'};
+  std::vector<unsigned char> macro;  ///< the macro integrator's save()
+  double alpha_ref = 0;
+  MicroTally flow_tally;
+  long micro_cycles = 0;
+  double strip_width = 0;
+  std::optional<double> return_time;
+  std::vector<MarkedPoint<double>> first_kind, second_kind;
+  std::vector<MacroPoint> macro_points;  ///< the last one only (the points are the caller's, on_macro_point)
+
+  std::vector<unsigned char> bytes() const {
+    std::vector<unsigned char> out(kMagic, kMagic + sizeof kMagic);
+    const auto put = [&](const void* p, std::size_t n) {
+      const auto* c = static_cast<const unsigned char*>(p);
+      out.insert(out.end(), c, c + n);
+    };
+    const auto vec = [&](const auto& v) {
+      const std::uint64_t n = v.size();
+      put(&n, sizeof n);
+      put(v.data(), n * sizeof(v[0]));
+    };
+    vec(macro);
+    put(&alpha_ref, sizeof alpha_ref);
+    put(&flow_tally, sizeof flow_tally);
+    put(&micro_cycles, sizeof micro_cycles);
+    put(&strip_width, sizeof strip_width);
+    const double rt[2] = {return_time ? 1.0 : 0.0, return_time.value_or(0)};
+    put(rt, sizeof rt);
+    vec(first_kind), vec(second_kind), vec(macro_points);
+    return out;
+  }
+  /// @throws InvalidParameter for bytes that bytes() did not write.
+  static AveragingCheckpoint from(const std::vector<unsigned char>& b) {
+    const auto bad = [](const char* why) { return InvalidParameter("saved state", "an averaging checkpoint", why); };
+    std::size_t at = 0;
+    const auto get = [&](void* p, std::size_t n) {
+      if (n > b.size() - at) throw bad("a truncated buffer");
+      std::memcpy(p, b.data() + at, n);
+      at += n;
+    };
+    const auto vec = [&](auto& v) {
+      std::uint64_t n = 0;
+      get(&n, sizeof n);
+      if (n > (b.size() - at) / sizeof(v[0])) throw bad("a truncated buffer");
+      v.resize(static_cast<std::size_t>(n));
+      get(v.data(), v.size() * sizeof(v[0]));
+    };
+    char magic[sizeof kMagic];
+    get(magic, sizeof magic);
+    if (std::memcmp(magic, kMagic, sizeof magic) != 0) throw bad("other bytes");
+    AveragingCheckpoint c;
+    vec(c.macro);
+    get(&c.alpha_ref, sizeof c.alpha_ref);
+    get(&c.flow_tally, sizeof c.flow_tally);
+    get(&c.micro_cycles, sizeof c.micro_cycles);
+    get(&c.strip_width, sizeof c.strip_width);
+    double rt[2];
+    get(rt, sizeof rt);
+    if (rt[0] != 0) c.return_time = rt[1];
+    vec(c.first_kind), vec(c.second_kind), vec(c.macro_points);
+    if (at != b.size()) throw bad("trailing bytes");
+    return c;
+  }
+};
+
 }  // namespace detail
 
 /// Follows the first-kind marked points of the Cardan gyro from `ic` to t_end (see the file comment).
@@ -360,9 +445,12 @@ AveragingResult marked_point_average(const CardanGyro<double>& g, const CardanIn
   detail::require_positive("t-end", t_end);
   const auto clock0 = std::chrono::steady_clock::now();
   AveragingResult res;
+  // resuming: the state to continue from; the start is recomputed (the same numbers), its points not reported again
+  std::optional<detail::AveragingCheckpoint> resume;
+  if (!opt.resume_from.empty()) resume = detail::AveragingCheckpoint::from(opt.resume_from);
   const auto append = [&](const MacroPoint& m) {
     res.macro_points.push_back(m);
-    if (opt.on_macro_point) opt.on_macro_point(m);
+    if (opt.on_macro_point && !resume) opt.on_macro_point(m);
   };
   const detail::MarkedPointStepper<Options> st(g, ic, opt);
   // a micro-integration of the driver's own: its cycles and strip width count, its marked points with `record`
@@ -388,6 +476,7 @@ AveragingResult marked_point_average(const CardanGyro<double>& g, const CardanIn
     integrate(marked_point_events(g), 0.0, x0, std::min(t_end, 3 * T), obs, opt.micro);
   }
   const auto direct = [&](double t0, const CardanGyro<double>::State& x, std::string reason) {
+    if (resume) throw InvalidParameter("saved state", "a checkpoint of this run", "one its macro steps never reach");
     // the direct part: from (t0, x) to t_end, recording marked points; the last first-kind one is final
     if (!reason.empty()) res.fallback = std::move(reason);
     res.final_point = {t0, x[0], x[1], x[2], x[3], MarkKind::first, g.F(x[0], x[1])};
@@ -562,6 +651,17 @@ AveragingResult marked_point_average(const CardanGyro<double>& g, const CardanIn
           append({y[2], p[0], p[1], x[2], x[3]});
         };
         flow.set_alpha_reference(alpha_ref);  // y0 is the first marked point, already appended
+        if (resume) {
+          in.restore(resume->macro);
+          alpha_ref = resume->alpha_ref;
+          flow.set_alpha_reference(alpha_ref);
+          flow.set_tally(resume->flow_tally);
+          res.micro_cycles = resume->micro_cycles, res.strip_width = resume->strip_width;
+          res.return_time = resume->return_time;
+          res.first_kind = resume->first_kind, res.second_kind = resume->second_kind;
+          res.macro_points = resume->macro_points;
+          resume.reset();  // from here on, points are reported
+        }
         double k = k_max;  // where the flow stops: the handover event, else k_max
         Eigen::Vector3d y = y0;
         bool handover = false;
@@ -573,7 +673,14 @@ AveragingResult marked_point_average(const CardanGyro<double>& g, const CardanIn
             }
             if (!res.return_time && e.x[2] - first->t > 0.25 * g.return_time()) res.return_time = e.x[2];
           }
-          if (!handover) macro_point(in.state());
+          if (!handover) {
+            macro_point(in.state());
+            if (opt.on_checkpoint)
+              opt.on_checkpoint(detail::AveragingCheckpoint{in.save(), alpha_ref, flow.tally(), res.micro_cycles,
+                                                            res.strip_width, res.return_time, res.first_kind,
+                                                            res.second_kind, {res.macro_points.back()}}
+                                    .bytes());
+          }
         }
         if (!handover) k = in.time(), y = in.state();
         res.macro_steps = in.stats().steps;

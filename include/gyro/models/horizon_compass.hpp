@@ -219,11 +219,13 @@ struct HorizonIntegrationOptions {
 /// Integrates a compass (any OdeModel whose base() is a BaseTrajectory) from (t0, x0) to t_end with DOP853,
 /// restarting at the trajectory's breakpoints (integrate_piecewise), calling observer(t, x) at t0 + k dt_out
 /// and t_end. The observer may return false to stop. Returns the number of outputs written.
-/// The tolerances are scaled to the state: H is of order a·m·R·|ṙ1|, r is a unit vector.
+/// The tolerances are scaled to the state: H is of order a·m·R·|ṙ1|, r is a unit vector. `checkpoints`: see
+/// integrate_piecewise (x0 is still the start of the run when it resumes one).
 /// @throws InvalidParameter for bad options or a trajectory not defined up to t_end.
 template <class Model, class Observer>
 long integrate_horizon(const Model& model, double t0, const typename Model::State& x0, double t_end,
-                       Observer&& observer, const HorizonIntegrationOptions& opt = {}) {
+                       Observer&& observer, const HorizonIntegrationOptions& opt = {},
+                       const ScheduleCheckpoints* checkpoints = nullptr) {
   using Base = std::decay_t<decltype(model.base())>;
   detail::validate_span(t0, x0, t_end);  // before the trajectory is asked about t_end
   if constexpr (HasSpanCheck<Base>) model.base().check_span(t_end);
@@ -237,7 +239,8 @@ long integrate_horizon(const Model& model, double t0, const typename Model::Stat
   dop.tolerances.atol_vector = {opt.rtol * hscale, opt.rtol * hscale, opt.rtol * hscale, opt.rtol, opt.rtol, opt.rtol};
   dop.max_steps = opt.max_steps;
   using S = typename Model::Scalar;
-  return integrate_piecewise(model, S(t0), x0, S(t_end), opt.dt_out, std::forward<Observer>(observer), dop, bps);
+  return integrate_piecewise(model, S(t0), x0, S(t_end), opt.dt_out, std::forward<Observer>(observer), dop, bps,
+                             checkpoints);
 }
 
 }  // namespace gyro

@@ -27,12 +27,13 @@ namespace gyro {
 /// run; its output schedule is set here), never stepping across a time in `breakpoints` (ascending; those
 /// outside (t0, t_end) are ignored), and calls observer(t, x) at t0, at t0 + k·dt (k = 1, 2, ..., the times
 /// computed from k, not accumulated; from the dense output, or the state where a step ends on them) and at
-/// t_end. The observer may return false to stop. Returns the number of observer calls.
+/// t_end. The observer may return false to stop. Returns the number of observer calls. With `checkpoints`, the run
+/// is checkpointed between steps or resumed from a checkpoint (ScheduleCheckpoints, gyro/ode/schedule.hpp).
 /// @throws InvalidParameter for a bad span, dt_out, breakpoints or options; SolverError when a step fails.
 template <OdeModel M, class Observer>
 long integrate_piecewise(const M& model, typename M::Scalar t0, const typename M::State& x0, typename M::Scalar t_end,
                          double dt, Observer&& observer, Dop853Options opt,
-                         std::span<const double> breakpoints = {}) {
+                         std::span<const double> breakpoints = {}, const ScheduleCheckpoints* checkpoints = nullptr) {
   using S = typename M::Scalar;
   detail::validate_span(t0, x0, t_end);
   detail::require_positive("dt_out", dt);
@@ -49,7 +50,7 @@ long integrate_piecewise(const M& model, typename M::Scalar t0, const typename M
     ++outputs;
     return detail::notify_sample(observer, t, x);
   };
-  detail::run_schedule(in, t0, x0, t_end, counted, opt.output, false, clock, breakpoints);
+  detail::run_schedule(in, t0, x0, t_end, counted, opt.output, false, clock, breakpoints, checkpoints);
   return outputs;
 }
 

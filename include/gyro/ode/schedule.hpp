@@ -8,14 +8,40 @@
 /// uniform outputs before them; every_step output reports every `every`-th accepted step; the end time is always
 /// reported. Breakpoints (times where the right-hand side is not smooth) are stop times: the integrator steps
 /// exactly onto each and restarts there (set_state), so no step and no dense output spans one.
+/// Checkpoints (ScheduleCheckpoints): at each step boundary the loop's complete state can be saved, and a loop
+/// given such bytes continues from them bit for bit (integrators with save()/restore(): DOP853, Taylor).
 
 #include <algorithm>
+#include <cstdint>
+#include <cstring>
+#include <functional>
 #include <limits>
 #include <span>
 #include <type_traits>
+#include <vector>
 
 #include "gyro/errors.hpp"
 #include "gyro/ode/solve.hpp"
+
+namespace gyro {
+
+/// What a checkpoint asks at a step boundary of run_schedule.
+enum class CheckpointAction { none, save, save_and_stop };
+
+/// Checkpoints of a run_schedule loop (the CLI's --checkpoint/--resume). At every step boundary (every output and
+/// event of the step reported) `due(t)` is asked; for save or save_and_stop, `save` gets the loop's complete state
+/// (its place in the output schedule, then the integrator's save()), and save_and_stop ends the run there
+/// (Termination::observer_stop at that step's end). A loop given those bytes as `resume`, over an integrator of
+/// the same model and options, restores them and continues as the saving loop did: the same steps, outputs and
+/// events, bit for bit (no output at t0 then: the saving loop reported it). A checkpoint is a boundary between
+/// two steps, not a moment inside one, so where it falls never changes the run.
+struct ScheduleCheckpoints {
+  std::vector<unsigned char> resume;                             ///< empty: a fresh run
+  std::function<CheckpointAction(double t)> due;                 ///< none: no checkpoints
+  std::function<void(std::vector<unsigned char> state)> save;    ///< called when due() asks
+};
+
+}  // namespace gyro
 
 namespace gyro::detail {
 
@@ -57,7 +83,8 @@ bool on_breakpoint_unrestarted(const Integrator& in, std::span<const double> bre
 template <class Integrator, class Observer, class Scalar, class State>
 SolveResult<Scalar, Integrator::N> run_schedule(Integrator& in, Scalar t0, const State& x0, Scalar t_end,
                                                 Observer& observer, const OutputSchedule& out, bool exact_outputs,
-                                                const Stopwatch& clock, std::span<const double> breakpoints = {}) {
+                                                const Stopwatch& clock, std::span<const double> breakpoints = {},
+                                                const ScheduleCheckpoints* checkpoints = nullptr) {
   SolveResult<Scalar, Integrator::N> result{t0, x0, {}, Termination::reached_end};
   const auto finish = [&](Scalar t, const State& x, Termination why) {
     result.t = t;
@@ -67,10 +94,27 @@ SolveResult<Scalar, Integrator::N> run_schedule(Integrator& in, Scalar t0, const
     result.stats.wall_seconds = clock.seconds();
     return result;
   };
-  if (!notify_sample(observer, t0, x0)) return finish(t0, x0, Termination::observer_stop);
-  if (t_end == t0) return finish(t0, x0, Termination::reached_end);
   const bool uniform = out.kind == OutputSchedule::Kind::uniform;
-  long uniform_k = 1;  // the next uniform output: t0 + k dt
+  // the loop's place: the next uniform output t0 + k dt, and the steps taken (every_step output)
+  std::int64_t uniform_k = 1, steps = 0;
+  static constexpr char kMagic[8] = {'g', 'y', 'r', 'o', 'S', 'C', 'H', 'D'};
+  const bool resumed = checkpoints && !checkpoints->resume.empty();
+  if (resumed) {
+    if constexpr (requires { in.restore(checkpoints->resume); }) {
+      const auto& b = checkpoints->resume;
+      constexpr std::size_t head = sizeof kMagic + 2 * sizeof(std::int64_t);
+      if (b.size() < head || std::memcmp(b.data(), kMagic, sizeof kMagic) != 0)
+        throw InvalidParameter("saved state", "bytes from a run_schedule checkpoint", "other bytes");
+      std::memcpy(&uniform_k, b.data() + sizeof kMagic, sizeof uniform_k);
+      std::memcpy(&steps, b.data() + sizeof kMagic + sizeof uniform_k, sizeof steps);
+      in.restore(std::vector<unsigned char>(b.begin() + head, b.end()));
+    } else {
+      throw InvalidParameter("checkpoint", "an integrator with save() and restore()", "one without");
+    }
+  } else {
+    if (!notify_sample(observer, t0, x0)) return finish(t0, x0, Termination::observer_stop);
+    if (t_end == t0) return finish(t0, x0, Termination::reached_end);
+  }
   const auto next_output = [&] { return t0 + Scalar(uniform_k) * Scalar(out.dt); };
   // the next stop before t_end: an exact output time or a breakpoint (t_end itself is the caller's stop time)
   const auto next_stop = [&] {
@@ -78,7 +122,28 @@ SolveResult<Scalar, Integrator::N> run_schedule(Integrator& in, Scalar t0, const
     if (uniform && exact_outputs && next_output() < s) s = next_output();
     return s;
   };
-  if (next_stop() < t_end) in.set_stop_time(next_stop());
+  if (!resumed && next_stop() < t_end) in.set_stop_time(next_stop());  // a restored integrator has its own
+  // at a step boundary: a checkpoint if one is due; true when it ends the run
+  const auto checkpoint = [&]() -> bool {
+    if (!checkpoints || !checkpoints->due) return false;
+    const CheckpointAction a = checkpoints->due(static_cast<double>(in.time()));
+    if (a == CheckpointAction::none) return false;
+    if constexpr (requires { in.save(); }) {
+      std::vector<unsigned char> bytes(kMagic, kMagic + sizeof kMagic);
+      const auto put = [&](const std::int64_t& v) {
+        const auto* c = reinterpret_cast<const unsigned char*>(&v);
+        bytes.insert(bytes.end(), c, c + sizeof v);
+      };
+      put(uniform_k);
+      put(steps);
+      const auto s = in.save();
+      bytes.insert(bytes.end(), s.begin(), s.end());
+      checkpoints->save(std::move(bytes));
+    } else {
+      throw InvalidParameter("checkpoint", "an integrator with save() and restore()", "one without");
+    }
+    return a == CheckpointAction::save_and_stop;
+  };
   Scalar t_stop = t0;
   State x_stop = x0;
   // the uniform outputs before `until` (and not past t_end) within the last step; false when the observer stops
@@ -94,7 +159,6 @@ SolveResult<Scalar, Integrator::N> run_schedule(Integrator& in, Scalar t0, const
       }
     }
   };
-  long steps = 0;
   while (true) {
     if (!in.step()) {
       if (in.time() >= t_end) break;
@@ -123,6 +187,7 @@ SolveResult<Scalar, Integrator::N> run_schedule(Integrator& in, Scalar t0, const
     if (sample && !notify_sample(observer, in.time(), in.state()))
       return finish(in.time(), in.state(), Termination::observer_stop);
     if (last) break;
+    if (checkpoint()) return finish(in.time(), in.state(), Termination::observer_stop);
   }
   return finish(in.time(), in.state(), Termination::reached_end);
 }

@@ -17,6 +17,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <limits>
 #include <memory>
 #include <string>
@@ -61,7 +63,7 @@ struct TaylorOptions : IntegratorOptions {
 };
 
 /// The Taylor driver as a resumable integrator (the interface of Dop853Integrator: reset, set_stop_time,
-/// step, advance_to, dense, events, set_state), so the common scheduler drives it.
+/// step, advance_to, dense, events, set_state, save/restore), so the common scheduler drives it.
 template <OdeModel M>
   requires HasTaylorKernel<M>
 class TaylorIntegrator {
@@ -216,8 +218,78 @@ class TaylorIntegrator {
   const M& model() const { return *model_; }
   const TaylorOptions& options() const { return opt_; }
 
+  /// The complete state of the run as bytes (Dop853Integrator::save's conventions: a magic, the state size and
+  /// the scalar's size, then the fields as they are in memory, the last step's Taylor coefficients included, so
+  /// its dense output and events survive); restore() continues bit for bit. The model and options are not
+  /// saved: restore into an integrator built from the same ones.
+  std::vector<unsigned char> save() const {
+    std::vector<unsigned char> out;
+    const auto put = [&](const void* p, std::size_t n) {
+      const auto* c = static_cast<const unsigned char*>(p);
+      out.insert(out.end(), c, c + n);
+    };
+    put(kSaveMagic, sizeof kSaveMagic);
+    const std::uint32_t n = N, scalar = sizeof(Scalar), rows = Kernel::kRows, stride = kStride;
+    for (const std::uint32_t* v : {&n, &scalar, &rows, &stride}) put(v, sizeof *v);
+    const_cast<TaylorIntegrator&>(*this).for_each_field([&](auto& v) { put(&v, sizeof v); });  // only read
+    const std::uint64_t ne = events_.size();
+    put(&ne, sizeof ne);
+    for (const auto& e : events_) {
+      put(&e.t, sizeof e.t);
+      put(e.x.data(), sizeof(Scalar) * N);
+      put(&e.index, sizeof e.index);
+      put(&e.direction, sizeof e.direction);
+    }
+    return out;
+  }
+  /// @throws InvalidParameter for bytes that save() of this integrator type did not write (nothing changes then).
+  void restore(const std::vector<unsigned char>& bytes) {
+    std::size_t at = 0;
+    const auto get = [&](void* p, std::size_t n) {
+      if (n > bytes.size() - at) throw InvalidParameter("saved state", "bytes from save()", "a truncated buffer");
+      std::memcpy(p, bytes.data() + at, n);
+      at += n;
+    };
+    char magic[sizeof kSaveMagic];
+    std::uint32_t n = 0, scalar = 0, rows = 0, stride = 0;
+    get(magic, sizeof magic);
+    for (std::uint32_t* v : {&n, &scalar, &rows, &stride}) get(v, sizeof *v);
+    if (std::memcmp(magic, kSaveMagic, sizeof magic) != 0 || n != N || scalar != sizeof(Scalar) ||
+        rows != Kernel::kRows || stride != kStride)
+      throw InvalidParameter("saved state", "the state of a TaylorIntegrator of this model", "other bytes");
+    // the sizes first, so that bytes of another length change nothing
+    std::size_t fields = 0;
+    for_each_field([&](auto& v) { fields += sizeof v; });
+    std::uint64_t ne = 0;
+    if (fields + sizeof ne > bytes.size() - at) throw InvalidParameter("saved state", "bytes from save()", "a truncated buffer");
+    std::memcpy(&ne, bytes.data() + at + fields, sizeof ne);
+    constexpr std::size_t event_bytes = sizeof(Scalar) * (N + 1) + 2 * sizeof(int);
+    const std::size_t rest = bytes.size() - at - fields - sizeof ne;
+    if (ne > rest / event_bytes || ne * event_bytes != rest)
+      throw InvalidParameter("saved state", "bytes from save()", "a truncated or corrupt buffer");
+    for_each_field([&](auto& v) { get(&v, sizeof v); });
+    get(&ne, sizeof ne);
+    events_.resize(static_cast<std::size_t>(ne));
+    for (auto& e : events_) {
+      get(&e.t, sizeof e.t);
+      get(e.x.data(), sizeof(Scalar) * N);
+      get(&e.index, sizeof e.index);
+      get(&e.direction, sizeof e.direction);
+    }
+  }
+
  private:
+  static constexpr char kSaveMagic[8] = {'g', 'y', 'r', 'o', 'T', 'A', 'Y', 'L'};
   static constexpr bool kEvents = Kernel::kEventCount > 0;
+
+  /// Everything a step changes (the constants c_ and the orders follow from the model and the options).
+  template <class F>
+  void for_each_field(F&& f) {
+    for (Scalar* v : {&t0_, &t_, &tc_, &t_prev_, &h_prev_, &stop_}) f(*v);
+    f(fixed_index_), f(p_prev_);
+    for (State* v : {&x_, &xc_}) f(*v);
+    f(last_event_), f(w_), f(stats_);
+  }
   static constexpr int kStride = detail::taylor::kStride;
 
   /// Jorba–Zou's step from the last two coefficients' norms (see the file comment), in logarithms: two logs
