@@ -278,6 +278,13 @@ int run(const Options& o) {
         throw gyro::InvalidParameter("scenario", "no " + opt->get_name() + " with --scenario earth (it sets the instrument)",
                                      "earth and " + opt->get_name() + " " + opt->results().back());
     par = gyro::CardanInertias::earth_instrument().parameters();
+    // the instrument's effective values, as the summary's options record them: exact (1.4000000000000001, not
+    // the 1.4 of the inertias' ratio rounded), so that typing them reproduces this run bit for bit (the averaged
+    // Earth day is sensitive to an ulp of Q: docs/averaging.md)
+    const double values[] = {par.P, par.Q, par.R, par.S, par.a, par.phi, par.omega, par.Omega};
+    for (std::size_t i = 0; i < o.instrument.size() && i < std::size(values); ++i)
+      for (auto& in : gyro::cli::run_inputs())
+        if (in.option == o.instrument[i]->get_name()) in.value = typed(values[i]);
   }
   const CardanGyro<double> gyro(par);
 

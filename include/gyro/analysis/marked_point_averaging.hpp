@@ -708,7 +708,15 @@ AveragingResult marked_point_average(const CardanGyro<double>& g, const CardanIn
     // The macro points before the failure stay (accepted steps of the marked trajectory, already reported).
     res.first_kind.clear(), res.second_kind.clear();
     res.micro_cycles = 0, res.return_time.reset();
-    return direct(0.0, x0, std::string("the macro step kept failing (") + e.what() + "): integrated directly");
+    const std::string why = std::string("the macro step kept failing (") + e.what() + ")";
+    try {
+      return direct(0.0, x0, why + ": integrated directly");
+    } catch (const SolverError& d) {
+      // say why the run was integrated directly: the direct failure alone ("too many steps" early in a long run)
+      // hides that the averaging had failed first
+      throw SolverError("marked_point_average", "a failed fallback", d.time(),
+                        why + ", and the direct integration it fell back to failed too: " + d.what());
+    }
   }
 
   // 3. hand over: a direct integration over the last nutation periods gives the final first-kind point
