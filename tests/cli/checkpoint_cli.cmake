@@ -91,3 +91,29 @@ gyro_cli_test("checkpoint: the paper's macro step has no checkpoints" 2 "macro: 
               -- ${GYRO} cardan --driver averaged --macro paper --checkpoint ${OUT}/x.ck --out ${OUT}/x.csv)
 gyro_cli_test("checkpoint: horizon refuses NMEA output with --checkpoint" 2 "nmea: expected no NMEA output with --checkpoint"
               -- ${GYRO} horizon --nmea ${OUT}/x.nmea --checkpoint ${OUT}/x.ck --out ${OUT}/x.csv)
+
+# another gyro version: the checkpoint's version field rewritten (its checksum made to match again), so the refusal
+# is the version's, not the checksum's
+file(WRITE ${OUT}/checkpoint_version.py [=[
+import struct, sys
+src, dst = sys.argv[1], sys.argv[2]
+b = bytearray(open(src, "rb").read())
+n = struct.unpack_from("<Q", b, 12)[0]  # after the magic (8) and the format (4): the version's length, then it
+b[20:20 + n] = b"9" * n
+h = 14695981039346656037
+for c in b[:-8]:
+    h = ((h ^ c) * 1099511628211) % (1 << 64)
+struct.pack_into("<Q", b, len(b) - 8, h)
+open(dst, "wb").write(bytes(b))
+]=])
+set(GYRO_CK_DIR ${OUT}/ck-version)
+set(GYRO_CK_HZ "${GYRO} horizon --t-end 1e5 --dt-out 600 --out ${GYRO_CK_DIR}/v.csv")
+add_test(NAME "cli: checkpoint: a checkpoint of another gyro version is refused, naming both versions"
+         COMMAND sh -c "rm -rf ${GYRO_CK_DIR} && mkdir -p ${GYRO_CK_DIR} && \
+${GYRO_CK_HZ} --checkpoint ${GYRO_CK_DIR}/v.ck --checkpoint-every 1e-9 2>/dev/null && \
+${CMAKE_CURRENT_SOURCE_DIR}/fmu/venv_python.sh ${PROJECT_SOURCE_DIR}/.venv/bin/python ${OUT}/checkpoint_version.py \
+${GYRO_CK_DIR}/v.ck ${GYRO_CK_DIR}/other.ck && \
+${EXPECT} 2 \"resume: .*'${GYRO_CK_DIR}/other.ck' \\(written by gyro 9+, this is gyro ${PROJECT_VERSION}\\)\" -- \
+${GYRO_CK_HZ} --resume ${GYRO_CK_DIR}/other.ck")
+set_tests_properties("cli: checkpoint: a checkpoint of another gyro version is refused, naming both versions"
+                     PROPERTIES LABELS unit TIMEOUT 60)
