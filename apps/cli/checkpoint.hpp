@@ -21,6 +21,7 @@
 #include <cstdint>
 #include <cstring>
 #include <fstream>
+#include <functional>
 #include <iterator>
 #include <optional>
 #include <string>
@@ -267,10 +268,10 @@ class Checkpointer {
       for (CsvWriter* w : outputs_) w->track_prefix();
   }
   bool enabled() const { return !o_.path.empty(); }
-  /// At a step boundary: save_and_stop after an interrupt (with or without --checkpoint: the run stops there),
+  /// At a step boundary: after an interrupt save_and_stop (stop for a resumed run that writes no checkpoints),
   /// save when --checkpoint-every wall seconds have passed since the last checkpoint.
   CheckpointAction due() {
-    if (interrupted()) return enabled() ? CheckpointAction::save_and_stop : CheckpointAction::none;
+    if (interrupted()) return enabled() ? CheckpointAction::save_and_stop : CheckpointAction::stop;
     if (!enabled()) return CheckpointAction::none;
     return std::chrono::steady_clock::now() - last_ >= std::chrono::duration<double>(o_.every) ? CheckpointAction::save
                                                                                                  : CheckpointAction::none;
@@ -305,6 +306,21 @@ class Checkpointer {
   }
   long written() const { return written_; }
 
+  /// The checkpoints of a run_schedule loop (gyro/ode/schedule.hpp): due() at each step boundary, and the
+  /// checkpoint written then with `figures()`, the summary's running figures; resumed from `resumed` if given.
+  ScheduleCheckpoints schedule(std::function<std::vector<double>()> figures, const Checkpoint* resumed) {
+    ScheduleCheckpoints s;
+    if (resumed) s.resume = resumed->state;
+    s.due = [this](double t) {
+      t_boundary_ = t;
+      return due();
+    };
+    s.save = [this, figures = std::move(figures)](std::vector<unsigned char> state) {
+      write(t_boundary_, figures(), std::move(state));
+    };
+    return s;
+  }
+
  private:
   CheckpointOptions o_;
   std::string command_, run_;
@@ -312,13 +328,17 @@ class Checkpointer {
   double wall_before_;
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now(), last_ = start_;
   long written_ = 0;
+  double t_boundary_ = 0;  ///< the step boundary due() was last asked at
 };
 
 /// The checks of the checkpoint options before the run: --checkpoint-every > 0, and with --checkpoint or --resume
-/// every CSV a file (standard output cannot be cut back). @throws InvalidParameter naming the option as typed.
+/// not a sweep's point, and every CSV a file (standard output cannot be cut back). @throws InvalidParameter naming the option as typed.
 inline void validate_checkpoint_options(const CheckpointOptions& o, const std::vector<OutputPath>& csvs) {
   gyro::detail::require_positive("checkpoint-every", o.every);
   if (o.path.empty() && o.resume.empty()) return;
+  if (current_run_context())  // a sweep's point keeps no files (cli/run_context.hpp)
+    throw InvalidParameter(o.path.empty() ? "resume" : "checkpoint", "no checkpoints in a sweep's points",
+                           "'" + (o.path.empty() ? o.resume : o.path) + "'");
   for (const auto& c : csvs)
     if (c.path == "-")
       throw InvalidParameter(c.option, std::string("a file with ") + (o.path.empty() ? "--resume" : "--checkpoint") +

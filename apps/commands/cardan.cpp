@@ -205,7 +205,7 @@ int run_averaged(const Options& o, const CardanGyro<double>& gyro, const CardanI
     ao.on_checkpoint = [&](std::vector<unsigned char> state) {
       pending = checkpointer.snapshot(t_row, {}, std::move(state));
       const auto due = checkpointer.due();
-      if (due == gyro::CheckpointAction::none) return;
+      if (due == gyro::CheckpointAction::none || due == gyro::CheckpointAction::stop) return;
       checkpointer.write(*pending);
       pending.reset();
       if (due == gyro::CheckpointAction::save_and_stop) throw gyro::cli::Interrupted();
@@ -382,18 +382,11 @@ int run(const Options& o) {
     x_last = CardanGyro<double>::State(f[3], f[4], f[5], f[6]);
   }
   // checkpoints between two steps (gyro/ode/schedule.hpp); an interrupt then stops the run at the next one
-  gyro::ScheduleCheckpoints sched;
-  if (resumed) sched.resume = resumed->state;
-  double t_boundary = 0;
-  sched.due = [&](double t) {
-    t_boundary = t;
-    return checkpointer.due();
-  };
-  sched.save = [&](std::vector<unsigned char> state) {
-    checkpointer.write(t_boundary,
-                       {double(n_first), double(n_second), t_last, x_last[0], x_last[1], x_last[2], x_last[3]},
-                       std::move(state));
-  };
+  const gyro::ScheduleCheckpoints sched = checkpointer.schedule(
+      [&] {
+        return std::vector<double>{double(n_first), double(n_second), t_last, x_last[0], x_last[1], x_last[2], x_last[3]};
+      },
+      resumed ? &*resumed : nullptr);
   auto observer = gyro::observe(
       [&](double t, const CardanGyro<double>::State& x) {
         require_finite_state(t, x);

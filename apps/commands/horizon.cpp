@@ -384,14 +384,7 @@ int run(Options o) {
     gyro::cli::resume_outputs(o.checkpoint.resume, *resumed, {&csv});
   }
   gyro::cli::Checkpointer checkpointer(o.checkpoint, "horizon", "dop853", {&csv}, resumed ? resumed->wall_seconds : 0);
-  gyro::ScheduleCheckpoints sched;
-  if (resumed) sched.resume = resumed->state;
-  double t_boundary = 0;
-  sched.due = [&](double t) {
-    t_boundary = t;
-    return checkpointer.due();
-  };
-  sched.save = [&](std::vector<unsigned char> state) { checkpointer.write(t_boundary, figures(), std::move(state)); };
+  const gyro::ScheduleCheckpoints sched = checkpointer.schedule(figures, resumed ? &*resumed : nullptr);
   // checkpointing: an interrupt stops the run at the next step boundary (a checkpoint), not at an output
   const auto go_on = [&] { return checkpointing || !gyro::cli::interrupted(); };
   try {

@@ -271,3 +271,57 @@ TEST_CASE("the macro points are reported as they are found, and those before an 
     }
   }
 }
+
+TEST_CASE("a run resumed from a macro-step checkpoint continues bit for bit, its totals those of the whole run",
+          "[analysis][averaging]") {
+  // the adaptive driver stopped after its 4th checkpoint (an exception from the callback, as an interrupt) and
+  // resumed from it reports the uninterrupted run's remaining macro points and the same result, exactly: the
+  // start is recomputed to the same numbers and the macro integrator is restored bit for bit
+  const auto g = gyro_at(1e-4, 0.3);
+  const auto ic = CardanInitial::released(0.3, 0.2);
+  AveragingOptions opt;
+  std::vector<gyro::MacroPoint> all;
+  opt.on_macro_point = [&](const gyro::MacroPoint& m) { all.push_back(m); };
+  long saves = 0;
+  opt.on_checkpoint = [&](std::vector<unsigned char>) { ++saves; };
+  const auto ref = gyro::marked_point_average(g, ic, 2 * M_PI, opt);
+  REQUIRE(ref.fallback.empty());
+  REQUIRE(saves > 6);
+
+  struct Stop {};
+  std::vector<gyro::MacroPoint> seen;
+  std::vector<unsigned char> state;
+  std::size_t rows_at_state = 0;
+  opt.on_macro_point = [&](const gyro::MacroPoint& m) { seen.push_back(m); };
+  saves = 0;
+  opt.on_checkpoint = [&](std::vector<unsigned char> s) {
+    state = std::move(s), rows_at_state = seen.size();
+    if (++saves == 4) throw Stop{};
+  };
+  CHECK_THROWS_AS(gyro::marked_point_average(g, ic, 2 * M_PI, opt), Stop);
+  seen.resize(rows_at_state);
+  opt.on_checkpoint = nullptr;
+  opt.resume_from = state;
+  const auto res = gyro::marked_point_average(g, ic, 2 * M_PI, opt);
+  REQUIRE(seen.size() == all.size());
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    CHECK(seen[i].t == all[i].t);
+    CHECK(seen[i].alpha == all[i].alpha);
+    CHECK(seen[i].beta_dot == all[i].beta_dot);
+  }
+  CHECK(res.final_point.t == ref.final_point.t);
+  CHECK(res.final_point.alpha == ref.final_point.alpha);
+  CHECK(res.macro_steps == ref.macro_steps);
+  CHECK(res.micro_cycles == ref.micro_cycles);
+  CHECK(res.strip_width == ref.strip_width);
+  CHECK(res.first_kind.size() == ref.first_kind.size());
+
+  auto bad = state;
+  bad[0] = 'x';
+  opt.resume_from = bad;
+  CHECK_THROWS_AS(gyro::marked_point_average(g, ic, 2 * M_PI, opt), gyro::InvalidParameter);
+  opt.resume_from = {};
+  opt.macro = AveragingOptions::Macro::paper;
+  opt.on_checkpoint = [](std::vector<unsigned char>) {};
+  CHECK_THROWS_AS(gyro::marked_point_average(g, ic, 2 * M_PI, opt), gyro::InvalidParameter);
+}

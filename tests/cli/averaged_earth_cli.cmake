@@ -2,7 +2,7 @@
 # the instrument's effective values exactly (Q = 1.4000000000000001: (I0 + I1z + I2z)/I, not the 1.4 it rounds to),
 # and typing those values reproduces the scenario's run byte for byte, with no fallback (the run is sensitive to an
 # ulp of Q, docs/averaging.md: typed as 1.4 it fell back to direct integration, "too many steps" at t = 170 s).
-if(NOT TARGET gyro_cli)
+if(NOT TARGET gyro_cli OR GYRO_SANITIZE)  # numerical: nothing for the sanitizers
   return()
 endif()
 file(WRITE ${OUT}/averaged_earth.sh [=[

@@ -13,7 +13,7 @@ file(WRITE ${OUT}/checkpoint.sh [=[
 #    saying "interrupted"; KILL (a crash) leaves the last periodic checkpoint and whatever rows were written.
 # 3. --resume run.ck: exit 0, "resumed at t", and cmp: the CSVs are the uninterrupted run's, byte for byte.
 # 4. refusals, exit 2 naming the checkpoint file: other options (--rtol 1e-9), a truncated checkpoint, a file that
-#    is no checkpoint, a CSV cut shorter than the checkpoint recorded.
+#    is no checkpoint, none at all, a CSV cut shorter than the checkpoint recorded or changed within that part.
 dir=$1 sig=$2 delay=$3 withmarks=$4
 shift 4
 [ "$1" = "--" ] && shift
@@ -57,8 +57,9 @@ refused "resume: .*'junk.ck' \(not a gyro checkpoint file" "$@" $(outs run) --re
 refused "resume: .*'no-such.ck' \(cannot be read" "$@" $(outs run) --resume no-such.ck
 head -c 10 ref.csv > run.csv
 refused "resume: .*'run.ck' \('run.csv' is shorter \(10 bytes\) than at the checkpoint" "$@" $(outs run) --resume run.ck
-cmp -s run.csv ref.csv && fail "a refused resume wrote the CSV"
 [ "$(wc -c < run.csv)" = 10 ] || fail "a refused resume changed the CSV"
+{ printf 'T'; tail -c +2 ref.csv; } > run.csv  # the header's first letter changed: the prefix differs
+refused "resume: .*'run.ck' \('run.csv' differs in its first [0-9]+ bytes" "$@" $(outs run) --resume run.ck
 exit 0
 ]=])
 
@@ -72,13 +73,17 @@ endfunction()
 # the runs: about a second uninterrupted on one core (compute-bound: few rows), stopped after a quarter of it
 gyro_checkpoint_test("cardan taylor, SIGINT, resumed byte for byte" INT 0.25 0
                      ${GYRO} cardan --Omega 1e4 --revolutions 50 --dt-out 0.05)
-# a crash: the last periodic checkpoint (no interrupt) resumes as well
-gyro_checkpoint_test("cardan dop853 with --marks, SIGKILL, resumed from a periodic checkpoint" KILL 0.25 1
-                     ${GYRO} cardan --driver dop853 --push released --Omega 1e4 --revolutions 6 --dt-out 0.05)
-gyro_checkpoint_test("cardan --driver averaged with --marks, SIGINT, resumed byte for byte" INT 0.25 1
-                     ${GYRO} cardan --scenario earth --driver averaged --t-end 1000000)
-gyro_checkpoint_test("horizon, SIGINT, resumed byte for byte" INT 0.25 0
-                     ${GYRO} horizon --t-end 1.2e8 --dt-out 3600)
+# the sanitizer build runs one of them (every cli: test gets its label, tests/CMakeLists.txt): the file's reading and
+# writing, the refusals included, are the same code for all, and each run costs seconds there
+if(NOT GYRO_SANITIZE)
+  # a crash: the last periodic checkpoint (no interrupt) resumes as well
+  gyro_checkpoint_test("cardan dop853 with --marks, SIGKILL, resumed from a periodic checkpoint" KILL 0.25 1
+                       ${GYRO} cardan --driver dop853 --push released --Omega 1e4 --revolutions 6 --dt-out 0.05)
+  gyro_checkpoint_test("cardan --driver averaged with --marks, SIGINT, resumed byte for byte" INT 0.25 1
+                       ${GYRO} cardan --scenario earth --driver averaged --t-end 1000000)
+  gyro_checkpoint_test("horizon, SIGINT, resumed byte for byte" INT 0.25 0
+                       ${GYRO} horizon --t-end 1.2e8 --dt-out 3600)
+endif()
 
 gyro_cli_test("checkpoint: a SUNDIALS driver is refused with --checkpoint" 2
               "driver: expected taylor, dop853 or averaged with --checkpoint or --resume .*got 'cvode-adams'"

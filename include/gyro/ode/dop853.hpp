@@ -25,6 +25,7 @@
 
 #include "gyro/errors.hpp"
 #include "gyro/ode/detail/dop853_tableau.hpp"
+#include "gyro/ode/detail/saved_state.hpp"
 #include "gyro/ode/model.hpp"
 #include "gyro/ode/schedule.hpp"
 #include "gyro/ode/solve.hpp"
@@ -361,66 +362,30 @@ class Dop853Integrator {
   /// The complete state of the run as bytes, the model's inputs included (not its parameters); restore()
   /// continues bit for bit.
   std::vector<unsigned char> save() const {
-    std::vector<unsigned char> out;
-    const auto put = [&](const void* p, std::size_t n) {
-      const auto* c = static_cast<const unsigned char*>(p);
-      out.insert(out.end(), c, c + n);
-    };
-    put(kSaveMagic, sizeof kSaveMagic);
-    const std::uint32_t n = N, scalar = sizeof(Scalar);
-    put(&n, sizeof n);
-    put(&scalar, sizeof scalar);
+    detail::SavedStateWriter w;  // the format: gyro/ode/detail/saved_state.hpp
+    w.header<Scalar>(kSaveMagic, N);
     // the fields are only read here
-    const_cast<Dop853Integrator&>(*this).for_each_field([&](auto& v) { put(&v, sizeof v); });
-    const std::uint64_t ne = events_.size();
-    put(&ne, sizeof ne);
-    for (const auto& e : events_) {
-      put(&e.t, sizeof e.t);
-      put(e.x.data(), sizeof(Scalar) * N);
-      put(&e.index, sizeof e.index);
-      put(&e.direction, sizeof e.direction);
-    }
-    if constexpr (HasInputs<M>) {
-      const typename M::Inputs u = model_->inputs();
-      put(&u, sizeof u);
-    }
-    return out;
+    const_cast<Dop853Integrator&>(*this).for_each_field([&](auto& v) { w.put(v); });
+    w.events(events_);
+    if constexpr (HasInputs<M>) w.put(model_->inputs());
+    return w.take();
   }
   /// @throws InvalidParameter for bytes that save() of this integrator type did not write.
   void restore(const std::vector<unsigned char>& bytes) {
-    std::size_t at = 0;
-    const auto get = [&](void* p, std::size_t n) {
-      if (at + n > bytes.size()) throw InvalidParameter("saved state", "bytes from save()", "a truncated buffer");
-      std::memcpy(p, bytes.data() + at, n);
-      at += n;
-    };
-    char magic[sizeof kSaveMagic];
-    std::uint32_t n = 0, scalar = 0;
-    get(magic, sizeof magic);
-    get(&n, sizeof n);
-    get(&scalar, sizeof scalar);
-    if (std::memcmp(magic, kSaveMagic, sizeof magic) != 0 || n != N || scalar != sizeof(Scalar))
-      throw InvalidParameter("saved state", "the state of a Dop853Integrator of this model", "other bytes");
+    detail::SavedStateReader r(bytes);
+    r.header<Scalar>(kSaveMagic, N, "the state of a Dop853Integrator of this model");
     Dop853Integrator copy(*this);
-    copy.for_each_field([&](auto& v) { get(&v, sizeof v); });
-    std::uint64_t ne = 0;
-    get(&ne, sizeof ne);
-    copy.events_.resize(static_cast<std::size_t>(ne));
-    for (auto& e : copy.events_) {
-      get(&e.t, sizeof e.t);
-      get(e.x.data(), sizeof(Scalar) * N);
-      get(&e.index, sizeof e.index);
-      get(&e.direction, sizeof e.direction);
-    }
+    copy.for_each_field([&](auto& v) { r.get(v); });
+    r.events(copy.events_);
     if constexpr (HasInputs<M>) {
       typename M::Inputs u;
-      get(&u, sizeof u);
+      r.get(u);
       auto model = std::make_shared<M>(*model_);
       model->set_inputs(u);
       copy.model_ = std::move(model);
       copy.kernel_.bind(*copy.model_, copy.opt_, copy.stats_);
     }
-    if (at != bytes.size()) throw InvalidParameter("saved state", "bytes from save()", "trailing bytes");
+    r.finish();
     *this = copy;
   }
 

@@ -26,11 +26,11 @@
 namespace gyro {
 
 /// What a checkpoint asks at a step boundary of run_schedule.
-enum class CheckpointAction { none, save, save_and_stop };
+enum class CheckpointAction { none, save, save_and_stop, stop };
 
 /// Checkpoints of a run_schedule loop (the CLI's --checkpoint/--resume). At every step boundary (every output and
 /// event of the step reported) `due(t)` is asked; for save or save_and_stop, `save` gets the loop's complete state
-/// (its place in the output schedule, then the integrator's save()), and save_and_stop ends the run there
+/// (its place in the output schedule, then the integrator's save()); save_and_stop and stop end the run there
 /// (Termination::observer_stop at that step's end). A loop given those bytes as `resume`, over an integrator of
 /// the same model and options, restores them and continues as the saving loop did: the same steps, outputs and
 /// events, bit for bit (no output at t0 then: the saving loop reported it). A checkpoint is a boundary between
@@ -128,6 +128,7 @@ SolveResult<Scalar, Integrator::N> run_schedule(Integrator& in, Scalar t0, const
     if (!checkpoints || !checkpoints->due) return false;
     const CheckpointAction a = checkpoints->due(static_cast<double>(in.time()));
     if (a == CheckpointAction::none) return false;
+    if (a == CheckpointAction::stop) return true;
     if constexpr (requires { in.save(); }) {
       std::vector<unsigned char> bytes(kMagic, kMagic + sizeof kMagic);
       const auto put = [&](const std::int64_t& v) {

@@ -18,13 +18,13 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
-#include <cstring>
 #include <limits>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "gyro/errors.hpp"
+#include "gyro/ode/detail/saved_state.hpp"
 #include "gyro/ode/detail/taylor_series.hpp"
 #include "gyro/ode/model.hpp"
 #include "gyro/ode/schedule.hpp"
@@ -218,64 +218,31 @@ class TaylorIntegrator {
   const M& model() const { return *model_; }
   const TaylorOptions& options() const { return opt_; }
 
-  /// The complete state of the run as bytes (Dop853Integrator::save's conventions: a magic, the state size and
-  /// the scalar's size, then the fields as they are in memory, the last step's Taylor coefficients included, so
-  /// its dense output and events survive); restore() continues bit for bit. The model and options are not
+  /// The complete state of the run as bytes (Dop853Integrator's format, gyro/ode/detail/saved_state.hpp: the
+  /// fields as they are in memory, the last step's Taylor coefficients included, so its dense output and events
+  /// survive); restore() continues bit for bit. The model and options are not
   /// saved: restore into an integrator built from the same ones.
   std::vector<unsigned char> save() const {
-    std::vector<unsigned char> out;
-    const auto put = [&](const void* p, std::size_t n) {
-      const auto* c = static_cast<const unsigned char*>(p);
-      out.insert(out.end(), c, c + n);
-    };
-    put(kSaveMagic, sizeof kSaveMagic);
-    const std::uint32_t n = N, scalar = sizeof(Scalar), rows = Kernel::kRows, stride = kStride;
-    for (const std::uint32_t* v : {&n, &scalar, &rows, &stride}) put(v, sizeof *v);
-    const_cast<TaylorIntegrator&>(*this).for_each_field([&](auto& v) { put(&v, sizeof v); });  // only read
-    const std::uint64_t ne = events_.size();
-    put(&ne, sizeof ne);
-    for (const auto& e : events_) {
-      put(&e.t, sizeof e.t);
-      put(e.x.data(), sizeof(Scalar) * N);
-      put(&e.index, sizeof e.index);
-      put(&e.direction, sizeof e.direction);
-    }
-    return out;
+    detail::SavedStateWriter w;  // the format: gyro/ode/detail/saved_state.hpp
+    w.header<Scalar>(kSaveMagic, N);
+    w.put(static_cast<std::uint32_t>(Kernel::kRows)), w.put(static_cast<std::uint32_t>(kStride));
+    const_cast<TaylorIntegrator&>(*this).for_each_field([&](auto& v) { w.put(v); });  // only read
+    w.events(events_);
+    return w.take();
   }
   /// @throws InvalidParameter for bytes that save() of this integrator type did not write (nothing changes then).
   void restore(const std::vector<unsigned char>& bytes) {
-    std::size_t at = 0;
-    const auto get = [&](void* p, std::size_t n) {
-      if (n > bytes.size() - at) throw InvalidParameter("saved state", "bytes from save()", "a truncated buffer");
-      std::memcpy(p, bytes.data() + at, n);
-      at += n;
-    };
-    char magic[sizeof kSaveMagic];
-    std::uint32_t n = 0, scalar = 0, rows = 0, stride = 0;
-    get(magic, sizeof magic);
-    for (std::uint32_t* v : {&n, &scalar, &rows, &stride}) get(v, sizeof *v);
-    if (std::memcmp(magic, kSaveMagic, sizeof magic) != 0 || n != N || scalar != sizeof(Scalar) ||
-        rows != Kernel::kRows || stride != kStride)
+    detail::SavedStateReader r(bytes);
+    r.header<Scalar>(kSaveMagic, N, "the state of a TaylorIntegrator of this model");
+    std::uint32_t rows = 0, stride = 0;
+    r.get(rows), r.get(stride);
+    if (rows != Kernel::kRows || stride != kStride)
       throw InvalidParameter("saved state", "the state of a TaylorIntegrator of this model", "other bytes");
-    // the sizes first, so that bytes of another length change nothing
-    std::size_t fields = 0;
-    for_each_field([&](auto& v) { fields += sizeof v; });
-    std::uint64_t ne = 0;
-    if (fields + sizeof ne > bytes.size() - at) throw InvalidParameter("saved state", "bytes from save()", "a truncated buffer");
-    std::memcpy(&ne, bytes.data() + at + fields, sizeof ne);
-    constexpr std::size_t event_bytes = sizeof(Scalar) * (N + 1) + 2 * sizeof(int);
-    const std::size_t rest = bytes.size() - at - fields - sizeof ne;
-    if (ne > rest / event_bytes || ne * event_bytes != rest)
-      throw InvalidParameter("saved state", "bytes from save()", "a truncated or corrupt buffer");
-    for_each_field([&](auto& v) { get(&v, sizeof v); });
-    get(&ne, sizeof ne);
-    events_.resize(static_cast<std::size_t>(ne));
-    for (auto& e : events_) {
-      get(&e.t, sizeof e.t);
-      get(e.x.data(), sizeof(Scalar) * N);
-      get(&e.index, sizeof e.index);
-      get(&e.direction, sizeof e.direction);
-    }
+    TaylorIntegrator copy(*this);  // bytes of another length change nothing
+    copy.for_each_field([&](auto& v) { r.get(v); });
+    r.events(copy.events_);
+    r.finish();
+    *this = std::move(copy);
   }
 
  private:
@@ -355,7 +322,7 @@ class TaylorIntegrator {
   TaylorOptions opt_;
   SolveStats stats_;
   std::array<Scalar, static_cast<std::size_t>(Kernel::kConstants > 0 ? Kernel::kConstants : 1)> c_{};
-  const std::array<Scalar, kStride + 1> inv_ = detail::taylor::reciprocals<Scalar>();
+  std::array<Scalar, kStride + 1> inv_ = detail::taylor::reciprocals<Scalar>();  // not const: restore() assigns
   alignas(64) Scalar w_[Kernel::kRows][kStride];
   int order_rel_ = 0, order_abs_ = 0, p_prev_ = 0;
   Scalar t0_ = 0, t_ = 0, tc_ = 0, t_prev_ = 0, h_prev_ = 0, stop_ = 0;
