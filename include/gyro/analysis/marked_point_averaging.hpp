@@ -43,6 +43,7 @@
 #include "gyro/analysis/cardan_analysis.hpp"
 #include "gyro/analysis/marked_points.hpp"
 #include "gyro/models/cardan_gyro.hpp"
+#include "gyro/ode/detail/saved_state.hpp"
 #include "gyro/ode/dop853.hpp"
 
 namespace gyro {
@@ -363,7 +364,8 @@ struct AddTallyOnExit {
   ~AddTallyOnExit() { flow.tally().add_to(res); }
 };
 
-/// The adaptive driver's state between two macro steps, as bytes (the conventions of Dop853Integrator::save).
+/// The adaptive driver's state between two macro steps, as bytes (the integrators' format,
+/// gyro/ode/detail/saved_state.hpp).
 struct AveragingCheckpoint {
   static constexpr char kMagic[8] = {'g', 'y', 'r', 'o', 'A', 'V', 'G', '1'};
   std::vector<unsigned char> macro;  ///< the macro integrator's save()
@@ -376,56 +378,40 @@ struct AveragingCheckpoint {
   std::vector<MacroPoint> macro_points;  ///< the last one only (the points are the caller's, on_macro_point)
 
   std::vector<unsigned char> bytes() const {
-    std::vector<unsigned char> out(kMagic, kMagic + sizeof kMagic);
-    const auto put = [&](const void* p, std::size_t n) {
-      const auto* c = static_cast<const unsigned char*>(p);
-      out.insert(out.end(), c, c + n);
-    };
+    SavedStateWriter w;
+    w.raw(kMagic, sizeof kMagic);
     const auto vec = [&](const auto& v) {
-      const std::uint64_t n = v.size();
-      put(&n, sizeof n);
-      put(v.data(), n * sizeof(v[0]));
+      w.put(static_cast<std::uint64_t>(v.size()));
+      w.raw(v.data(), v.size() * sizeof(v[0]));
     };
     vec(macro);
-    put(&alpha_ref, sizeof alpha_ref);
-    put(&flow_tally, sizeof flow_tally);
-    put(&micro_cycles, sizeof micro_cycles);
-    put(&strip_width, sizeof strip_width);
-    const double rt[2] = {return_time ? 1.0 : 0.0, return_time.value_or(0)};
-    put(rt, sizeof rt);
+    w.put(alpha_ref), w.put(flow_tally), w.put(micro_cycles), w.put(strip_width);
+    w.put(static_cast<double>(return_time.has_value())), w.put(return_time.value_or(0.0));
     vec(first_kind), vec(second_kind), vec(macro_points);
-    return out;
+    return w.take();
   }
   /// @throws InvalidParameter for bytes that bytes() did not write.
   static AveragingCheckpoint from(const std::vector<unsigned char>& b) {
-    const auto bad = [](const char* why) { return InvalidParameter("saved state", "an averaging checkpoint", why); };
-    std::size_t at = 0;
-    const auto get = [&](void* p, std::size_t n) {
-      if (n > b.size() - at) throw bad("a truncated buffer");
-      std::memcpy(p, b.data() + at, n);
-      at += n;
-    };
+    SavedStateReader r(b);
     const auto vec = [&](auto& v) {
       std::uint64_t n = 0;
-      get(&n, sizeof n);
-      if (n > (b.size() - at) / sizeof(v[0])) throw bad("a truncated buffer");
+      r.get(n);
+      if (n > r.left() / sizeof(v[0])) throw InvalidParameter("saved state", "an averaging checkpoint", "a truncated buffer");
       v.resize(static_cast<std::size_t>(n));
-      get(v.data(), v.size() * sizeof(v[0]));
+      r.raw(v.data(), v.size() * sizeof(v[0]));
     };
     char magic[sizeof kMagic];
-    get(magic, sizeof magic);
-    if (std::memcmp(magic, kMagic, sizeof magic) != 0) throw bad("other bytes");
+    r.raw(magic, sizeof magic);
+    if (std::memcmp(magic, kMagic, sizeof magic) != 0)
+      throw InvalidParameter("saved state", "an averaging checkpoint", "other bytes");
     AveragingCheckpoint c;
     vec(c.macro);
-    get(&c.alpha_ref, sizeof c.alpha_ref);
-    get(&c.flow_tally, sizeof c.flow_tally);
-    get(&c.micro_cycles, sizeof c.micro_cycles);
-    get(&c.strip_width, sizeof c.strip_width);
-    double rt[2];
-    get(rt, sizeof rt);
-    if (rt[0] != 0) c.return_time = rt[1];
+    r.get(c.alpha_ref), r.get(c.flow_tally), r.get(c.micro_cycles), r.get(c.strip_width);
+    double has_return = 0, return_time = 0;
+    r.get(has_return), r.get(return_time);
+    if (has_return != 0) c.return_time = return_time;
     vec(c.first_kind), vec(c.second_kind), vec(c.macro_points);
-    if (at != b.size()) throw bad("trailing bytes");
+    r.finish();
     return c;
   }
 };
