@@ -71,8 +71,14 @@ function(gyro_checkpoint_test name signal delay marks)
 endfunction()
 
 # the runs: about a second uninterrupted on one core (compute-bound: few rows), stopped after a quarter of it
+# (ASan + UBSan at -O1 run it about 10 times slower: a tenth of the span there)
+if(GYRO_SANITIZE)
+  set(GYRO_CK_REVOLUTIONS 5)
+else()
+  set(GYRO_CK_REVOLUTIONS 50)
+endif()
 gyro_checkpoint_test("cardan taylor, SIGINT, resumed byte for byte" INT 0.25 0
-                     ${GYRO} cardan --Omega 1e4 --revolutions 50 --dt-out 0.05)
+                     ${GYRO} cardan --Omega 1e4 --revolutions ${GYRO_CK_REVOLUTIONS} --dt-out 0.05)
 # the sanitizer build runs one of them (every cli: test gets its label, tests/CMakeLists.txt): the file's reading and
 # writing, the refusals included, are the same code for all, and each run costs seconds there
 if(NOT GYRO_SANITIZE)
