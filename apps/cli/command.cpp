@@ -50,6 +50,6 @@ void install_signal_handlers() {
   // a file-size limit (ulimit -f) fails the write with EFBIG, reported with the file's name (exit 4)
   std::signal(SIGXFSZ, SIG_IGN);
 }
-bool interrupted() { return g_interrupted != 0; }
+bool signal_received() { return g_interrupted != 0; }
 
 }  // namespace gyro::cli

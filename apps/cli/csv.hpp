@@ -3,8 +3,9 @@
 // whole rows ever reach the file, so a run that fails or is interrupted leaves a valid CSV. The file is
 // a RecordFile (cli/output.hpp): opened at its first block (a run refused before its first row leaves an
 // existing file untouched), flushed by whole rows at least once a second, every write and close checked.
-// Under a capturing run context (a sweep's point, cli/run_context.hpp) only the last row is formatted: the
-// others would be discarded anyway, and formatting them would cost a long run's point several per cent.
+// Under a capturing run context (cli/run_context.hpp) only the last row is formatted: the others would be
+// discarded anyway (a sweep's point), and formatting them would cost a long run's point several per cent; a
+// context that keeps records gets every row as the doubles passed here, unformatted.
 
 #include <charconv>
 #include <initializer_list>
@@ -25,6 +26,11 @@ class CsvWriter {
   CsvWriter(const std::string& path, std::vector<std::string> columns, std::string option_name = "out")
       : columns_(std::move(columns)), file_(path), context_(current_run_context()) {
     (void)option_name;
+    if (context_ && context_->keep_records) {
+      kept_ = &context_->outputs[path];
+      kept_->columns = columns_;
+      kept_->values.clear();
+    }
     std::string header;
     for (std::size_t i = 0; i < columns_.size(); ++i) header += (i ? "," : "") + columns_[i];
     header += '\n';
@@ -42,6 +48,7 @@ class CsvWriter {
       throw std::logic_error("CsvWriter: row of " + std::to_string(values.size()) + " values for " +
                              std::to_string(columns_.size()) + " columns");
     if (context_) {
+      if (kept_) kept_->values.insert(kept_->values.end(), values.begin(), values.end());
       last_.assign(values.begin(), values.end());
       ++captured_;
       return;
@@ -84,6 +91,7 @@ class CsvWriter {
   RecordFile file_;
   std::string line_;
   RunContext* context_;
+  CapturedOutput* kept_ = nullptr;  ///< where a context that keeps records keeps this CSV's rows
   std::vector<double> last_;
   long captured_ = 0;
 };

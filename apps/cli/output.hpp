@@ -156,12 +156,15 @@ inline int write_all(int fd, const char* data, std::size_t size, std::size_t& wr
 /// come; a write that
 /// fails part-way is rolled back to the last whole record it wrote (a regular file is truncated there; a pipe
 /// or a terminal cannot be), so the file holds whole records only. Every write and the close are checked
-/// (IoError). Not thread-safe. Under a capturing run context (a sweep's point) nothing is opened or written:
-/// the records are discarded, the header and the last record of "-" (the main output) kept in the context.
+/// (IoError). Not thread-safe. Under a capturing run context (cli/run_context.hpp) nothing is opened or written:
+/// the header and the last record of "-" (the main output) are kept in the context, the other records discarded
+/// or, where the context keeps records, kept there as text (a CSV's rows are kept by cli/csv.hpp as numbers).
 class RecordFile {
  public:
   explicit RecordFile(std::string path)
-      : path_(std::move(path)), exceptions_(std::uncaught_exceptions()), context_(current_run_context()) {}
+      : path_(std::move(path)), exceptions_(std::uncaught_exceptions()), context_(current_run_context()) {
+    if (context_ && context_->keep_records) kept_ = &context_->outputs[path_];
+  }
   RecordFile(const RecordFile&) = delete;
   RecordFile& operator=(const RecordFile&) = delete;
   /// Without close(): writes what is buffered (unless the scope is left by an exception before any record
@@ -180,6 +183,7 @@ class RecordFile {
   void preamble(std::string_view text) {
     if (context_) {
       if (path_ == "-") context_->header.assign(text);
+      if (kept_) kept_->text.assign(text);
       return;
     }
     buffer_.append(text);
@@ -188,6 +192,7 @@ class RecordFile {
   void append(std::string_view record) {
     if (context_) {
       if (path_ == "-") context_->last_record.assign(record);
+      if (kept_) kept_->text.append(record);
       ++records_;
       return;
     }
@@ -262,6 +267,7 @@ class RecordFile {
   std::size_t committed_ = 0;
   int exceptions_;
   RunContext* context_;
+  CapturedOutput* kept_ = nullptr;
   std::chrono::steady_clock::time_point last_flush_ = std::chrono::steady_clock::now();
 };
 

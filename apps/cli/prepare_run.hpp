@@ -16,7 +16,8 @@ namespace gyro::cli {
 
 /// After parsing, before the run: refuses an option given an empty value (`--beta0 ''`, `--beta0 "$UNSET"`:
 /// CLI11 would read 0 or "not given"), records every option's effective value for the JSON summary, checks
-/// every output path and their collisions (cli/output.hpp) and removes the previous summary.
+/// every output path and their collisions (cli/output.hpp) and removes the previous summary (not under a
+/// context that keeps the records: nothing is written then).
 /// @throws gyro::InvalidParameter naming the option as typed; gyro::cli::IoError.
 inline void prepare_run(CLI::App& sub) {
   auto& inputs = run_inputs();
@@ -45,6 +46,8 @@ inline void prepare_run(CLI::App& sub) {
       if (name == "--summary") summary = *value;
     }
   }
+  // a context that keeps the records writes no file: its outputs' paths only name them (cli/run_context.hpp)
+  if (const RunContext* c = current_run_context(); c && c->keep_records) return;
   validate_outputs(outputs);
   remove_previous_output(summary);
 }

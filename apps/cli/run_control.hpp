@@ -27,8 +27,15 @@ namespace gyro::cli {
 /// Installs handlers that turn SIGINT/SIGTERM/SIGHUP into a flag the run loops poll, and ignores SIGXFSZ (a
 /// file-size limit then fails the write, which is reported, instead of killing the run) (called by main).
 void install_signal_handlers();
-/// True once SIGINT, SIGTERM or SIGHUP arrived: stop the run at the next poll, keep what was written.
-bool interrupted();
+/// True once SIGINT, SIGTERM or SIGHUP arrived (the handlers of install_signal_handlers).
+bool signal_received();
+/// True once a signal arrived, or the run of `context` was asked to stop (cli/run_context.hpp): stop the run at
+/// the next poll, keep what was written. Worker threads of a run poll with its context, taken on its thread.
+inline bool interrupted(const RunContext* context) {
+  return signal_received() || (context && context->stop_requested());
+}
+/// interrupted() for the run on this thread.
+inline bool interrupted() { return interrupted(current_run_context()); }
 
 /// Bounds on what one run may ask for (README "Exit status"): threads, and grid points held in memory.
 inline constexpr unsigned kMaxThreads = 256;
@@ -52,9 +59,13 @@ inline void throw_if_interrupted() {
   if (interrupted()) throw Interrupted();
 }
 
-/// The interrupt flag as a PolledModel's poll (gyro/ode/polled_model.hpp).
+/// The interrupt flag as a PolledModel's poll (gyro/ode/polled_model.hpp), for the run whose context it took
+/// where it was made (on the run's thread; a worker thread then polls the same run).
 struct InterruptPoll {
-  void operator()() const { throw_if_interrupted(); }
+  const RunContext* context = current_run_context();
+  void operator()() const {
+    if (interrupted(context)) throw Interrupted();
+  }
 };
 /// A model whose right-hand side (and Jacobian) polls the interrupt flag and throws Interrupted: a run of it,
 /// with any driver, stops within a step even when its steps stall between outputs. Bit for bit the model's
@@ -62,7 +73,7 @@ struct InterruptPoll {
 template <OdeModel M>
 class InterruptibleModel : public PolledModel<M, InterruptPoll> {
  public:
-  explicit InterruptibleModel(const M& model) : PolledModel<M, InterruptPoll>(model, {}) {}
+  explicit InterruptibleModel(const M& model, InterruptPoll poll = {}) : PolledModel<M, InterruptPoll>(model, poll) {}
 };
 
 /// DOP853 options that make a library loop interruptible: `integrate` with them (found by argument-dependent
@@ -72,6 +83,7 @@ class InterruptibleModel : public PolledModel<M, InterruptPoll> {
 struct InterruptibleDop853Options : Dop853Options {
   InterruptibleDop853Options() = default;
   explicit InterruptibleDop853Options(const Dop853Options& o) : Dop853Options(o) {}
+  InterruptPoll poll;  ///< the run that made the options (a library loop may integrate on its worker threads)
 };
 
 /// Stops a run whose state stopped being finite (DOP853 accepts NaN steps: its error test is false for NaN),
@@ -88,14 +100,15 @@ namespace detail {
 template <class Observer>
 struct InterruptingObserver {
   Observer& inner;
+  InterruptPoll poll;
   template <class Scalar, class State>
   bool operator()(Scalar t, const State& x) {
-    throw_if_interrupted();
+    poll();
     return gyro::detail::notify_sample(inner, t, x);
   }
   template <class E>
   bool on_event(const E& e) {
-    throw_if_interrupted();
+    poll();
     return gyro::detail::notify_event(inner, e);
   }
 };
@@ -105,9 +118,10 @@ template <OdeModel M, class Observer = NoObserver>
 SolveResult<typename M::Scalar, M::kStateSize> integrate(const M& model, typename M::Scalar t0,
                                                          const typename M::State& x0, typename M::Scalar t_end,
                                                          Observer&& observer, const InterruptibleDop853Options& opt) {
-  throw_if_interrupted();
-  detail::InterruptingObserver<std::remove_reference_t<Observer>> w{observer};
-  return integrate_dop853(InterruptibleModel<M>(model), t0, x0, t_end, w, static_cast<const Dop853Options&>(opt));
+  opt.poll();
+  detail::InterruptingObserver<std::remove_reference_t<Observer>> w{observer, opt.poll};
+  return integrate_dop853(InterruptibleModel<M>(model, opt.poll), t0, x0, t_end, w,
+                          static_cast<const Dop853Options&>(opt));
 }
 
 /// A progress bar on stderr, drawn only when stderr is a terminal (and the run is not a sweep's point: the sweep

@@ -83,6 +83,13 @@ class Summary {
     return out;
   }
 
+  /// The items as (machine key, value).
+  std::vector<std::pair<std::string, Value>> machine_values() const {
+    std::vector<std::pair<std::string, Value>> out;
+    for (std::size_t i = 0; i < items_.size(); ++i) out.emplace_back(keys_[i], items_[i].second);
+    return out;
+  }
+
   /// Aligned "key  value" lines.
   void print(std::ostream& os) const {
     std::size_t w = 0;
@@ -184,6 +191,7 @@ inline void require_tolerance(const std::string& option, double v, bool lowest_e
 inline void report_summary(const std::string& command, const Summary& s, const std::string& json_path) {
   if (RunContext* c = current_run_context()) {
     c->summary = s.machine_items();
+    c->summary_values = s.machine_values();
     return;
   }
   std::cerr << "gyro " << command << " summary:\n";

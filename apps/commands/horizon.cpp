@@ -295,6 +295,11 @@ int estimate(const Options& o) {
   s.add("record duration [h]", est.duration / 3600);
   s.add("latitude [deg]", own ? *own * 180 / std::numbers::pi : o.latitude_deg);  // as typed when given
   s.add("latitude from", own ? "the record" : "--latitude-deg");
+  // a captured run (the Python package, a sweep's point) keeps the summary: no report
+  if (gyro::cli::current_run_context()) {
+    gyro::cli::report_summary("horizon", s, o.summary);
+    return gyro::cli::kExitOk;
+  }
   // the report is the result: written whole and checked (a full standard output is an I/O error, exit 4)
   std::ostringstream report;
   report << "gyro horizon: imbalance estimate from " << o.estimate_delta << "\n";
@@ -360,8 +365,10 @@ int run(Options o) {
   hopt.rtol = o.rtol;
   const auto wall0 = std::chrono::steady_clock::now();
   try {
+    // the model polls the interrupt flag at every right-hand side (InterruptibleModel, bit for bit the compass's
+    // arithmetic): a run whose outputs are far apart stops too
     gyro::integrate_horizon(
-        compass, 0, x0, o.t_end,
+        gyro::cli::InterruptibleModel(compass), 0, x0, o.t_end,
         [&](double t, const auto& x) {
           gyro::cli::require_finite_state(t, x);
           t_last = t;
@@ -400,6 +407,8 @@ int run(Options o) {
           return !gyro::cli::interrupted();
         },
         hopt);
+  } catch (const gyro::cli::Interrupted&) {
+    // stopped inside a step: the rows up to the last output are kept (stopped, below)
   } catch (const gyro::SolverError&) {
     progress.finish();
     if (nmea) nmea->flush();

@@ -75,11 +75,13 @@ std::string header_of(const SweepSpec& spec) {
   return h + ",status,message\n";
 }
 
-/// Point i of the spec, run in-process under a capturing context: its row (nullopt: interrupted).
-std::optional<std::string> run_point(const SweepSpec& spec, long i) {
+/// Point i of the spec, run in-process under a capturing context (stopped with `parent`, the sweep's own
+/// context if it has one): its row (nullopt: interrupted).
+std::optional<std::string> run_point(const SweepSpec& spec, long i, const RunContext* parent) {
   const std::vector<std::string> inputs = spec.inputs(i);
   std::vector<std::string> args = spec.arguments(i);
   RunContext ctx;
+  ctx.parent = parent;
   std::string status = "ok", message;
   {
     CapturedRun captured(ctx);
@@ -359,7 +361,7 @@ int run_sweep(const SweepOptions& o) {
   if (mpi && !mpi->agree(true)) return kExitBadInput;  // rank 0 reports the error
 #endif
 
-  const PointFn point = [&spec](long i) { return run_point(spec, i); };
+  const PointFn point = [&spec, parent = current_run_context()](long i) { return run_point(spec, i, parent); };
   const auto t0 = std::chrono::steady_clock::now();
   long computed = 0, failed = 0;
   bool stopped = false;

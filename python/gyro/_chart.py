@@ -2,7 +2,7 @@
 
 import numpy as np
 
-from ._gyro import gyrocompass
+from ._commands import gyrocompass
 
 
 def _axis(spec):

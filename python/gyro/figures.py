@@ -64,7 +64,7 @@ def smolitsky_fig2_data(*, Omega=30.0, t_end=1.5, alpha0=0.3, beta0=0.2):
                        ("compensating, chi = chi*: waves", (comp.chi1, comp.chi2)),
                        ("reversed, chi = -chi*: loops", (-comp.chi1, -comp.chi2))]:
         r = gyro.cardan(Omega=Omega, alpha0=alpha0, beta0=beta0, chi1=chi[0], chi2=chi[1], t_end=t_end,
-                        dt_out=dt_out, marks=True)
+                        dt_out=dt_out, marks=True, driver="dop853")
         runs.append({"label": label, "chi": chi, "result": r})
     return {"Omega": Omega, "t_end": t_end, "mu": g.mu, "period": period, "runs": runs}
 
@@ -76,7 +76,8 @@ def smolitsky_fig3_data(*, Omega=200.0, alpha0=0.3, beta0=0.2, n=161):
     g = gyro.CardanGyro(par)
     ic = gyro.CardanInitial.released(alpha0, beta0)
     T = g.return_time()
-    r = gyro.cardan(Omega=Omega, alpha0=alpha0, beta0=beta0, push="released", t_end=T, dt_out=T / 4000, marks=True)
+    r = gyro.cardan(Omega=Omega, alpha0=alpha0, beta0=beta0, push="released", t_end=T, dt_out=T / 4000, marks=True,
+                    driver="dop853")
     energy = gyro.cardan(Omega=Omega, alpha0=alpha0, beta0=beta0, push="released", curve="energy").columns
     m = r.marks
     span = 0.08
@@ -95,7 +96,7 @@ def smolitsky_day_data(*, t_end=SIDEREAL_DAY, Omega=2 * math.pi):
     e = gyro.CardanParameters.earth_instrument()
     opts = dict(P=e.P, Q=e.Q, R=e.R, S=e.S, a=e.a, phi=e.phi, omega=e.omega, Omega=Omega, push="released",
                 t_end=t_end)
-    direct = gyro.cardan(**opts, dt_out=t_end / 20, marks=True)
+    direct = gyro.cardan(**opts, dt_out=t_end / 20, marks=True, driver="dop853")  # the captions' driver
     averaged = gyro.cardan(**opts, driver="averaged")
     first = direct.marks["kind"] == 1
     d = {k: direct.marks[k][first] for k in ("t", "alpha", "beta")}
@@ -355,8 +356,8 @@ def draw_smolitsky_day(outdir, **kw):
                  f"(phi 60 deg, "
                  f"omega = U) with Omega {p['Omega']:.4g} rad/s (mu = {d['mu']:.2g}), released from (0.3, 0.2); direct "
                  f"DOP853 (rtol 1e-10, {d['direct_summary']['steps']} steps) against marked-point averaging "
-                 f"({d['averaged_summary']['macro steps']} macro steps, "
-                 f"{d['averaged_summary']['micro cycles integrated']} cycles integrated); final points {gap:.1e} rad apart.")
+                 f"({d['averaged_summary']['macro_steps']} macro steps, "
+                 f"{d['averaged_summary']['micro_cycles_integrated']} cycles integrated); final points {gap:.1e} rad apart.")
 
 
 _KIND_COLORS = ["#ffffff", "#d62728", "#1f77b4"]  # stable, real pair, complex quadruplet

@@ -1,8 +1,7 @@
 // The library's analyses as Python functions and classes: the Cardan gyro's initial conditions, stationary points,
 // potential well, K and the rates (4.1) at a marked point (include/gyro/analysis/cardan_analysis.hpp); the closed
-// forms of Zhbanov (analysis/horizon_analysis.hpp); and gyro.fluid_top(...) with the fluid-filled top's classes, as
-// `gyro fluid-top` computes it (apps/commands/fluid_top.cpp: the same options, defaults, validation of every grid
-// point before any row, columns and summary keys). Thin wrappers over the library functions of the same names; one
+// forms of Zhbanov (analysis/horizon_analysis.hpp); and the fluid-filled top's classes (gyro.fluid_top(...) is
+// the CLI's own subcommand, command.cpp). Thin wrappers over the library functions of the same names; one
 // translation unit for all of them, as each one's own would parse nanobind and Eigen again.
 // (Floquet is bound with the gyrocompass, gyrocompass.cpp, whose driver options it shares.)
 
@@ -37,54 +36,6 @@ const char* stationary_name(StationaryType t) {
   }
   return "?";
 }
-
-Result fluid_top(const FluidTopParams& q, const std::string& omega_range) {
-  GridAxis ax{q.omega, q.omega, 1};
-  const bool grid = !omega_range.empty();
-  if (grid) ax = parse_grid_axis("omega-range", omega_range);
-  const auto top_at = [&](int i) {
-    auto qi = q;
-    qi.omega = grid ? ax[i] : q.omega;
-    return FluidTop(qi);
-  };
-  for (int i = 0; i < ax.n; ++i) (void)top_at(i);  // validates every point first, as the CLI
-  Columns csv({"omega", "stable", "discriminant", "root1_re", "root1_im", "root2_re", "root2_im", "root3_re",
-               "root3_im", "sleeping_top_margin"});
-  SignalPoll poll;
-  run_released([&] {
-    for (int i = 0; i < ax.n; ++i) {
-      const FluidTop t = top_at(i);
-      const auto r = t.cubic_roots();
-      csv.row({t.params().omega, t.stable() ? 1.0 : 0.0, t.discriminant(), r[0].real(), r[0].imag(), r[1].real(),
-               r[1].imag(), r[2].real(), r[2].imag(), t.sleeping_top_margin()});
-      poll.tick();
-    }
-    return 0;
-  });
-  Summary s;
-  s.add("model", "fluid-filled top, sleeping motion (seed 002 fragment)");
-  if (ax.n == 1) {
-    const FluidTop t = top_at(0);
-    s.add("verdict", t.stable() ? "stable (three real roots)" : "unstable (complex roots)");
-    s.add("discriminant", t.discriminant());
-    s.add("sleeping-top margin (C+C2)^2 w^2 - 4AR", t.sleeping_top_margin());
-  } else {
-    s.add("points", long(ax.n));
-  }
-  s.add("rows written", csv.rows());
-  s.add("status", "completed");
-  return Result{csv.to_dict(), s.to_dict()};
-}
-
-constexpr const char* kFluidTopDoc = R"(The fluid-filled top's cubic and stability verdict (seed 002 fragment), as `gyro fluid-top`.
-
-Keyword arguments are the CLI's long options with the same defaults:
-  A, C [kg m^2] shell's equatorial and polar moments (> 0); A2, C2 [kg m^2] the fluid's (>= 0);
-  mu [-] cavity parameter (>= 0); R [N m] gravity-moment parameter; omega [rad/s] spin rate (> 0);
-  omega_range 'LO:HI:N': a grid in omega instead of the single omega.
-
-Returns a Result: .columns omega [rad/s], stable (1/0), discriminant, root1_re .. root3_im (lambda/omega [-]),
-sleeping_top_margin [(kg m^2)^2/s^2]; .summary the CLI's summary. Raises ValueError for a bad value.)";
 
 double rad(double deg_) { return deg_ * std::numbers::pi / 180; }
 
@@ -168,14 +119,6 @@ void bind_analysis(nb::module_& m) {
 void bind_fluid_top(nb::module_& m) {
   using namespace nb::literals;
   const FluidTopParams d;
-  m.def(
-      "fluid_top",
-      [](double A, double C, double A2, double C2, double mu, double R, double omega, const std::string& omega_range) {
-        return fluid_top(FluidTopParams{A, C, A2, C2, mu, R, omega}, omega_range);
-      },
-      nb::kw_only(), "A"_a = d.A, "C"_a = d.C, "A2"_a = d.A2, "C2"_a = d.C2, "mu"_a = d.mu, "R"_a = d.R,
-      "omega"_a = d.omega, "omega_range"_a = "", kFluidTopDoc);
-
   nb::class_<FluidTopParams>(m, "FluidTopParams", "Parameters of the fluid-filled top (seed 002 fragment)")
       .def(
           "__init__",

@@ -1,5 +1,5 @@
 #pragma once
-// What the bindings share: columns and summaries as Python dicts, the GIL released around a run with Ctrl-C
+// What the library's bindings share: columns as Python dicts, the GIL released around a run with Ctrl-C
 // polled every ~0.1 s of wall time, and a model wrapper that polls from inside the right-hand side (so a run whose
 // outputs are far apart still answers within a fraction of a second).
 
@@ -118,26 +118,6 @@ class Columns {
   std::vector<std::vector<double>> data_;
 };
 
-/// The JSON summary's content, in the CLI's order and with its keys.
-class Summary {
- public:
-  using Value = std::variant<double, long, std::string>;
-  void add(std::string key, double v) { items_.emplace_back(std::move(key), v); }
-  void add(std::string key, long v) { items_.emplace_back(std::move(key), v); }
-  void add(std::string key, int v) { items_.emplace_back(std::move(key), long(v)); }
-  void add(std::string key, std::string v) { items_.emplace_back(std::move(key), std::move(v)); }
-  void add(std::string key, const char* v) { items_.emplace_back(std::move(key), std::string(v)); }
-  nb::dict to_dict() const {
-    nb::dict d;
-    for (const auto& [k, v] : items_)
-      std::visit([&, &k = k](const auto& x) { d[k.c_str()] = nb::cast(x); }, v);
-    return d;
-  }
-
- private:
-  std::vector<std::pair<std::string, Value>> items_;
-};
-
 /// A tolerance as the CLI requires it (apps/cli/summary.hpp require_tolerance): finite, > 0 (or >= 0), < 1.
 inline void require_tolerance(const std::string& option, double v, bool lowest_exclusive = true) {
   if (lowest_exclusive)
@@ -153,13 +133,7 @@ void require_finite_state(double t, const State& x, const char* detail) {
   if (!x.allFinite()) throw SolverError("the run", "a non-finite state", t, detail);
 }
 
-/// What every run function returns: the CSV's columns, the summary and (cardan with marks=True) the marked points.
-struct Result {
-  nb::dict columns;
-  nb::dict summary;
-  nb::object marks = nb::none();
-};
-
+void bind_commands(nb::module_& m);
 void bind_cardan(nb::module_& m);
 void bind_horizon(nb::module_& m);
 void bind_gyrocompass(nb::module_& m);

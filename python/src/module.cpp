@@ -1,4 +1,5 @@
-// gyro._gyro: the extension module of the Python package gyro (pyproject.toml, python/CMakeLists.txt).
+// gyro._gyro: the extension module of the Python package gyro (pyproject.toml, python/CMakeLists.txt): the CLI's
+// subcommands run in-process (command.cpp) and the library's classes.
 
 #include "common.hpp"
 #include "gyro/errors.hpp"
@@ -6,7 +7,7 @@
 namespace nb = nanobind;
 
 NB_MODULE(_gyro, m) {
-  m.doc() = "gyro's C++ library: the models and the subcommands' runs (DOP853, double precision)";
+  m.doc() = "gyro's C++ library: the CLI's subcommands run in-process, and the models' classes (double precision)";
 
   // gyro::InvalidParameter derives from std::invalid_argument, which nanobind raises as ValueError with what();
   // the translator below makes that explicit. A solver failure is gyro.SolverError (a RuntimeError).
@@ -22,23 +23,7 @@ NB_MODULE(_gyro, m) {
     }
   });
 
-  nb::class_<gyro::py::Result>(m, "Result",
-                               "A run's output: columns (CSV column name -> numpy float64 array, the numbers the "
-                               "CLI writes), summary (the JSON summary's keys and values) and marks (cardan with "
-                               "marks=True: the marked points' columns t, alpha, beta, kind, F; else None)")
-      .def_ro("columns", &gyro::py::Result::columns)
-      .def_ro("summary", &gyro::py::Result::summary)
-      .def_ro("marks", &gyro::py::Result::marks)
-      .def("__repr__", [](const gyro::py::Result& r) {
-        long n = 0;
-        std::string cols;
-        for (auto [k, v] : r.columns) {
-          cols += (cols.empty() ? "" : ", ") + nb::cast<std::string>(k);
-          n = long(nb::len(v));
-        }
-        return "Result(" + std::to_string(n) + " rows: " + cols + ")";
-      });
-
+  gyro::py::bind_commands(m);
   gyro::py::bind_cardan(m);
   gyro::py::bind_horizon(m);
   gyro::py::bind_gyrocompass(m);

@@ -15,6 +15,11 @@ if [ ! -x "$py" ]; then
   exit 1
 fi
 mkdir -p "$work"
+# the extension compiles the CLI's subcommands: with ccache, a second work folder (the slow test's) or a rebuild
+# after a clean one hits the cache (CCACHE_BASEDIR: the paths below the source folder are the same relative ones)
+if command -v ccache >/dev/null 2>&1; then
+  export CMAKE_CXX_COMPILER_LAUNCHER=ccache CCACHE_BASEDIR="$src"
+fi
 "$py" -m pip install --quiet --disable-pip-version-check --no-build-isolation --no-deps --upgrade \
   --target "$work/site" --config-settings=build-dir="$work/build" "$src"
 export PYTHONPATH="$work/site${PYTHONPATH:+:$PYTHONPATH}"

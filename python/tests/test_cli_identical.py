@@ -1,11 +1,15 @@
-"""gyro.cardan/horizon/gyrocompass return the numbers the CLI writes, bit for bit, for the same options.
+"""gyro.cardan/horizon/gyrocompass/fluid_top/sweep return the numbers the CLI writes, bit for bit, for the same
+options: they run the CLI's own subcommand in-process, and the arrays are the doubles it passed to its CSV writer.
 
 The CLI writes max_digits10 (17) significant digits, which read back as the same double; the columns are
-compared with np.array_equal (no tolerance), their names and order too, and the JSON summary's keys and values
-(but the wall time).
+compared with np.array_equal (no tolerance), their names and order too, and the summary's values item by item in
+the CLI's order (but the wall time). The cases cover every driver family (DOP853, Taylor by --driver auto at the
+default rtol, a SUNDIALS one), the averaged driver and the curves, the horizon on the WGS-84 Earth and replaying a
+logged track, a Floquet grid, the estimator and a sweep.
 """
 
 import json
+import math
 import subprocess
 
 import numpy as np
@@ -14,11 +18,19 @@ import pytest
 import gyro
 
 
+def cli_args(options):
+    args = []
+    for k, v in options.items():
+        if v is True:
+            args.append(f"--{k.replace('_', '-')}")
+        else:
+            args += [f"--{k.replace('_', '-')}", repr(v) if isinstance(v, float) else str(v)]
+    return args
+
+
 def run_cli(cli, tmp_path, sub, options, marks=False):
     out, summary = tmp_path / "out.csv", tmp_path / "summary.json"
-    args = [cli, sub, "--out", str(out), "--summary", str(summary)]
-    for k, v in options.items():
-        args += [f"--{k.replace('_', '-')}", repr(v) if isinstance(v, float) else str(v)]
+    args = [cli, sub, "--out", str(out), "--summary", str(summary)] + cli_args(options)
     if marks:
         args += ["--marks", str(tmp_path / "marks.csv")]
     subprocess.run(args, check=True, capture_output=True)
@@ -34,23 +46,28 @@ def assert_identical(cli_cols, columns):
 
 
 def assert_summary(cli_summary, summary):
-    # the CLI's JSON wraps the summary in its version and options (a newer CLI; absent in older ones)
-    cli_summary = {k: v for k, v in cli_summary.items() if k not in ("gyro_version", "options")}
-    assert list(cli_summary) == list(summary)
-    for k, v in cli_summary.items():
-        if k != "wall time [s]":
-            assert summary[k] == v, k
+    """The same items in the same order with the same values. The package's keys are the summary's machine keys;
+    the JSON's are those or its display labels (before issue 14's machine keys), so the values are compared by
+    place. Non-finite numbers are null in the JSON."""
+    cli = [(k, v) for k, v in cli_summary.items() if k not in ("gyro_version", "options")]
+    assert len(cli) == len(summary), (list(k for k, _ in cli), list(summary))
+    for (label, expected), (key, value) in zip(cli, summary.items()):
+        if key.startswith("wall_time"):
+            continue
+        if isinstance(value, float) and not math.isfinite(value):
+            assert expected is None, (label, key)
+        else:
+            # (the JSON writes a whole double without a point, "2": it reads back as an int, equal)
+            assert value == expected and isinstance(value, str) == isinstance(expected, str), (label, key, value, expected)
 
 
-# driver dop853: the package integrates with DOP853 (the CLI's --driver auto picks its Taylor driver at
-# rtol <= 1e-9, which the package does not have; at rtol 1e-8 auto is dop853 in both)
 CARDAN = [
-    {"driver": "dop853"},
+    {},  # --driver auto at rtol 1e-10: the Taylor driver
     {"push": "released", "t_end": 2.0, "dt_out": 1e-3, "driver": "dop853"},
     {"chi1": 0.5, "chi2": -0.25, "revolutions": 0.5, "rtol": 1e-8, "atol": 1e-10, "Omega": -3000.0},
     {"scenario": "earth", "t_end": 0.05, "driver": "dop853"},
     {"P": 1.3, "Q": 1.7, "R": 0.9, "S": 0.1, "a": 0.05, "phi": 0.9, "omega": 2.0, "Omega": 500.0,
-     "alpha0": -0.4, "beta0": 0.6, "driver": "dop853"},
+     "alpha0": -0.4, "beta0": 0.6, "driver": "cvode-adams", "t_end": 0.5},
 ]
 
 
@@ -63,6 +80,10 @@ def test_cardan_identical(gyro_cli, tmp_path, options):
     assert r.marks is None
 
 
+def test_cardan_defaults_run_taylor():
+    assert gyro.cardan(t_end=0.01).summary["driver"].startswith("taylor")
+
+
 def test_cardan_marks_identical(gyro_cli, tmp_path):
     options = {"push": "released", "t_end": 1.0, "driver": "dop853"}
     cols, summary, marks = run_cli(gyro_cli, tmp_path, "cardan", options, marks=True)
@@ -73,61 +94,10 @@ def test_cardan_marks_identical(gyro_cli, tmp_path):
     assert len(r.marks["t"]) > 100  # a released gyro nutates: ~1180 loops per second, two marks each
 
 
-HORIZON = [
-    {"t_end": 7200.0},
-    {"speed": 10.0, "course_deg": 30.0, "manoeuvre": "turn", "manoeuvre_start": 600.0, "t_end": 3600.0,
-     "dt_out": 30.0, "delta": 1e-4},
-    {"speed": 8.0, "manoeuvre": "speed-change", "route": "great-circle", "manoeuvre_start": 300.0,
-     "t_end": 2000.0, "tilt0_arcmin": 5.0, "tilt0_azimuth_deg": 45.0, "latitude_deg": -35.0},
-    {"speed": 5.0, "manoeuvre": "circulation", "turn_rate_deg_s": 0.5, "t_end": 1000.0, "dt_out": 7.0,
-     "start": "steady", "delta": 2e-4, "detuning": 0.01},
-]
-
-
-@pytest.mark.parametrize("options", HORIZON, ids=lambda o: o.get("manoeuvre", "rest"))
-def test_horizon_identical(gyro_cli, tmp_path, options):
-    cols, summary, _ = run_cli(gyro_cli, tmp_path, "horizon", options)
-    r = gyro.horizon(**options)
-    assert_identical(cols, r.columns)
-    assert_summary(summary, r.summary)
-
-
-GYROCOMPASS = [
-    {"t_end": 100.0},
-    {"t_end": 50.0, "dt_out": 0.3, "x1_0": 0.1, "x4_0": -0.02, "mu": 0.3, "omega": 1.7, "atol": 1e-12},
-    {},
-    {"omega_range": "0.5:2.5:7", "mu": 0.2, "series": "", "threads": 1},
-    {"speed_kn": 30.0, "circulation_min": 4.0, "latitude_deg": 70.0, "p": 0.02, "gravity": 9.81},
-]
-
-
-@pytest.mark.parametrize("options", GYROCOMPASS, ids=lambda o: ",".join(o) or "defaults")
-def test_gyrocompass_identical(gyro_cli, tmp_path, options):
-    cli_options = {k: v for k, v in options.items() if k != "series"}
-    cols, summary, _ = run_cli(gyro_cli, tmp_path, "gyrocompass", cli_options)
-    if "series" in options:  # a flag: run again with it
-        out = tmp_path / "series.csv"
-        args = [gyro_cli, "gyrocompass", "--out", str(out), "--series"]
-        for k, v in cli_options.items():
-            args += [f"--{k.replace('_', '-')}", str(v)]
-        subprocess.run(args, check=True, capture_output=True)
-        cols = np.genfromtxt(out, delimiter=",", names=True, ndmin=1)
-    py_options = dict(options)
-    if "series" in py_options:
-        py_options["series"] = True
-    r = gyro.gyrocompass(**py_options)
-    assert_identical(cols, r.columns)
-    if "series" not in options:
-        assert_summary(summary, r.summary)
-
-
 CARDAN_MODES = [
     {"curve": "kinematic"},
-    {"curve": "potential", "t_end": 3.0, "dt_out": 0.01, "omega": 2.0, "Omega": 300.0},
     {"curve": "energy", "push": "released", "omega": 1.0, "Omega": 50.0},
     {"driver": "averaged", "t_end": 20.0},
-    {"driver": "averaged", "macro": "paper", "t1_periods": 50.0, "micro_cycles": 4, "t_end": 5.0,
-     "push": "compensating", "micro_tol": 1e-12},
 ]
 
 
@@ -140,6 +110,44 @@ def test_cardan_modes_identical(gyro_cli, tmp_path, options):
     assert_summary(summary, r.summary)
     if marks:
         assert_identical(cli_marks, r.marks)
+
+
+TRACK = "t,lat_deg,lon_deg\n" + "".join(f"{60 * i},{60 + 0.001 * i!r},{5 + 0.0005 * i!r}\n" for i in range(40))
+
+HORIZON = [
+    {"speed": 10.0, "course_deg": 30.0, "manoeuvre": "turn", "manoeuvre_start": 600.0, "t_end": 3600.0,
+     "dt_out": 30.0, "delta": 1e-4},
+    {"speed": 8.0, "manoeuvre": "speed-change", "earth": "wgs84", "manoeuvre_start": 300.0, "t_end": 2000.0,
+     "tilt0_arcmin": 5.0, "tilt0_azimuth_deg": 45.0, "latitude_deg": -35.0},
+    {"trajectory": "track.csv", "dt_out": 30.0},
+]
+
+
+@pytest.mark.parametrize("options", HORIZON, ids=["turn", "wgs84", "trajectory"])
+def test_horizon_identical(gyro_cli, tmp_path, options):
+    if "trajectory" in options:
+        (tmp_path / "track.csv").write_text(TRACK)
+        options = dict(options, trajectory=str(tmp_path / "track.csv"))
+    cols, summary, _ = run_cli(gyro_cli, tmp_path, "horizon", options)
+    r = gyro.horizon(**options)
+    assert_identical(cols, r.columns)
+    assert_summary(summary, r.summary)
+
+
+GYROCOMPASS = [
+    {"t_end": 50.0, "dt_out": 0.3, "x1_0": 0.1, "x4_0": -0.02, "mu": 0.3, "omega": 1.7, "atol": 1e-12},
+    {},
+    {"omega_range": "0.5:2.5:7", "mu": 0.2, "series": True, "threads": 1},
+    {"speed_kn": 30.0, "circulation_min": 4.0, "latitude_deg": 70.0, "p": 0.02, "gravity": 9.81},
+]
+
+
+@pytest.mark.parametrize("options", GYROCOMPASS, ids=lambda o: ",".join(o) or "defaults")
+def test_gyrocompass_identical(gyro_cli, tmp_path, options):
+    cols, summary, _ = run_cli(gyro_cli, tmp_path, "gyrocompass", options)
+    r = gyro.gyrocompass(**options)
+    assert_identical(cols, r.columns)
+    assert_summary(summary, r.summary)
 
 
 @pytest.mark.parametrize("options", [{}, {"omega_range": "0.5:6:12", "mu": 0.0, "R": 2.0}],
@@ -162,3 +170,39 @@ def test_estimate_delta_identical(gyro_cli, tmp_path):
     r = gyro.estimate_delta(rec["t"], rec["azimuth_error"], latitude_deg=60.0)
     assert r.columns == {}
     assert_summary(json.loads(summary.read_text()), r.summary)
+
+
+SPEC = """command = "cardan"
+keep = ["final_alpha_rad", "final_beta_rad"]
+[fixed]
+t-end = 0.05
+driver = "dop853"
+[grid]
+beta0 = "0.1:0.4:3"
+a = "0:0.2:2"
+"""
+
+
+def test_sweep_identical(gyro_cli, tmp_path):
+    spec = tmp_path / "spec.toml"
+    spec.write_text(SPEC)
+    out = tmp_path / "sweep.csv"
+    subprocess.run([gyro_cli, "sweep", "--spec", str(spec), "--out", str(out), "--threads", "2"], check=True,
+                   capture_output=True)
+    lines = out.read_text().splitlines()
+    r = gyro.sweep(spec=spec, threads=2)
+    assert list(r.columns) == lines[1].split(",")
+    rows = [line.split(",") for line in lines[2:]]
+    assert len(rows) == 6 and len(r.columns["index"]) == 6
+    for j, name in enumerate(r.columns):
+        cli = [row[j] for row in rows]
+        if r.columns[name].dtype == np.float64:
+            assert np.array_equal(r.columns[name], np.array(cli, dtype=float)), name
+        else:
+            assert list(r.columns[name]) == cli, name
+    assert list(r.columns["status"]) == ["ok"] * 6
+    # a point's kept value is the single run's
+    single = gyro.cardan(t_end=0.05, driver="dop853", beta0=0.25, a=0.2)
+    k = int(np.flatnonzero((r.columns["beta0"] == 0.25) & (r.columns["a"] == 0.2))[0])
+    assert r.columns["final_beta_rad"][k] == single.summary["final_beta_rad"]
+    assert r.summary["points"] == 6

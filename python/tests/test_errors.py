@@ -1,5 +1,8 @@
-"""Bad values raise ValueError with gyro's own message (gyro::InvalidParameter's what(): the field, what it
-expects, what it got); a solver failure raises gyro.SolverError."""
+"""Bad values raise ValueError with gyro's own message (gyro::InvalidParameter's what(): the option as the CLI
+names it, what it expects, what it got): the package runs the CLI's own checks, so the messages are the CLI's,
+one source (an output option the CLI takes as a file, such as marks, is named by the name the package gives it,
+'marks'). A keyword the subcommand does not have, or a value of the wrong type, raises TypeError naming it; a
+solver failure raises gyro.SolverError."""
 
 import re
 
@@ -27,11 +30,12 @@ import gyro
         (lambda: gyro.gyrocompass(t_end=1.0, atol=1.5), "atol: expected a tolerance < 1, got 1.5"),
         (lambda: gyro.gyrocompass(omega=1e-308),
          "omega: expected a circulation frequency whose period 2 pi/omega is finite, got 9.9999999999999991e-309"),
-        (lambda: gyro.cardan(driver="cvode-bdf"),
-         "driver: expected auto, dop853 or averaged (the Python package integrates with DOP853 only), got 'cvode-bdf'"),
+        (lambda: gyro.cardan(driver="rk4"),
+         "driver: expected one of dop853, cvode-adams, cvode-adams-fixed-point, cvode-bdf, arkode-fehlberg78, "
+         "arkode-verner65, arkode-dp745, got 'rk4'"),
         (lambda: gyro.cardan(curve="spiral"), "curve: expected kinematic, potential or energy, got 'spiral'"),
         (lambda: gyro.cardan(curve="kinematic", marks=True),
-         "marks: expected no --marks with --curve (a traced curve has no marked points), got True"),
+         "marks: expected no --marks with --curve (a traced curve has no marked points), got 'marks'"),
         (lambda: gyro.cardan(curve="potential", driver="averaged"),
          "driver: expected auto or dop853 with --curve (the curves are integrated by DOP853), got 'averaged'"),
         (lambda: gyro.cardan(driver="averaged", macro="big"), "macro: expected paper or adaptive, got 'big'"),
@@ -41,14 +45,16 @@ import gyro
         (lambda: gyro.fluid_top(mu=-0.1), "mu: expected a finite value >= 0, got -0.10000000000000001"),
         (lambda: gyro.fluid_top(omega_range="0:2:5"), "omega: expected a finite value > 0, got 0"),
         (lambda: gyro.fluid_top(omega_range="1:2"), "omega-range: expected LO:HI:N with finite LO < HI and N >= 2, got '1:2'"),
-        (lambda: gyro.estimate_delta([0.0, 1.0], [0.0, 0.0, 1.0], latitude_deg=60.0), "record: expected as many times as azimuth errors, got 2 and 3"),
         (lambda: gyro.estimate_delta([0.0], [0.0], latitude_deg=90.0), "latitude-deg: expected |latitude-deg| < 90, got 90"),
-        (lambda: gyro.cardan(scenario="moon"), "scenario: expected none or earth, got 'moon'"),
+        # CLI11's own check of a choice (a CLI::ParseError): ValueError with its message
+        (lambda: gyro.cardan(scenario="moon"), "--scenario: moon not in {none,earth}"),
         (lambda: gyro.horizon(latitude_deg=95.0), "latitude-deg: expected |latitude-deg| < 90, got 95"),
         (lambda: gyro.horizon(rtol=1.0), "rtol: expected a tolerance < 1, got 1"),
         (lambda: gyro.horizon(speed=-1.0), "speed: expected a finite value >= 0, got -1"),
-        (lambda: gyro.horizon(manoeuvre="loop"), "manoeuvre: expected none, speed-change, turn or circulation, got 'loop'"),
-        (lambda: gyro.horizon(route="zigzag"), "route: expected rhumb or great-circle, got 'zigzag'"),
+        (lambda: gyro.horizon(manoeuvre="loop"), "--manoeuvre: loop not in {none,speed-change,turn,circulation}"),
+        (lambda: gyro.horizon(route="zigzag"), "--route: zigzag not in {rhumb,great-circle}"),
+        (lambda: gyro.cardan(config="/nonexistent/run.toml"),
+         "config: expected a TOML file of `option = value` pairs, got /nonexistent/run.toml: cannot be read"),
         (lambda: gyro.horizon(start="steady", tilt0_arcmin=3.0), "tilt0-arcmin: expected 0 with --start steady, got 3"),
         (lambda: gyro.gyrocompass(t_end=10.0, omega_range="0.5:2:5"),
          "t-end: expected no grid option with a trajectory (--omega-range, --mu-range, --p-range, --series, "
@@ -61,6 +67,30 @@ import gyro
 )
 def test_value_error_message(call, message):
     with pytest.raises(ValueError) as e:
+        call()
+    assert str(e.value) == message
+
+
+def test_record_rows_are_the_cli_readers():
+    # rows of unequal length reach the CLI's reader as they are: it names the temporary file's line
+    with pytest.raises(ValueError, match=r"record\.csv line 4: expected 2 fields, got 1 in '1\.0'$"):
+        gyro.estimate_delta([0.0, 1.0], [0.0, 0.0, 1.0], latitude_deg=60.0)
+
+
+@pytest.mark.parametrize(
+    "call, message",
+    [
+        (lambda: gyro.cardan(betta0=0.1), "cardan() got an unexpected keyword argument 'betta0'"),
+        (lambda: gyro.cardan(out="x.csv"), "cardan() got an unexpected keyword argument 'out'"),  # the CLI's file
+        (lambda: gyro.cardan(beta0="0.1"), "cardan(): beta0 expects float, got str '0.1'"),
+        (lambda: gyro.cardan(max_steps=1.5), "cardan(): max_steps expects int, got float 1.5"),
+        (lambda: gyro.cardan(marks="m.csv"), "cardan(): marks expects True or False, got 'm.csv'"),
+        (lambda: gyro.gyrocompass(series=1), "gyrocompass(): series expects True or False, got 1"),
+        (lambda: gyro.sweep(spec=3), "sweep(): spec expects str, got int 3"),
+    ],
+)
+def test_type_error_names_the_keyword(call, message):
+    with pytest.raises(TypeError) as e:
         call()
     assert str(e.value) == message
 
@@ -78,7 +108,9 @@ def test_non_finite_state_is_a_solver_error():
         gyro.cardan(rtol=0.9, atol=0.9)
 
 
-def test_solver_error():
+@pytest.mark.parametrize("driver", ["auto", "dop853", "cvode-bdf"])
+def test_solver_error(driver):
     assert issubclass(gyro.SolverError, RuntimeError)
-    with pytest.raises(gyro.SolverError, match=r"^integrate_dop853 failed with too many steps \(max_steps = 10\) at t = "):
-        gyro.cardan(max_steps=10)
+    call = {"auto": "integrate_taylor", "dop853": "integrate_dop853", "cvode-bdf": "CVode"}[driver]
+    with pytest.raises(gyro.SolverError, match=rf"^{call} failed with .* at t = "):
+        gyro.cardan(max_steps=10, driver=driver)

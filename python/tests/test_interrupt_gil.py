@@ -1,8 +1,9 @@
 """Long runs release the GIL and answer Ctrl-C.
 
 Ctrl-C: a timer thread sends SIGINT to this process during a run that would last ~100 s; the run must raise
-KeyboardInterrupt within 1 s of the signal (the bindings poll every ~0.1 s of wall time, from the right-hand side,
-so also when no output falls in that time: dt_out = t_end).
+KeyboardInterrupt within 1 s of the signal (the calling thread checks for signals every 50 ms while the run, on a
+thread of its own, polls its stop flag at every right-hand side or step, so also when no output falls in that time:
+dt_out = t_end). The flag is the run's own: a run in another thread at the same time completes.
 
 The GIL: while one thread runs an integration, the main thread must keep running Python code. With the GIL held
 for the whole call, not one of the main thread's loop iterations could fall inside the call (minus 0.1 s margins),
@@ -16,6 +17,7 @@ import signal
 import threading
 import time
 
+import numpy as np
 import pytest
 
 import gyro
@@ -128,3 +130,26 @@ def test_two_threads_run_concurrently():
         if gaps[-1] < 0.3:
             break
     assert min(gaps) < 0.3, f"the two runs ended {gaps} run-times apart (serialised: ~1)"
+
+
+@pytest.mark.skipif(threading.current_thread() is not threading.main_thread(), reason="signals need the main thread")
+def test_ctrl_c_stops_only_its_own_run():
+    """SIGINT during a run in the main thread stops that run; a run in another thread at the same time goes on
+    and gives the results of a run alone (the stop flag is per run, not the process's)."""
+    run = SHORT["gyrocompass"]
+    alone = run()
+    result = {}
+    th = threading.Thread(target=lambda: result.setdefault("r", run()))
+    timer = threading.Timer(0.2, lambda: os.kill(os.getpid(), signal.SIGINT))
+    th.start()
+    timer.start()
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            LONG[0][1](False)
+    finally:
+        timer.cancel()
+        timer.join()
+        th.join()
+    r = result["r"]
+    assert r.summary["status"] == "completed"
+    assert all(np.array_equal(r.columns[k], alone.columns[k]) for k in alone.columns)

@@ -1,5 +1,6 @@
 """gyro's numbers against scipy's solve_ivp (DOP853) on the same equations written independently (models.py),
-and the bound classes against the same formulas.
+and the bound classes against the same formulas. gyro's runs use its DOP853 driver (the tolerance argument below
+is DOP853's), and the Taylor driver against the same bound.
 
 Tolerances. Both integrators are DOP853 with error-per-step control, so each global error is of the order of the
 tolerance: the step controller keeps the local error below rtol |x| + atol, and over a stable nutation the errors
@@ -30,9 +31,9 @@ def reference():
     return m, s
 
 
-def cardan_error(reference, rtol):
+def cardan_error(reference, rtol, driver="dop853"):
     m, s = reference
-    r = gyro.cardan(Omega=OMEGA, rtol=rtol, atol=rtol * 1e-2)
+    r = gyro.cardan(Omega=OMEGA, rtol=rtol, atol=rtol * 1e-2, driver=driver)
     assert np.array_equal(r.columns["t"], s.t)  # the same output times: k T/1000, computed from k
     angles = max(np.abs(r.columns[k] - s.y[i]).max() for i, k in enumerate(["alpha", "beta"]))
     rates = max(np.abs(r.columns[k] - s.y[i + 2]).max() for i, k in enumerate(["alpha_dot", "beta_dot"]))
@@ -54,6 +55,17 @@ def test_cardan_against_scipy(reference):
     E0 = m.first_integral(s.y[:, 0])
     # |E| ~ omega Omega ~ 1e2: round-off in the two evaluations is ~1e-13
     np.testing.assert_allclose(r.columns["first_integral_residual"], E - E0, rtol=0, atol=1e-11)
+
+
+@pytest.mark.parametrize("rtol", [1e-10, 1e-12])
+def test_cardan_taylor_against_scipy(reference, rtol):
+    """The Taylor driver (the CLI's --driver auto at these tolerances) on the same reference: its step control
+    keeps the local error below the tolerance as DOP853's does, so the same bound of 10 rtol holds. (Measured:
+    5e-13 at 1e-10, 3e-14 at 1e-12, so not the DOP853 test's linear fall: that test already tells the equations
+    from the integration error, and the Taylor kernel is generated from the same model.)"""
+    a, r, _ = cardan_error(reference, rtol, driver="taylor")
+    assert a <= 10 * rtol
+    assert r <= 10 * rtol * OMEGA
 
 
 def test_cardan_marks_against_scipy_events():

@@ -1,5 +1,6 @@
-"""The type stubs (gyro/_gyro.pyi, nanobind's stubgen at build time) parse, declare every public name of the
-extension, and the run functions' keyword arguments are the CLI's long options ('-' -> '_')."""
+"""The type stubs (gyro/_gyro.pyi and gyro/_commands.pyi, nanobind's stubgen at build time) parse, declare every
+public name of the extension and of the subcommands' module, and the subcommands' keyword arguments are the CLI's
+long options ('-' -> '_'), every one but the CLI's files."""
 
 import ast
 import pathlib
@@ -9,15 +10,22 @@ import subprocess
 import pytest
 
 import gyro
-from gyro import _gyro
+from gyro import _commands, _gyro
 
 STUB = pathlib.Path(_gyro.__file__).with_name("_gyro.pyi")
+COMMANDS_STUB = STUB.with_name("_commands.pyi")
 
 
 @pytest.fixture(scope="module")
 def stub():
     assert STUB.is_file() and STUB.with_name("py.typed").is_file()
     return ast.parse(STUB.read_text())
+
+
+@pytest.fixture(scope="module")
+def commands_stub():
+    assert COMMANDS_STUB.is_file()
+    return ast.parse(COMMANDS_STUB.read_text())
 
 
 def declared(tree):
@@ -31,22 +39,28 @@ def test_stub_declares_every_public_name(stub):
         assert getattr(_gyro, name).__doc__, name  # a docstring each
 
 
-def test_package_exports_the_extension_and_the_chart():
-    assert set(gyro.__all__) == {n for n in dir(_gyro) if not n.startswith("_")} | {"stability_chart"}
+def test_commands_stub_declares_every_function(commands_stub):
+    assert set(_commands.__all__) <= set(declared(commands_stub))
+    for name in _commands.__all__:
+        assert getattr(_commands, name).__doc__, name
 
 
-# what only the CLI has: its files, config, help; and the options the package does not bind (yet)
-CLI_ONLY = {"config", "help", "out", "summary", "marks", "nmea", "nmea-rate", "estimate-delta",
-            # not yet in the package (docs/python.md): the ellipsoidal Earth, logged tracks and helm schedules
-            "earth", "trajectory", "track-smoothing-s", "track-max-gap-s", "helm", "helm-smoothing-s"}
+def test_package_exports_the_extension_the_commands_and_the_chart():
+    assert set(gyro.__all__) == ({n for n in dir(_gyro) if not n.startswith("_")} | set(_commands.__all__)
+                                 | {"stability_chart"})
+
+
+# what only the CLI has: its files (the Result holds what they would), its help; an NMEA stream, a sweep's resume
+CLI_ONLY = {"help", "out", "summary", "nmea", "nmea-rate", "resume"}
 
 
 @pytest.mark.parametrize("sub, fn", [("cardan", "cardan"), ("horizon", "horizon"), ("gyrocompass", "gyrocompass"),
-                                     ("fluid-top", "fluid_top")])
-def test_keywords_are_the_cli_long_options(gyro_cli, stub, sub, fn):
+                                     ("fluid-top", "fluid_top"), ("sweep", "sweep")])
+def test_keywords_are_the_cli_long_options(gyro_cli, commands_stub, sub, fn):
     help_text = subprocess.run([gyro_cli, sub, "--help"], check=True, capture_output=True, text=True).stdout
+    help_text = help_text.split("Subcommands:")[0]  # sweep's merge has options of its own
     options = set(re.findall(r"--([A-Za-z][A-Za-z0-9-]*)", help_text)) - CLI_ONLY
-    kwonly = {a.arg for a in declared(stub)[fn].args.kwonlyargs}
-    assert {o.replace("-", "_") for o in options} <= kwonly
+    kwonly = {a.arg for a in declared(commands_stub)[fn].args.kwonlyargs}
+    assert {o.replace("-", "_") for o in options} == kwonly
     if sub == "cardan":
         assert "marks" in kwonly  # a flag here: the marked points come back as .marks
