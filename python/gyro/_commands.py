@@ -13,6 +13,7 @@ import io
 import numbers
 import os
 import tempfile
+import typing
 
 import numpy as np
 
@@ -27,9 +28,7 @@ class Result:
     summary (the summary's machine keys -> float, int or str) and marks (cardan with marks=True: the marked
     points' columns t, alpha, beta, kind, F; else None)."""
 
-    __slots__ = ("columns", "summary", "marks")
-
-    def __init__(self, columns, summary, marks=None):
+    def __init__(self, columns: dict, summary: dict, marks: typing.Optional[dict] = None):
         self.columns = columns
         self.summary = summary
         self.marks = marks
@@ -98,7 +97,7 @@ def _run(command, fn, options, kwargs, extra=()):
 
 def _signature(options):
     return inspect.Signature(
-        [inspect.Parameter(o.key, inspect.Parameter.KEYWORD_ONLY, default=o.default, annotation=o.type | None)
+        [inspect.Parameter(o.key, inspect.Parameter.KEYWORD_ONLY, default=o.default, annotation=typing.Optional[o.type])
          for o in options.values()], return_annotation=Result)
 
 
