@@ -153,3 +153,24 @@ def test_ctrl_c_stops_only_its_own_run():
     r = result["r"]
     assert r.summary["status"] == "completed"
     assert all(np.array_equal(r.columns[k], alone.columns[k]) for k in alone.columns)
+
+
+@pytest.mark.skipif(threading.current_thread() is not threading.main_thread(), reason="signals need the main thread")
+def test_ctrl_c_stops_a_sweep(tmp_path):
+    """A sweep's points run on its worker threads, each under a context of its own: the stop reaches them through
+    their parent, the sweep's context (400 points of ~50 ms each on 2 threads: ~10 s without the stop)."""
+    spec = tmp_path / "spec.toml"
+    spec.write_text('command = "cardan"\nkeep = ["final_beta_rad"]\n[fixed]\nt-end = 20.0\ndriver = "dop853"\n'
+                    '[grid]\nbeta0 = "0.1:0.4:400"\n')
+    timer = threading.Timer(0.3, lambda: os.kill(os.getpid(), signal.SIGINT))
+    start = time.perf_counter()
+    timer.start()
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            gyro.sweep(spec=spec, threads=2)
+        caught = time.perf_counter()
+    finally:
+        timer.cancel()
+        timer.join()
+    assert caught - start < 1.3, f"the sweep stopped {caught - start:.2f} s after its start (SIGINT at 0.3 s)"
+
