@@ -1,6 +1,6 @@
 #pragma once
-// The run-control layer: interruption (SIGINT, SIGTERM, SIGHUP) polled by every long loop, and the progress
-// bar of long runs.
+// The run-control layer: interruption (SIGINT, SIGTERM, SIGHUP, or a captured run's own stop: the Python
+// package's Ctrl-C, cli/run_context.hpp) polled by every long loop, and the progress bar of long runs.
 //
 // A loop that can return stops at its next poll of interrupted() (a solver's observer returns false). Where
 // the loop belongs to the library and offers no stop of its own (the averaged driver's micro-integrations,

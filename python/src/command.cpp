@@ -58,10 +58,9 @@ nb::dict columns_of(const cli::CapturedOutput& out) {
   nb::dict d;
   const std::size_t n = out.columns.size(), rows = n ? out.values.size() / n : 0;
   for (std::size_t c = 0; c < n; ++c) {
-    auto* v = new std::vector<double>(rows);
-    for (std::size_t r = 0; r < rows; ++r) (*v)[r] = out.values[r * n + c];
-    nb::capsule owner(v, [](void* p) noexcept { delete static_cast<std::vector<double>*>(p); });
-    d[out.columns[c].c_str()] = nb::ndarray<nb::numpy, double, nb::ndim<1>>(v->data(), {v->size()}, owner);
+    std::vector<double> v(rows);
+    for (std::size_t r = 0; r < rows; ++r) v[r] = out.values[r * n + c];
+    d[out.columns[c].c_str()] = array_of(std::move(v));
   }
   return d;
 }

@@ -14,6 +14,8 @@
 #include <variant>
 #include <vector>
 
+#include "cli/run_control.hpp"
+#include "cli/summary.hpp"
 #include "gyro/errors.hpp"
 #include "gyro/ode/dop853.hpp"
 #include "gyro/ode/model.hpp"
@@ -90,6 +92,13 @@ decltype(auto) run_released(F&& f) {
   }
 }
 
+/// A 1-D float64 numpy array that owns `values` (no copy).
+inline nb::ndarray<nb::numpy, double, nb::ndim<1>> array_of(std::vector<double>&& values) {
+  auto* v = new std::vector<double>(std::move(values));
+  nb::capsule owner(v, [](void* p) noexcept { delete static_cast<std::vector<double>*>(p); });
+  return nb::ndarray<nb::numpy, double, nb::ndim<1>>(v->data(), {v->size()}, owner);
+}
+
 /// The CSV's columns, filled row by row during a run (no Python objects: the GIL is released then).
 class Columns {
  public:
@@ -105,11 +114,7 @@ class Columns {
   /// name -> 1-D float64 numpy array (owning its data), in the CSV's column order.
   nb::dict to_dict() {
     nb::dict d;
-    for (std::size_t i = 0; i < names_.size(); ++i) {
-      auto* v = new std::vector<double>(std::move(data_[i]));
-      nb::capsule owner(v, [](void* p) noexcept { delete static_cast<std::vector<double>*>(p); });
-      d[names_[i].c_str()] = nb::ndarray<nb::numpy, double, nb::ndim<1>>(v->data(), {v->size()}, owner);
-    }
+    for (std::size_t i = 0; i < names_.size(); ++i) d[names_[i].c_str()] = array_of(std::move(data_[i]));
     return d;
   }
 
@@ -118,20 +123,9 @@ class Columns {
   std::vector<std::vector<double>> data_;
 };
 
-/// A tolerance as the CLI requires it (apps/cli/summary.hpp require_tolerance): finite, > 0 (or >= 0), < 1.
-inline void require_tolerance(const std::string& option, double v, bool lowest_exclusive = true) {
-  if (lowest_exclusive)
-    detail::require_positive(option, v);
-  else
-    detail::require_non_negative(option, v);
-  if (!(v < 1)) throw InvalidParameter(option, "a tolerance < 1", detail::format_value(v));
-}
-
-/// A state that stopped being finite ends the run as a solver failure, as in the CLI.
-template <class State>
-void require_finite_state(double t, const State& x, const char* detail) {
-  if (!x.allFinite()) throw SolverError("the run", "a non-finite state", t, detail);
-}
+/// The options' checks of the CLI's, for the classes' own runs (HorizonCompass.run, floquet, the averaging driver).
+using cli::require_finite_state;
+using cli::require_tolerance;
 
 void bind_commands(nb::module_& m);
 void bind_cardan(nb::module_& m);

@@ -95,7 +95,7 @@ nb::dict compass_run(const Compass& compass, const Compass::State& x0, double t_
   const Polled<Compass> polled(compass, poll);
   run_released([&] {
     return integrate_horizon(polled, 0, x0, t_end, Observer([&](double t, const Compass::State& x) {
-          require_finite_state(t, x, "the state is not finite at this output");
+          require_finite_state(t, x);
           const auto ob = horizon_observables(compass.base().sample(t), x);
           const auto [m_norm, m_hr] = compass.monitors(x);
           csv.row({t, ob.tilt_n, ob.tilt_e, ob.azimuth_error, m_norm, m_hr});

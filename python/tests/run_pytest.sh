@@ -17,8 +17,10 @@ fi
 mkdir -p "$work"
 # the extension compiles the CLI's subcommands: with ccache, a second work folder (the slow test's) or a rebuild
 # after a clean one hits the cache (CCACHE_BASEDIR: the paths below the source folder are the same relative ones)
+# (sloppiness: the bindings' translation units use a precompiled header, which ccache caches only so)
 if command -v ccache >/dev/null 2>&1; then
   export CMAKE_CXX_COMPILER_LAUNCHER=ccache CCACHE_BASEDIR="$src"
+  export CCACHE_SLOPPINESS="${CCACHE_SLOPPINESS:-pch_defines,time_macros,include_file_mtime,include_file_ctime}"
 fi
 "$py" -m pip install --quiet --disable-pip-version-check --no-build-isolation --no-deps --upgrade \
   --target "$work/site" --config-settings=build-dir="$work/build" "$src"
