@@ -93,8 +93,8 @@ Outcome run_captured(const cli::Command& command, std::vector<std::string> args,
   return out;
 }
 
-/// _run(command, args): (outputs, summary, status). outputs: each output's path as given -> its columns (a CSV)
-/// or its text; summary: machine key -> float, int or str; status: "completed" or the command's exit status.
+/// _run(command, args): (outputs, summary). outputs: each output's path as given -> its columns (a CSV) or its
+/// text; summary: machine key -> float, int or str. An exit status other than 0 raises (130: KeyboardInterrupt).
 nb::tuple run_command(const std::string& name, std::vector<std::string> args) {
   const cli::Command& command = find_command(name);
   cli::RunContext context;
