@@ -4,8 +4,8 @@ options: they run the CLI's own subcommand in-process, and the arrays are the do
 The CLI writes max_digits10 (17) significant digits, which read back as the same double; the columns are
 compared with np.array_equal (no tolerance), their names and order too, and the summary's values item by item in
 the CLI's order (but the wall time). The cases cover every driver family (DOP853, Taylor by --driver auto at the
-default rtol, a SUNDIALS one), the averaged driver and the curves, the horizon on the WGS-84 Earth and replaying a
-logged track, a Floquet grid, the estimator and a sweep.
+default rtol, CVODE and ARKODE), the averaged driver and the curves, the horizon on the WGS-84 Earth, replaying a
+logged track and following helm orders, a Floquet grid, the estimator and a sweep.
 """
 
 import json
@@ -68,6 +68,7 @@ CARDAN = [
     {"scenario": "earth", "t_end": 0.05, "driver": "dop853"},
     {"P": 1.3, "Q": 1.7, "R": 0.9, "S": 0.1, "a": 0.05, "phi": 0.9, "omega": 2.0, "Omega": 500.0,
      "alpha0": -0.4, "beta0": 0.6, "driver": "cvode-adams", "t_end": 0.5},
+    {"driver": "arkode-verner65", "t_end": 0.05, "rtol": 1e-9, "atol": 1e-11},
 ]
 
 
@@ -120,14 +121,17 @@ HORIZON = [
     {"speed": 8.0, "manoeuvre": "speed-change", "earth": "wgs84", "manoeuvre_start": 300.0, "t_end": 2000.0,
      "tilt0_arcmin": 5.0, "tilt0_azimuth_deg": 45.0, "latitude_deg": -35.0},
     {"trajectory": "track.csv", "dt_out": 30.0},
+    {"speed": 8.0, "helm": "helm.csv", "t_end": 2400.0, "dt_out": 30.0, "delta": 1e-4},
 ]
+HELM = "t,speed,course_deg\n600,8,20\n1200,8,-20\n1800,12,-20\n"  # a zig-zag with a speed change
 
 
-@pytest.mark.parametrize("options", HORIZON, ids=["turn", "wgs84", "trajectory"])
+@pytest.mark.parametrize("options", HORIZON, ids=["turn", "wgs84", "trajectory", "helm"])
 def test_horizon_identical(gyro_cli, tmp_path, options):
-    if "trajectory" in options:
-        (tmp_path / "track.csv").write_text(TRACK)
-        options = dict(options, trajectory=str(tmp_path / "track.csv"))
+    for key, text in (("trajectory", TRACK), ("helm", HELM)):
+        if key in options:
+            (tmp_path / options[key]).write_text(text)
+            options = dict(options, **{key: str(tmp_path / options[key])})
     cols, summary, _ = run_cli(gyro_cli, tmp_path, "horizon", options)
     r = gyro.horizon(**options)
     assert_identical(cols, r.columns)
