@@ -297,6 +297,11 @@ int estimate(const Options& o) {
   s.add("record duration [h]", est.duration / 3600);
   s.add("latitude [deg]", own ? *own * 180 / std::numbers::pi : o.latitude_deg);  // as typed when given
   s.add("latitude from", own ? "the record" : "--latitude-deg");
+  // a captured run (the Python package, a sweep's point) keeps the summary: no report
+  if (gyro::cli::current_run_context()) {
+    gyro::cli::report_summary("horizon", s, o.summary);
+    return gyro::cli::kExitOk;
+  }
   // the report is the result: written whole and checked (a full standard output is an I/O error, exit 4)
   std::ostringstream report;
   report << "gyro horizon: imbalance estimate from " << o.estimate_delta << "\n";
@@ -388,8 +393,13 @@ int run(Options o) {
   // checkpointing: an interrupt stops the run at the next step boundary (a checkpoint), not at an output
   const auto go_on = [&] { return checkpointing || !gyro::cli::interrupted(); };
   try {
+    // the model polls the interrupt flag at every right-hand side (InterruptibleModel, bit for bit the compass's
+    // arithmetic): a run whose outputs are far apart stops too; a checkpointed run stops at the next step
+    // boundary instead, where its checkpoint is written (the poll disarmed)
+    gyro::cli::InterruptPoll poll;
+    poll.armed = !checkpointing;
     gyro::integrate_horizon(
-        compass, 0, x0, o.t_end,
+        gyro::cli::InterruptibleModel(compass, poll), 0, x0, o.t_end,
         [&](double t, const auto& x) {
           gyro::cli::require_finite_state(t, x);
           t_last = t;
@@ -428,6 +438,8 @@ int run(Options o) {
           return go_on();
         },
         hopt, checkpointing ? &sched : nullptr);
+  } catch (const gyro::cli::Interrupted&) {
+    // stopped inside a step: the rows up to the last output are kept (stopped, below)
   } catch (const gyro::SolverError&) {
     progress.finish();
     if (nmea) nmea->flush();

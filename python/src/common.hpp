@@ -1,5 +1,5 @@
 #pragma once
-// What the bindings share: columns and summaries as Python dicts, the GIL released around a run with Ctrl-C
+// What the library's bindings share: columns as Python dicts, the GIL released around a run with Ctrl-C
 // polled every ~0.1 s of wall time, and a model wrapper that polls from inside the right-hand side (so a run whose
 // outputs are far apart still answers within a fraction of a second).
 
@@ -14,6 +14,8 @@
 #include <variant>
 #include <vector>
 
+#include "cli/run_control.hpp"
+#include "cli/summary.hpp"
 #include "gyro/errors.hpp"
 #include "gyro/ode/dop853.hpp"
 #include "gyro/ode/model.hpp"
@@ -90,6 +92,13 @@ decltype(auto) run_released(F&& f) {
   }
 }
 
+/// A 1-D float64 numpy array that owns `values` (no copy).
+inline nb::ndarray<nb::numpy, double, nb::ndim<1>> array_of(std::vector<double>&& values) {
+  auto* v = new std::vector<double>(std::move(values));
+  nb::capsule owner(v, [](void* p) noexcept { delete static_cast<std::vector<double>*>(p); });
+  return nb::ndarray<nb::numpy, double, nb::ndim<1>>(v->data(), {v->size()}, owner);
+}
+
 /// The CSV's columns, filled row by row during a run (no Python objects: the GIL is released then).
 class Columns {
  public:
@@ -105,11 +114,7 @@ class Columns {
   /// name -> 1-D float64 numpy array (owning its data), in the CSV's column order.
   nb::dict to_dict() {
     nb::dict d;
-    for (std::size_t i = 0; i < names_.size(); ++i) {
-      auto* v = new std::vector<double>(std::move(data_[i]));
-      nb::capsule owner(v, [](void* p) noexcept { delete static_cast<std::vector<double>*>(p); });
-      d[names_[i].c_str()] = nb::ndarray<nb::numpy, double, nb::ndim<1>>(v->data(), {v->size()}, owner);
-    }
+    for (std::size_t i = 0; i < names_.size(); ++i) d[names_[i].c_str()] = array_of(std::move(data_[i]));
     return d;
   }
 
@@ -118,48 +123,11 @@ class Columns {
   std::vector<std::vector<double>> data_;
 };
 
-/// The JSON summary's content, in the CLI's order and with its keys.
-class Summary {
- public:
-  using Value = std::variant<double, long, std::string>;
-  void add(std::string key, double v) { items_.emplace_back(std::move(key), v); }
-  void add(std::string key, long v) { items_.emplace_back(std::move(key), v); }
-  void add(std::string key, int v) { items_.emplace_back(std::move(key), long(v)); }
-  void add(std::string key, std::string v) { items_.emplace_back(std::move(key), std::move(v)); }
-  void add(std::string key, const char* v) { items_.emplace_back(std::move(key), std::string(v)); }
-  nb::dict to_dict() const {
-    nb::dict d;
-    for (const auto& [k, v] : items_)
-      std::visit([&, &k = k](const auto& x) { d[k.c_str()] = nb::cast(x); }, v);
-    return d;
-  }
+/// The options' checks of the CLI's, for the classes' own runs (HorizonCompass.run, floquet, the averaging driver).
+using cli::require_finite_state;
+using cli::require_tolerance;
 
- private:
-  std::vector<std::pair<std::string, Value>> items_;
-};
-
-/// A tolerance as the CLI requires it (apps/cli/summary.hpp require_tolerance): finite, > 0 (or >= 0), < 1.
-inline void require_tolerance(const std::string& option, double v, bool lowest_exclusive = true) {
-  if (lowest_exclusive)
-    detail::require_positive(option, v);
-  else
-    detail::require_non_negative(option, v);
-  if (!(v < 1)) throw InvalidParameter(option, "a tolerance < 1", detail::format_value(v));
-}
-
-/// A state that stopped being finite ends the run as a solver failure, as in the CLI.
-template <class State>
-void require_finite_state(double t, const State& x, const char* detail) {
-  if (!x.allFinite()) throw SolverError("the run", "a non-finite state", t, detail);
-}
-
-/// What every run function returns: the CSV's columns, the summary and (cardan with marks=True) the marked points.
-struct Result {
-  nb::dict columns;
-  nb::dict summary;
-  nb::object marks = nb::none();
-};
-
+void bind_commands(nb::module_& m);
 void bind_cardan(nb::module_& m);
 void bind_horizon(nb::module_& m);
 void bind_gyrocompass(nb::module_& m);
