@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "gyro/errors.hpp"
+#include "gyro/ode/detail/saved_state.hpp"
 #include "gyro/ode/solve.hpp"
 
 namespace gyro {
@@ -102,12 +103,14 @@ SolveResult<Scalar, Integrator::N> run_schedule(Integrator& in, Scalar t0, const
   if (resumed) {
     if constexpr (requires { in.restore(checkpoints->resume); }) {
       const auto& b = checkpoints->resume;
-      constexpr std::size_t head = sizeof kMagic + 2 * sizeof(std::int64_t);
-      if (b.size() < head || std::memcmp(b.data(), kMagic, sizeof kMagic) != 0)
+      SavedStateReader r(b);
+      char magic[sizeof kMagic] = {};
+      if (b.size() >= sizeof magic) r.raw(magic, sizeof magic);
+      if (std::memcmp(magic, kMagic, sizeof kMagic) != 0)
         throw InvalidParameter("saved state", "bytes from a run_schedule checkpoint", "other bytes");
-      std::memcpy(&uniform_k, b.data() + sizeof kMagic, sizeof uniform_k);
-      std::memcpy(&steps, b.data() + sizeof kMagic + sizeof uniform_k, sizeof steps);
-      in.restore(std::vector<unsigned char>(b.begin() + head, b.end()));
+      r.get(uniform_k);
+      r.get(steps);
+      in.restore(std::vector<unsigned char>(b.end() - static_cast<std::ptrdiff_t>(r.left()), b.end()));
     } else {
       throw InvalidParameter("checkpoint", "an integrator with save() and restore()", "one without");
     }
@@ -130,15 +133,13 @@ SolveResult<Scalar, Integrator::N> run_schedule(Integrator& in, Scalar t0, const
     if (a == CheckpointAction::none) return false;
     if (a == CheckpointAction::stop) return true;
     if constexpr (requires { in.save(); }) {
-      std::vector<unsigned char> bytes(kMagic, kMagic + sizeof kMagic);
-      const auto put = [&](const std::int64_t& v) {
-        const auto* c = reinterpret_cast<const unsigned char*>(&v);
-        bytes.insert(bytes.end(), c, c + sizeof v);
-      };
-      put(uniform_k);
-      put(steps);
+      SavedStateWriter w;
+      w.raw(kMagic, sizeof kMagic);
+      w.put(uniform_k);
+      w.put(steps);
       const auto s = in.save();
-      bytes.insert(bytes.end(), s.begin(), s.end());
+      w.raw(s.data(), s.size());
+      auto bytes = w.take();
       checkpoints->save(std::move(bytes));
     } else {
       throw InvalidParameter("checkpoint", "an integrator with save() and restore()", "one without");
