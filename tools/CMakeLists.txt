@@ -15,3 +15,10 @@ add_library(gyro_taylor INTERFACE)
 add_library(gyro::taylor ALIAS gyro_taylor)
 target_link_libraries(gyro_taylor INTERFACE gyro_core)
 add_dependencies(gyro_taylor gyro_taylor_kernels)
+# gyro::taylor_lanes: the ensemble drivers' lane kernels (include/gyro/ode/taylor_lanes.hpp) of the Cardan gyro,
+# compiled once for AVX2 and AVX-512 and chosen at run time; linked by what uses the ensemble drivers only
+add_library(gyro_taylor_lanes STATIC ${PROJECT_SOURCE_DIR}/src/taylor_lanes_cardan.cpp)
+add_library(gyro::taylor_lanes ALIAS gyro_taylor_lanes)
+set_target_properties(gyro_taylor_lanes PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_link_libraries(gyro_taylor_lanes PUBLIC gyro_taylor PRIVATE gyro_warnings)
+add_dependencies(gyro_taylor_lanes gyro_taylor_kernels)

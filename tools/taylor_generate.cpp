@@ -17,6 +17,8 @@ int main(int argc, char** argv) {
   gyro::taylor::emit_prologue(os, {"gyro/models/cardan_gyro.hpp"});
   // the structure does not depend on the parameter values: the defaults serve every parameter set
   gyro::taylor::emit_kernel(os, "gyro::CardanGyro", gyro::CardanGyro<double>(gyro::CardanParameters{}));
+  // the ensemble drivers' lane kernels, compiled by src/taylor_lanes_cardan.cpp (gyro::taylor_lanes)
+  gyro::taylor::emit_lane_kernel_declaration(os, "gyro::CardanGyro<double>");
   gyro::taylor::emit_epilogue(os);
   std::ofstream out(argv[1]);
   out << os.str();

@@ -191,6 +191,31 @@ void emit_kernel(std::ostream& os, const std::string& model_template, const M& m
       os << indent << "w[" << i << "][" << k << " + 1] = " << inv << " * " << f << ";\n";
     }
   };
+  // the lane kernels' statements at a compile-time order K (taylor_lanes.hpp): the sums spelled out per node
+  const auto lane_statements = [&]() {
+    const auto at = [&](int n) { return W(n) + "[K]"; };
+    const auto cst = [&](int m) { return "(K == 0 ? " + C(m) + " : T(0.0))"; };
+    for (int n = 0; n < n_nodes; ++n) {
+      const Node& d = tape.node(n);
+      if (row[static_cast<std::size_t>(n)] < 0 || d.op == Op::state || d.op == Op::time) continue;
+      const std::string w = "    " + at(n) + " = ";
+      switch (d.op) {
+        case Op::add: os << w << at(d.a) << " + " << at(d.b) << ";\n"; break;
+        case Op::sub: os << w << at(d.a) << " - " << at(d.b) << ";\n"; break;
+        case Op::mul: os << w << "cauchy_k<K>(" << W(d.a) << ", " << W(d.b) << ");\n"; break;
+        case Op::square: os << w << "square_k<K>(" << W(d.a) << ");\n"; break;
+        case Op::div: os << w << "quotient_k<K>(" << at(d.a) << ", " << W(d.b) << ", " << W(n) << ");\n"; break;
+        case Op::add_c: os << w << at(d.a) << " + " << cst(d.b) << ";\n"; break;
+        case Op::c_sub: os << w << cst(d.b) << " - " << at(d.a) << ";\n"; break;
+        case Op::mul_c: os << w << C(d.b) << " * " << at(d.a) << ";\n"; break;
+        case Op::c_div: os << w << "quotient_k<K>(" << cst(d.b) << ", " << W(d.a) << ", " << W(n) << ");\n"; break;
+        case Op::sin: os << "    sin_cos_k<K>(" << W(d.a) << ", " << W(n) << ", " << W(d.b) << ");\n"; break;
+        case Op::cos: break;  // with its sin
+        case Op::exp: os << w << "exp_k<K>(" << W(d.a) << ", " << W(n) << ");\n"; break;
+        default: break;
+      }
+    }
+  };
   os << "  /// The order-k coefficients of every live node, from the state's coefficients up to order k.\n";
   os << "  template <class T>\n  static void nodes_at(const T* c, T (*w)[detail::taylor::kStride], const T* inv, "
         "int k) {\n";
@@ -239,6 +264,13 @@ void emit_kernel(std::ostream& os, const std::string& model_template, const M& m
   os << "    for (int k = 0; k < p; ++k) {\n      nodes_at(c, w, inv, k);\n";
   state_updates("      ", "k", "inv[k + 1]");
   os << "    }\n  }\n";
+  os << "  /// Order K on lanes of trajectories (taylor_lanes.hpp; T = Lanes<L>, rows of S coefficients): inlined into\n"
+        "  /// the lane kernels that a TU compiles per instruction set; the rows as in series, their copies unused.\n";
+  os << "  template <int K, int Stride, class T>\n  [[gnu::always_inline]] static inline void lanes_k(const T* c, "
+        "T (*w)[Stride]) {\n    using namespace gyro::detail::taylor;\n    (void)c;\n";
+  lane_statements();
+  state_updates("    ", "K", "T(1.0 / (K + 1))");
+  os << "  }\n";
   os << "  /// The order-k coefficient of event function i (after series and nodes_at(p) for k = p).\n";
   os << "  template <class T>\n  static T event_coefficient(const T* c, const T (*w)[detail::taylor::kStride], int i, int "
         "k) {\n    (void)c, (void)w, (void)i, (void)k;\n    switch (i) {\n";
@@ -247,11 +279,21 @@ void emit_kernel(std::ostream& os, const std::string& model_template, const M& m
   os << "      default: return T(0);\n    }\n  }\n};\n";
 }
 
+/// Declares the lane kernels of `model_type` (e.g. "gyro::CardanGyro<double>"), which a TU compiles
+/// (taylor_lanes.hpp: TaylorLaneKernel).
+inline void emit_lane_kernel_declaration(std::ostream& os, const std::string& model_type) {
+  os << "/// The lane kernels of " << model_type << ", compiled apart for AVX2 and AVX-512 (CMake gyro::taylor_lanes).\n";
+  os << "template <>\nstruct TaylorLaneKernel<" << model_type << "> {\n  static int width();\n";
+  for (int L : {4, 8})
+    os << "  static void series(const Lanes<" << L << ">* c, Lanes<" << L << "> (*w)[detail::taylor::kLaneStride], int p);\n";
+  os << "};\n";
+}
+
 /// The opening of a generated header: what every kernel needs.
 inline void emit_prologue(std::ostream& os, const std::vector<std::string>& includes) {
   os << "// Generated at build time by gyro's Taylor kernel generator (gyro/ode/taylor_codegen.hpp). Do not edit.\n"
         "#pragma once\n#include <cstdint>\n#include <type_traits>\n#include <utility>\n#include \"gyro/ode/detail/taylor_series.hpp\"\n"
-        "#include \"gyro/ode/taylor_kernel.hpp\"\n";
+        "#include \"gyro/ode/taylor_kernel.hpp\"\n#include \"gyro/ode/taylor_lanes.hpp\"\n";
   for (const auto& inc : includes) os << "#include \"" << inc << "\"\n";
   os << "namespace gyro {\n";
 }
