@@ -4,7 +4,7 @@
 # issue 7: nutation throughput of the Cardan gyro, gyro's drivers against plain CVODE and Boost.Odeint
 find_package(Boost 1.74 REQUIRED)
 add_executable(nutation_throughput nutation_throughput.cpp)
-target_link_libraries(nutation_throughput PRIVATE gyro::gyro gyro::taylor Boost::headers gyro_warnings)
+target_link_libraries(nutation_throughput PRIVATE gyro::gyro gyro::taylor gyro::taylor_lanes Boost::headers gyro_warnings)
 # issue 13: heyoka, from the project's venv (scripts/setup.sh bench), as a co-process (bench/heyoka_nutation.py)
 target_compile_definitions(nutation_throughput PRIVATE GYRO_BENCH_PYTHON="${PROJECT_SOURCE_DIR}/.venv/bin/python"
                            GYRO_BENCH_HEYOKA_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/heyoka_nutation.py")

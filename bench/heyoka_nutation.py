@@ -4,13 +4,13 @@ A co-process of the benchmark: it reads one command per line on stdin and answer
 C++ benchmark interleaves heyoka's runs with gyro's drivers in one invocation.
 
   init P Q R S a phi omega Omega alpha0 beta0     -> "ok <heyoka version>"  (or "unavailable <reason>")
-  run TOL T_END                                   -> "x0 x1 x2 x3 steps seconds jit_seconds"
+  run TOL T_END                                   -> "x0 x1 x2 x3 steps seconds jit_seconds cpu_seconds"
   batch TOL T_END LANES                           -> the same for lane 0, seconds for all lanes together
 
 The right-hand side is gyro's CardanGyro::rhs term for term, with the parameters as numbers (heyoka folds them
 into its JIT-compiled code, its best case). taylor_adaptive with compact_mode=False (heyoka's fastest mode for
 small systems); an integrator is JIT-compiled once per tolerance (jit_seconds: that compile, reported apart)
-and reused; `seconds` is propagate_until alone.
+and reused; `seconds` is propagate_until alone (perf_counter), `cpu_seconds` the same in thread CPU time.
 """
 import math
 import sys
@@ -72,20 +72,20 @@ def main():
             if lanes:
                 ta.set_time(np.zeros(lanes))
                 ta.state[:] = np.repeat(np.array(x0).reshape(4, 1), lanes, axis=1)
-                t0 = time.perf_counter()
+                t0, c0 = time.perf_counter(), time.thread_time()
                 ta.propagate_until(t_end)
-                sec = time.perf_counter() - t0
+                sec, cpu = time.perf_counter() - t0, time.thread_time() - c0
                 steps = int(ta.propagate_res[0][3])
                 x = ta.state[:, 0]
             else:
                 ta.time = 0.0
                 ta.state[:] = x0
-                t0 = time.perf_counter()
+                t0, c0 = time.perf_counter(), time.thread_time()
                 res = ta.propagate_until(t_end)
-                sec = time.perf_counter() - t0
+                sec, cpu = time.perf_counter() - t0, time.thread_time() - c0
                 steps = int(res[3])
                 x = ta.state
-            print(" ".join(repr(float(v)) for v in x), steps, repr(sec), repr(jit), flush=True)
+            print(" ".join(repr(float(v)) for v in x), steps, repr(sec), repr(jit), repr(cpu), flush=True)
         elif cmd[0] == "quit":
             return
 

@@ -70,6 +70,7 @@ struct Run {
   long steps = 0;
   long rhs = 0;
   double seconds = 0;
+  double cpu_seconds = 0;  // thread CPU time (the ensemble rows; heyoka's time.thread_time)
 };
 
 struct Method {
@@ -140,8 +141,8 @@ class HeyokaPeer {
     const std::string line = read_line();
     Run r;
     double jit = 0;
-    if (std::sscanf(line.c_str(), "%lf %lf %lf %lf %ld %lf %lf", &r.x[0], &r.x[1], &r.x[2], &r.x[3], &r.steps,
-                    &r.seconds, &jit) != 7)
+    if (std::sscanf(line.c_str(), "%lf %lf %lf %lf %ld %lf %lf %lf", &r.x[0], &r.x[1], &r.x[2], &r.x[3], &r.steps,
+                    &r.seconds, &jit, &r.cpu_seconds) != 8)
       throw std::runtime_error("heyoka peer: unexpected reply '" + line + "'");
     r.rhs = r.steps;  // one Taylor expansion per step
     jit_seconds_ += jit;
@@ -177,6 +178,12 @@ std::string load_average() {
 
 double now_seconds() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+double thread_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
 long max_rss_kib() {
@@ -351,7 +358,7 @@ int main(int argc, char** argv) {
   double cycles = 2e4;
   int reps = 3;
   std::string csv = "nutation_throughput.csv";
-  bool scaling = false, long_scaling = false, check = true, use_heyoka = true;
+  bool scaling = false, long_scaling = false, check = true, use_heyoka = true, only_taylor = false;
   std::string python = GYRO_BENCH_PYTHON, heyoka_script = GYRO_BENCH_HEYOKA_SCRIPT;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -373,10 +380,12 @@ int main(int argc, char** argv) {
       heyoka_script = argv[++i];
     else if (a == "--no-heyoka")
       use_heyoka = false;
+    else if (a == "--only-taylor")
+      only_taylor = true;
     else {
       std::fprintf(stderr,
                    "usage: %s [--cycles N] [--reps R] [--csv FILE] [--scaling] [--long] [--no-check] [--python PATH] "
-                   "[--heyoka-script FILE] [--no-heyoka]\n",
+                   "[--heyoka-script FILE] [--no-heyoka] [--only-taylor]\n",
                    argv[0]);
       return 2;
     }
@@ -441,6 +450,8 @@ int main(int argc, char** argv) {
       {"Boost.Odeint rkf78", [&](double rtol, double te) { return boost_rkf78(model, x0, rtol, te); }},
   };
   for (auto& m : methods) m.min_target = m.name == "gyro dop853" ? 1e-11 : 1e-9;
+  // --only-taylor: gyro dop853, gyro taylor, heyoka and the ensembles (no issue-7 peers, no issue-7 checks)
+  if (only_taylor) methods.resize(1);
   methods.push_back({"gyro taylor",
                      [&](double rtol, double te) {
                        gyro::TaylorOptions o;
@@ -570,43 +581,56 @@ int main(int argc, char** argv) {
                   best->cycles_per_s, best->error);
     }
   }
-  // batches of 4 trajectories per trajectory: gyro's ensemble driver against heyoka's batch mode, each at the
-  // tolerance its scalar form was tuned to (identical trajectories: the end error is lane 0's)
-  std::printf("\nbatches of 4 trajectories, per trajectory (median of %d interleaved runs):\n", reps);
-  std::printf("%7s  %12s %9s  %12s %9s  %8s\n", "target", "ensemble c/s", "end err", "heyoka batch", "end err",
-              "ratio");
-  constexpr int kLanes = 4;
-  const std::vector<Model> lane_models(kLanes, model);
-  const std::vector<State> lane_x0(kLanes, x0);
-  std::vector<double> batch_ratios;
+  // batches of L trajectories, per trajectory: gyro's Taylor ensemble driver against heyoka's batch mode of the
+  // same width (4, and gyro's widest here: 8 with AVX-512), each at the tolerance its scalar form was tuned to
+  // (identical trajectories: the end error is lane 0's); wall time (median) and thread CPU time (median)
+  const int widest = gyro::ensemble_lanes<Model>();
+  std::printf("\nbatches of L trajectories, per trajectory (median of %d interleaved runs; gyro's widest lanes "
+              "here: %d):\n", reps, widest);
+  std::printf("%7s %3s  %12s %12s %9s  %12s %12s %9s  %8s %8s\n", "target", "L", "ensemble c/s", "(CPU c/s)",
+              "end err", "heyoka batch", "(CPU c/s)", "end err", "ratio", "CPU rat.");
+  std::vector<double> batch_ratios;  // at gyro's widest
   for (double target : {1e-9, 1e-11}) {
-    const Row& gt = find("gyro taylor", target);
-    std::vector<double> gs, hs;
-    State gx = x0, hx = x0;
-    for (int rep = 0; rep < reps; ++rep) {
-      gyro::TaylorOptions o;
-      o.tolerances.rtol = o.tolerances.atol = gt.rtol;
-      const double t0 = now_seconds();
-      const auto e = gyro::integrate_taylor_ensemble<kLanes>(std::span<const Model>(lane_models),
-                                                             std::span<const State>(lane_x0), 0.0, t_end, o);
-      gs.push_back((now_seconds() - t0) / kLanes);
-      gx = e[0].x;
-      if (with_heyoka) {
-        const Run h = heyoka->run(find("heyoka", target).rtol, t_end, kLanes);
-        hs.push_back(h.seconds / kLanes);
-        hx = h.x;
+    for (int lanes : {4, 8}) {
+      if (lanes > widest && lanes != 4) continue;
+      const Row& gt = find("gyro taylor", target);
+      const std::vector<Model> lane_models(static_cast<std::size_t>(lanes), model);
+      const std::vector<State> lane_x0(static_cast<std::size_t>(lanes), x0);
+      std::vector<double> gs, gc, hs, hc;
+      State gx = x0, hx = x0;
+      for (int rep = 0; rep < reps; ++rep) {
+        gyro::TaylorOptions o;
+        o.tolerances.rtol = o.tolerances.atol = gt.rtol;
+        const double t0 = now_seconds(), c0 = thread_seconds();
+        const auto e = lanes == 8 ? gyro::integrate_taylor_ensemble<8>(std::span<const Model>(lane_models),
+                                                                      std::span<const State>(lane_x0), 0.0, t_end, o)
+                                  : gyro::integrate_taylor_ensemble<4>(std::span<const Model>(lane_models),
+                                                                      std::span<const State>(lane_x0), 0.0, t_end, o);
+        gc.push_back((thread_seconds() - c0) / lanes);
+        gs.push_back((now_seconds() - t0) / lanes);
+        gx = e[0].x;
+        if (with_heyoka) {
+          const Run h = heyoka->run(find("heyoka", target).rtol, t_end, lanes);
+          hs.push_back(h.seconds / lanes);
+          hc.push_back(h.cpu_seconds / lanes);
+          hx = h.x;
+        }
       }
-    }
-    std::sort(gs.begin(), gs.end());
-    std::sort(hs.begin(), hs.end());
-    const double g_cps = cycles / gs[gs.size() / 2];
-    if (with_heyoka) {
-      const double h_cps = cycles / hs[hs.size() / 2];
-      batch_ratios.push_back(g_cps / h_cps);
-      std::printf("%7.0e  %12.4g %9.2e  %12.4g %9.2e  %8.2f\n", target, g_cps, (gx - ref).lpNorm<Eigen::Infinity>(),
-                  h_cps, (hx - ref).lpNorm<Eigen::Infinity>(), batch_ratios.back());
-    } else {
-      std::printf("%7.0e  %12.4g %9.2e  (heyoka not available)\n", target, g_cps, (gx - ref).lpNorm<Eigen::Infinity>());
+      const auto median = [](std::vector<double> v) {
+        std::sort(v.begin(), v.end());
+        return v[v.size() / 2];
+      };
+      const double g_cps = cycles / median(gs), g_cpu = cycles / median(gc);
+      if (with_heyoka) {
+        const double h_cps = cycles / median(hs), h_cpu = cycles / median(hc);
+        if (lanes == widest) batch_ratios.push_back(g_cps / h_cps);
+        std::printf("%7.0e %3d  %12.4g %12.4g %9.2e  %12.4g %12.4g %9.2e  %8.2f %8.2f\n", target, lanes, g_cps, g_cpu,
+                    (gx - ref).lpNorm<Eigen::Infinity>(), h_cps, h_cpu, (hx - ref).lpNorm<Eigen::Infinity>(),
+                    g_cps / h_cps, g_cpu / h_cpu);
+      } else {
+        std::printf("%7.0e %3d  %12.4g %12.4g %9.2e  (heyoka not available)\n", target, lanes, g_cps, g_cpu,
+                    (gx - ref).lpNorm<Eigen::Infinity>());
+      }
     }
   }
   if (heyoka && heyoka->available())
@@ -636,13 +660,15 @@ int main(int argc, char** argv) {
     std::printf("%s: %s\n", cond ? "PASS" : "MISS", what);
     ok = ok && cond;
   };
-  std::printf("\nissue 7 acceptance:\n");
-  require(d6.met && d6.cycles_per_s >= 1.4 * find("Boost.Odeint rkf78", 1e-6).cycles_per_s,
-          "dop853 >= 1.4x Boost.Odeint rkf78 at 1e-6");
-  require(d6.cycles_per_s >= 15 * find("plain CVODE adams", 1e-6).cycles_per_s, "dop853 >= 15x plain CVODE at 1e-6");
-  require(fraction >= 0.7, "dop853 >= 70 % of the floor at 1e-6");
-  require(find("gyro dop853", 1e-9).met, "dop853 reaches end error <= 1e-9");
-  require(find("gyro cvode long_run", 1e-9).error <= 1e-8, "gyro cvode long_run reaches <= 1e-8");
+  if (!only_taylor) {  // the issue-7 peers ran
+    std::printf("\nissue 7 acceptance:\n");
+    require(d6.met && d6.cycles_per_s >= 1.4 * find("Boost.Odeint rkf78", 1e-6).cycles_per_s,
+            "dop853 >= 1.4x Boost.Odeint rkf78 at 1e-6");
+    require(d6.cycles_per_s >= 15 * find("plain CVODE adams", 1e-6).cycles_per_s, "dop853 >= 15x plain CVODE at 1e-6");
+    require(fraction >= 0.7, "dop853 >= 70 % of the floor at 1e-6");
+    require(find("gyro dop853", 1e-9).met, "dop853 reaches end error <= 1e-9");
+    require(find("gyro cvode long_run", 1e-9).error <= 1e-8, "gyro cvode long_run reaches <= 1e-8");
+  }
   std::printf("\nissue 13 acceptance:\n");
   require(find("gyro taylor", 1e-11).met || find("gyro dop853", 1e-11).met, "gyro reaches end error <= 1e-11");
   if (with_heyoka) {

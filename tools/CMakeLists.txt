@@ -22,3 +22,8 @@ add_library(gyro::taylor_lanes ALIAS gyro_taylor_lanes)
 set_target_properties(gyro_taylor_lanes PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_link_libraries(gyro_taylor_lanes PUBLIC gyro_taylor PRIVATE gyro_warnings)
 add_dependencies(gyro_taylor_lanes gyro_taylor_kernels)
+# glibc's vector math library (libmvec: sin and cos of whole lanes), where there is one
+find_library(GYRO_LIBMVEC mvec)
+if(GYRO_LIBMVEC)
+  target_link_libraries(gyro_taylor_lanes PRIVATE ${GYRO_LIBMVEC})
+endif()

@@ -284,8 +284,12 @@ void emit_kernel(std::ostream& os, const std::string& model_template, const M& m
 inline void emit_lane_kernel_declaration(std::ostream& os, const std::string& model_type) {
   os << "/// The lane kernels of " << model_type << ", compiled apart for AVX2 and AVX-512 (CMake gyro::taylor_lanes).\n";
   os << "template <>\nstruct TaylorLaneKernel<" << model_type << "> {\n  static int width();\n";
-  for (int L : {4, 8})
-    os << "  static void series(const Lanes<" << L << ">* c, Lanes<" << L << "> (*w)[detail::taylor::kLaneStride], int p);\n";
+  for (int L : {4, 8}) {
+    const std::string lanes = "Lanes<" + std::to_string(L) + ">";
+    os << "  static void series(const " << lanes << "* c, " << lanes << " (*w)[detail::taylor::kLaneStride], int p);\n";
+    os << "  static void step(LaneStep<" << L << ", " << model_type << "::kStateSize>& s, const " << lanes
+       << " (*w)[detail::taylor::kLaneStride]);\n";
+  }
   os << "};\n";
 }
 

@@ -58,15 +58,17 @@ std::vector<SolveResult<double, M::kStateSize>> taylor_ensemble(std::span<const 
   const double rtol = opt.tolerances.rtol, atol = opt.tolerances.atol;
   const int p_rel = TaylorOptions::order_for(rtol), p_abs = TaylorOptions::order_for(atol > 0 ? atol : rtol);
   const auto inv = detail::taylor::reciprocals<T>();
-  const auto inv_d = detail::taylor::reciprocals<double>();
   std::vector<SolveResult<double, N>> out(models.size());
   if (models.empty()) return out;
   const detail::Stopwatch clock;
   const auto rows = std::make_unique<T[][S]>(static_cast<std::size_t>(Kernel::kRows));  // zeros
   T(*const w)[S] = rows.get();
   std::array<T, static_cast<std::size_t>(Kernel::kConstants > 0 ? Kernel::kConstants : 1)> c{};
-  std::array<double, L> t, tc, started;
-  std::array<Eigen::Matrix<double, N, 1>, L> x, xc;
+  // the lanes' states as vectors (x_i, its Kahan compensation, t and its compensation): the step is vector
+  // operations (detail::taylor::lane_step), each lane's arithmetic that of TaylorIntegrator::step
+  LaneStep<L, N> s;
+  s.t_end = t_end, s.max_step = opt.max_step;
+  std::array<double, L> started;
   std::array<long, L> steps;
   // lane l takes trajectory j: its constants from its own model's recorded tape, its start
   const auto load = [&](int l, std::size_t j) {
@@ -76,13 +78,15 @@ std::vector<SolveResult<double, M::kStateSize>> taylor_ensemble(std::span<const 
     int k = 0;
     for (std::size_t n = 0; n < tape.nodes.size(); ++n)
       if (tape.nodes[n].op == gyro::taylor::Op::constant) c[static_cast<std::size_t>(k++)][l] = tape.values[n];
-    t[l] = t0, tc[l] = 0, x[l] = x0[j], xc[l].setZero(), steps[l] = 0, started[l] = clock.seconds();
+    for (int i = 0; i < N; ++i) s.x[i][l] = x0[j][i], s.xc[i][l] = 0;
+    s.t[l] = t0, s.tc[l] = 0, steps[l] = 0, started[l] = clock.seconds();
   };
   LaneSchedule<L> lanes(models.size());
   for (int l = 0; l < L; ++l) load(l, lanes.active(l) ? lanes.trajectory(l) : 0);  // idle lanes: a finite problem
   const auto finish = [&](int l) {
     auto& r = out[lanes.trajectory(l)];
-    r.t = t_end, r.x = x[l];
+    r.t = t_end;
+    for (int i = 0; i < N; ++i) r.x[i] = s.x[i][l];
     r.stats.steps = r.stats.rhs_evals = steps[l];
     r.stats.wall_seconds = clock.seconds() - started[l];
     if (lanes.next(l)) load(l, lanes.trajectory(l));
@@ -91,63 +95,42 @@ std::vector<SolveResult<double, M::kStateSize>> taylor_ensemble(std::span<const 
     for (int l = 0; l < L; ++l)
       while (lanes.active(l)) finish(l);
   while (lanes.any_active()) {
-    std::array<int, L> p;
-    std::array<double, L> xnorm;
-    int p_max = 2;
+    // each lane's order from its own regime (Jorba–Zou); the kernel runs to the largest
+    s.p_max = 2;
     for (int l = 0; l < L; ++l) {
-      xnorm[l] = x[l].cwiseAbs().maxCoeff();
-      p[l] = rtol * xnorm[l] > atol ? p_rel : p_abs;
-      if (lanes.active(l)) p_max = std::max(p_max, p[l]);
-      for (int i = 0; i < N; ++i) w[i][0][l] = x[l][i];
-      w[N][0][l] = t[l];
-      w[N][1][l] = 1;
+      double xnorm = 0;
+      for (int i = 0; i < N; ++i) xnorm = std::max(xnorm, std::abs(s.x[i][l]));
+      const bool relative = rtol * xnorm > atol;
+      s.order[l] = relative ? p_rel : p_abs;
+      s.m[l] = relative ? xnorm : 1.0;
+      s.active[l] = lanes.active(l) ? 1 : 0;
+      if (lanes.active(l)) s.p_max = std::max(s.p_max, relative ? p_rel : p_abs);
     }
-    if constexpr (kCompiled)
-      TaylorLaneKernel<M>::series(c.data(), w, p_max);
-    else
-      Kernel::series(c.data(), w, inv.data(), p_max);
+    for (int l = 0; l < L; ++l) s.order[l] = std::min(s.order[l], double(s.p_max));  // idle lanes
+    for (int i = 0; i < N; ++i) w[i][0] = s.x[i];
+    w[N][0] = s.t;
+    w[N][1] = T(1.0);
+    const T t_before = s.t;
+    if constexpr (kCompiled) {
+      TaylorLaneKernel<M>::series(c.data(), w, s.p_max);
+      TaylorLaneKernel<M>::step(s, w);
+    } else {
+      Kernel::series(c.data(), w, inv.data(), s.p_max);
+      detail::taylor::lane_step<T>(s, const_cast<const T(*)[S]>(w));
+    }
     for (int l = 0; l < L; ++l) {
       if (!lanes.active(l)) continue;
+      const std::string which = " (trajectory " + std::to_string(lanes.trajectory(l)) + ")";
       if (++steps[l] > opt.max_steps)
         throw SolverError("integrate_taylor_ensemble",
-                          "too many steps (max_steps = " + std::to_string(opt.max_steps) + ")", t[l],
-                          "trajectory " + std::to_string(lanes.trajectory(l)));
-      const int pl = p[l];
-      const double m = rtol * xnorm[l] > atol ? xnorm[l] : 1.0;
-      double n1 = 0, n2 = 0;
-      for (int i = 0; i < N; ++i) {
-        n1 = std::max(n1, std::abs(w[i][pl - 1][l]));
-        n2 = std::max(n2, std::abs(w[i][pl][l]));
-      }
-      const double inf = std::numeric_limits<double>::infinity();
-      const double l1 = n1 > 0 ? std::log(m / n1) * inv_d[static_cast<std::size_t>(pl - 1)] : inf;
-      const double l2 = n2 > 0 ? std::log(m / n2) * inv_d[static_cast<std::size_t>(pl)] : inf;
-      double h = std::exp(std::min(l1, l2) - 2 - 0.7 * inv_d[static_cast<std::size_t>(pl - 1)]);
-      if (opt.max_step > 0) h = std::min(h, opt.max_step);
-      bool last = false;
-      if (!(t[l] + 1.01 * h < t_end)) h = t_end - t[l], last = true;
-      if (!(0.1 * h > std::abs(t[l]) * std::numeric_limits<double>::epsilon()))
-        throw SolverError("integrate_taylor_ensemble", "step size too small", t[l],
-                          "h = " + detail::format_value(h) + " (trajectory " + std::to_string(lanes.trajectory(l)) +
-                              ")");
-      Eigen::Matrix<double, N, 1> dx;
-      for (int i = 0; i < N; ++i) {
-        double v = w[i][pl][l];
-        for (int k = pl - 1; k >= 1; --k) v = v * h + w[i][k][l];
-        dx[i] = v * h;
-      }
-      if (!dx.allFinite())
-        throw SolverError("integrate_taylor_ensemble", "non-finite state", t[l],
-                          "trajectory " + std::to_string(lanes.trajectory(l)));
-      const Eigen::Matrix<double, N, 1> y = dx - xc[l];
-      const Eigen::Matrix<double, N, 1> xnew = x[l] + y;
-      xc[l] = (xnew - x[l]) - y;
-      x[l] = xnew;
-      const double ty = h - tc[l];
-      const double tnew = t[l] + ty;
-      tc[l] = (tnew - t[l]) - ty;
-      t[l] = tnew;
-      if (last) finish(l);
+                          "too many steps (max_steps = " + std::to_string(opt.max_steps) + ")", t_before[l], which);
+      if (!(0.1 * s.h[l] > std::abs(t_before[l]) * std::numeric_limits<double>::epsilon()))
+        throw SolverError("integrate_taylor_ensemble", "step size too small", t_before[l],
+                          "h = " + detail::format_value(s.h[l]) + which);
+      for (int i = 0; i < N; ++i)
+        if (!std::isfinite(s.dx[i][l]))
+          throw SolverError("integrate_taylor_ensemble", "non-finite state", t_before[l], "the Taylor coefficients" + which);
+      if (s.last[l] != 0) finish(l);
     }
   }
   return out;

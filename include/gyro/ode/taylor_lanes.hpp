@@ -15,6 +15,7 @@
 
 #include <array>
 #include <cmath>
+#include <limits>
 #include <type_traits>
 #include <utility>
 
@@ -53,6 +54,7 @@ struct Lanes {
   friend Lanes sin(const Lanes& a) { return map(a, [](double x) { return std::sin(x); }); }
   friend Lanes cos(const Lanes& a) { return map(a, [](double x) { return std::cos(x); }); }
   friend Lanes exp(const Lanes& a) { return map(a, [](double x) { return std::exp(x); }); }
+  friend Lanes log(const Lanes& a) { return map(a, [](double x) { return std::log(x); }); }
 
  private:
   template <class F>
@@ -67,8 +69,24 @@ struct Lanes {
 /// models whose lane kernels a TU compiles (CMake target gyro::taylor_lanes):
 ///   static int width();   8 (AVX-512), 4 (AVX2 + FMA) or 0: the widest lanes this processor runs
 ///   static void series(const Lanes<L>* c, Lanes<L> (*w)[kLaneStride], int p);   orders 0..p−1, p <= 22 (L = 4, 8)
+///   static void step(LaneStep<L, N>& s, const Lanes<L> (*w)[kLaneStride]);      detail::taylor::lane_step
 template <class M>
 struct TaylorLaneKernel;
+
+/// The lanes of a Taylor ensemble around one step (detail::taylor::lane_step): their states and compensations,
+/// what the step needs of each lane, and what it gives back.
+template <int L, int N>
+struct LaneStep {
+  std::array<Lanes<L>, N> x, xc;  ///< the state, its Kahan compensation (updated where active)
+  Lanes<L> t, tc;                 ///< the time, its compensation (updated where active)
+  Lanes<L> order;                 ///< each lane's order p (<= p_max)
+  Lanes<L> m;                     ///< ‖x‖∞ (relative regime) or 1 (absolute)
+  Lanes<L> active;                ///< 1: the lane integrates, 0: it idles (nothing of it is updated)
+  int p_max = 2;                  ///< the order the series was computed to
+  double t_end = 0, max_step = 0; ///< the stop time; max_step > 0 caps h
+  Lanes<L> h, last;               ///< out: the step size taken; 1 where it ended at t_end
+  std::array<Lanes<L>, N> dx;     ///< out: the increment (the caller checks it is finite)
+};
 
 /// A model with compiled lane kernels.
 template <class M>
@@ -183,27 +201,92 @@ template <int K, class T>
     return weighted_k<K>(u, w) * T(1.0 / K);
 }
 
-/// The lane kernel's orders compiled for one instruction set: `run(c, w, p)` calls order<0> .. order<p−1>
-/// through a table. Used by the TUs that compile a model's lane kernels (Kernel = TaylorKernel<M>).
+/// One Taylor step of every lane after the series to order s.p_max (rows w, lane type T: Lanes<L> or a TU's
+/// own of its layout): each lane's step size as TaylorIntegrator::step_size, h = exp(min(ln(m/n_{p−1})/(p−1),
+/// ln(m/n_p)/p) − 2 − 0.7/(p−1)) with n_k = max_i |x_{i,k}|, capped at max_step and cut at t_end (last = 1);
+/// x(t + h) by Horner from each lane's own order (above it the mask feeds zeros: 0·h + x_p = x_p exactly, so
+/// a lane's sum is the one it would have alone); the compensated updates of x and t where active. Every
+/// operation is the scalar driver's, lane by lane.
+template <class T, int N, int S>
+[[gnu::always_inline]] inline void lane_step(LaneStep<T::kWidth, N>& s, const T (*w)[S]) {
+  using V = typename T::V;
+  const auto abs = [](V v) { return v < 0 ? -v : v; };
+  const V order = s.order.v, m = s.m.v;
+  V n1 = V{} + 0.0, n2 = V{} + 0.0;
+  for (int i = 0; i < N; ++i) {
+    V a1 = w[i][s.p_max - 1].v, a2 = w[i][s.p_max].v;  // x_{i,p−1} and x_{i,p} of each lane's own p
+    for (int k = 2; k < s.p_max; ++k) {
+      a1 = order == double(k) ? w[i][k - 1].v : a1;
+      a2 = order == double(k) ? w[i][k].v : a2;
+    }
+    n1 = n1 < abs(a1) ? abs(a1) : n1;  // std::max(n1, |a1|)
+    n2 = n2 < abs(a2) ? abs(a2) : n2;
+  }
+  const V inf = V{} + std::numeric_limits<double>::infinity();
+  const V inv1 = 1.0 / (order - 1.0), inv2 = 1.0 / order;
+  using std::exp;
+  using std::log;
+  const V l1 = n1 > 0 ? (log(T(m / n1)).v * inv1) : inf;
+  const V l2 = n2 > 0 ? (log(T(m / n2)).v * inv2) : inf;
+  V h = exp(T((l2 < l1 ? l2 : l1) - 2.0 - 0.7 * inv1)).v;
+  if (s.max_step > 0) h = s.max_step < h ? V{} + s.max_step : h;
+  const V t = s.t.v;
+  const auto last = !(t + 1.01 * h < s.t_end);
+  h = last ? s.t_end - t : h;
+  s.h = Lanes<T::kWidth>(h);
+  s.last = Lanes<T::kWidth>(last ? V{} + 1.0 : V{} + 0.0);
+  const auto keep = s.active.v == 0;
+  for (int i = 0; i < N; ++i) {
+    V v = order == double(s.p_max) ? w[i][s.p_max].v : V{} + 0.0;
+    for (int k = s.p_max - 1; k >= 1; --k) v = v * h + (order >= double(k) ? w[i][k].v : V{} + 0.0);
+    const V dx = v * h;
+    s.dx[static_cast<std::size_t>(i)] = Lanes<T::kWidth>(dx);
+    const V x = s.x[static_cast<std::size_t>(i)].v, xc = s.xc[static_cast<std::size_t>(i)].v;
+    const V y = dx - xc;
+    const V xnew = x + y;
+    s.xc[static_cast<std::size_t>(i)] = Lanes<T::kWidth>(keep ? xc : (xnew - x) - y);
+    s.x[static_cast<std::size_t>(i)] = Lanes<T::kWidth>(keep ? x : xnew);
+  }
+  const V tc = s.tc.v;
+  const V ty = h - tc;
+  const V tnew = t + ty;
+  s.tc = Lanes<T::kWidth>(keep ? tc : (tnew - t) - ty);
+  s.t = Lanes<T::kWidth>(keep ? t : tnew);
+}
+
+/// The lane kernel's orders compiled for one instruction set: `lane_series` calls order<0> .. order<p−1>
+/// through a table. Used by the TUs that compile a model's lane kernels (Kernel = TaylorKernel<M>); `T` may be a
+/// TU's own type of the same layout as Lanes<L> (its own sin and cos: src/taylor_lanes_cardan.cpp).
 #if defined(__x86_64__)
-template <class Kernel, int K>
+template <class Kernel, int K, class T>
 [[gnu::noinline, gnu::flatten, gnu::target("avx2,fma")]] void lane_order_avx2(const Lanes<4>* c,
                                                                               Lanes<4> (*w)[kLaneStride]) {
-  Kernel::template lanes_k<K, kLaneStride>(c, w);
+  Kernel::template lanes_k<K, kLaneStride>(reinterpret_cast<const T*>(c), reinterpret_cast<T(*)[kLaneStride]>(w));
 }
-template <class Kernel, int K>
+template <class Kernel, int K, class T>
 [[gnu::noinline, gnu::flatten, gnu::target("avx512f,avx512dq,avx2,fma")]] void lane_order_avx512(
     const Lanes<8>* c, Lanes<8> (*w)[kLaneStride]) {
-  Kernel::template lanes_k<K, kLaneStride>(c, w);
+  Kernel::template lanes_k<K, kLaneStride>(reinterpret_cast<const T*>(c), reinterpret_cast<T(*)[kLaneStride]>(w));
 }
-template <class Kernel, int L>
+template <int N, class T>
+[[gnu::noinline, gnu::flatten, gnu::target("avx2,fma")]] void lane_step_avx2(LaneStep<4, N>& s,
+                                                                             const Lanes<4> (*w)[kLaneStride]) {
+  lane_step<T>(s, reinterpret_cast<const T(*)[kLaneStride]>(w));
+}
+template <int N, class T>
+[[gnu::noinline, gnu::flatten, gnu::target("avx512f,avx512dq,avx2,fma")]] void lane_step_avx512(
+    LaneStep<8, N>& s, const Lanes<8> (*w)[kLaneStride]) {
+  lane_step<T>(s, reinterpret_cast<const T(*)[kLaneStride]>(w));
+}
+template <class Kernel, int L, class T = Lanes<L>>
 void lane_series(const Lanes<L>* c, Lanes<L> (*w)[kLaneStride], int p) {
+  static_assert(sizeof(T) == sizeof(Lanes<L>) && alignof(T) == alignof(Lanes<L>));
   using Fn = void (*)(const Lanes<L>*, Lanes<L> (*)[kLaneStride]);
   static constexpr auto table = []<int... K>(std::integer_sequence<int, K...>) {
     if constexpr (L == 4)
-      return std::array<Fn, sizeof...(K)>{&lane_order_avx2<Kernel, K>...};
+      return std::array<Fn, sizeof...(K)>{&lane_order_avx2<Kernel, K, T>...};
     else
-      return std::array<Fn, sizeof...(K)>{&lane_order_avx512<Kernel, K>...};
+      return std::array<Fn, sizeof...(K)>{&lane_order_avx512<Kernel, K, T>...};
   }(std::make_integer_sequence<int, kMaxLaneOrder>{});
   for (int k = 0; k < p; ++k) table[static_cast<std::size_t>(k)](c, w);
 }

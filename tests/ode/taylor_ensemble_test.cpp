@@ -1,0 +1,146 @@
+#include "gyro/ode/taylor_ensemble.hpp"
+
+// The ensemble drivers on SIMD lanes (include/gyro/ode/taylor_ensemble.hpp, the compiled lane kernels of
+// gyro::taylor_lanes): lanes independent of their neighbours and of the lane they run in, equal to the scalar
+// driver within rounding, at both widths, with more trajectories than lanes, and through the header's loop kernel
+// for a model without compiled lanes.
+
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <span>
+#include <vector>
+
+#include "gyro/generated/taylor_kernels.hpp"
+#include "gyro/models/cardan_gyro.hpp"
+#include "ode/taylor_models.hpp"
+#include "taylor_test_kernels.hpp"
+
+using Catch::Matchers::Contains;
+using gyro::TaylorOptions;
+
+namespace {
+
+using Cardan = gyro::CardanGyro<double>;
+
+/// n Cardan gyros with their own Omega, a and start: the faster spins take more steps, so lanes end apart.
+struct CardanSet {
+  std::vector<Cardan> models;
+  std::vector<Cardan::State> x0;
+  explicit CardanSet(int n) {
+    for (int j = 0; j < n; ++j) {
+      gyro::CardanParameters p;
+      p.Omega = 100 + 40 * j, p.a = 0.01 * j;
+      models.emplace_back(p);
+      x0.push_back(gyro::CardanInitial::released(0.3 + 0.02 * j, 0.2 - 0.01 * j).state(models.back()));
+    }
+  }
+  CardanSet pick(const std::vector<int>& which) const {
+    CardanSet s(0);
+    for (int j : which) s.models.push_back(models[std::size_t(j)]), s.x0.push_back(x0[std::size_t(j)]);
+    return s;
+  }
+};
+
+template <int L>
+auto run(const CardanSet& s, double t_end, const TaylorOptions& o) {
+  return gyro::integrate_taylor_ensemble<L>(std::span<const Cardan>(s.models), std::span<const Cardan::State>(s.x0),
+                                            0.0, t_end, o);
+}
+
+TaylorOptions tolerance(double tol) {
+  TaylorOptions o;
+  o.tolerances.rtol = o.tolerances.atol = tol;
+  return o;
+}
+
+/// The ensemble against the scalar driver: the ensemble's kernels sum the convolutions in another order, with
+/// FMAs, and take sin, cos, log and exp from libmvec (within 4 ulp); each step then differs by a few ε|x|,
+/// accumulated over the steps. Bound: 100 ε · steps · ‖x‖ (a systematic error would grow with the tolerance).
+template <class M, class Results>
+void check_against_scalar(const std::vector<M>& models, const std::vector<typename M::State>& x0, const Results& all,
+                          double t_end, const TaylorOptions& o) {
+  REQUIRE(all.size() == models.size());
+  for (std::size_t j = 0; j < models.size(); ++j) {
+    const auto r = gyro::integrate_taylor(models[j], 0.0, x0[j], t_end, gyro::NoObserver{}, o);
+    CHECK(all[j].t == t_end);
+    CHECK(all[j].stats.steps == r.stats.steps);
+    const double bound = 100 * 2.2e-16 * double(r.stats.steps) * r.x.cwiseAbs().maxCoeff();
+    CHECK((all[j].x - r.x).cwiseAbs().maxCoeff() < bound);
+  }
+}
+
+TEST_CASE("the ensemble's lanes are independent of their neighbours, at 4 and 8 lanes", "[ode][taylor][ensemble]") {
+  // 11 trajectories: more than the lanes, so lanes take the next trajectory when theirs ends and a trajectory
+  // runs in another lane among other neighbours in the second run; its result must not change, bit for bit
+  const CardanSet all(11);
+  const CardanSet mixed = all.pick({10, 3, 10, 0, 7, 10, 2});
+  const auto o = tolerance(1e-12);
+  const double t_end = 1.0;  // 20 to 70 nutation cycles
+  const auto a4 = run<4>(all, t_end, o), m4 = run<4>(mixed, t_end, o);
+  const auto a8 = run<8>(all, t_end, o), m8 = run<8>(mixed, t_end, o);
+  for (const auto* r : {&m4, &m8}) {
+    const auto& a = r == &m4 ? a4 : a8;
+    for (std::size_t k : {0u, 2u, 5u}) {
+      CHECK((*r)[k].x == a[10].x);
+      CHECK((*r)[k].stats.steps == a[10].stats.steps);
+    }
+    CHECK((*r)[1].x == a[3].x);
+    CHECK((*r)[3].x == a[0].x);
+    CHECK((*r)[4].x == a[7].x);
+  }
+}
+
+TEST_CASE("the ensemble equals the scalar Taylor driver within rounding, at 4 and 8 lanes", "[ode][taylor][ensemble]") {
+  const CardanSet s(9);
+  for (double tol : {1e-9, 1e-13}) {
+    const auto o = tolerance(tol);
+    check_against_scalar(s.models, s.x0, run<4>(s, 1.0, o), 1.0, o);
+    check_against_scalar(s.models, s.x0, run<8>(s, 1.0, o), 1.0, o);
+    check_against_scalar(s.models, s.x0, gyro::integrate_taylor_ensemble(std::span<const Cardan>(s.models),
+                                                                          std::span<const Cardan::State>(s.x0), 0.0,
+                                                                          1.0, o),
+                         1.0, o);
+  }
+}
+
+TEST_CASE("a model without compiled lanes runs the ensemble through the loop kernel", "[ode][taylor][ensemble]") {
+  // the pendulum of the Taylor tests (no gyro::taylor_lanes kernel): 5 amplitudes and frequencies on 4 lanes
+  using P = gyro::test::Pendulum<double>;
+  static_assert(!gyro::HasTaylorLaneKernel<P>);
+  std::vector<P> models;
+  std::vector<P::State> x0;
+  for (int j = 0; j < 5; ++j) models.push_back({1.0 + 0.5 * j, 0.0}), x0.push_back(P::State(0.2 + 0.3 * j, 0.0));
+  const auto o = tolerance(1e-12);
+  const auto all = gyro::integrate_taylor_ensemble<4>(std::span<const P>(models), std::span<const P::State>(x0), 0.0,
+                                                      20.0, o);
+  check_against_scalar(models, x0, all, 20.0, o);
+  // and the energy ½θ'² − ω² cos θ is kept to the tolerance's order over the ~20 periods
+  for (std::size_t j = 0; j < models.size(); ++j) {
+    const auto energy = [&](const P::State& x) { return 0.5 * x[1] * x[1] - models[j].omega2 * std::cos(x[0]); };
+    CHECK(std::abs(energy(all[j].x) - energy(x0[j])) < 1e-10 * models[j].omega2);
+  }
+}
+
+TEST_CASE("the ensemble ends every trajectory at t0 when t_end = t0, and rejects bad arguments",
+          "[ode][taylor][ensemble][errors]") {
+  const CardanSet s(3);
+  const auto r = run<8>(s, 0.0, tolerance(1e-10));
+  REQUIRE(r.size() == 3);
+  for (std::size_t j = 0; j < 3; ++j) CHECK(r[j].x == s.x0[j]);
+  CHECK(run<4>(CardanSet(0), 1.0, tolerance(1e-10)).empty());
+  CardanSet bad = s;
+  bad.x0.pop_back();
+  REQUIRE_THROWS_WITH(run<4>(bad, 1.0, tolerance(1e-10)),
+                      Contains("x0: expected one initial state per model (3)") && Contains("got 2 states"));
+  bad = s;
+  bad.x0[1][2] = std::nan("");
+  REQUIRE_THROWS_WITH(run<4>(bad, 1.0, tolerance(1e-10)), Contains("x0[2]") && Contains("nan"));
+  TaylorOptions o = tolerance(1e-10);
+  o.order = 12;
+  REQUIRE_THROWS_WITH(run<8>(s, 1.0, o), Contains("order: expected 0 with the ensemble driver") && Contains("got 12"));
+  o = tolerance(1e-10);
+  o.max_steps = 10;
+  REQUIRE_THROWS_WITH(run<8>(s, 1.0, o), Contains("too many steps (max_steps = 10)") && Contains("trajectory 0"));
+}
+
+}  // namespace
