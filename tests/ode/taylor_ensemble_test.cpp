@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "gyro/generated/taylor_kernels.hpp"
+#include "gyro/ode/dop853_ensemble.hpp"
 #include "gyro/models/cardan_gyro.hpp"
 #include "ode/taylor_models.hpp"
 #include "taylor_test_kernels.hpp"
@@ -141,6 +142,52 @@ TEST_CASE("the ensemble ends every trajectory at t0 when t_end = t0, and rejects
   o = tolerance(1e-10);
   o.max_steps = 10;
   REQUIRE_THROWS_WITH(run<8>(s, 1.0, o), Contains("too many steps (max_steps = 10)") && Contains("trajectory 0"));
+}
+
+}  // namespace
+
+namespace {
+
+TEST_CASE("the DOP853 ensemble's lanes are independent and equal integrate_dop853 within rounding",
+          "[ode][dop853][ensemble]") {
+  // each lane its own step control (rejections included): the same steps as integrate_dop853 on the lane's own
+  // problem, and the result within rounding (the right-hand side on lanes is the generated kernel's order 0,
+  // whose sums and libmvec sin/cos differ from the model's rhs by a few ulp; bound 100 ε · steps · ‖x‖)
+  const CardanSet all(11);
+  const CardanSet mixed = all.pick({10, 3, 10, 0});
+  gyro::Dop853Options o;
+  o.tolerances.rtol = o.tolerances.atol = 1e-10;
+  const double t_end = 0.5;
+  for (int width : {4, 8}) {
+    const auto ens = [&](const CardanSet& s) {
+      return width == 4 ? gyro::integrate_dop853_ensemble<4>(std::span<const Cardan>(s.models),
+                                                            std::span<const Cardan::State>(s.x0), 0.0, t_end, o)
+                        : gyro::integrate_dop853_ensemble<8>(std::span<const Cardan>(s.models),
+                                                            std::span<const Cardan::State>(s.x0), 0.0, t_end, o);
+    };
+    const auto a = ens(all), m = ens(mixed);
+    REQUIRE(a.size() == 11);
+    CHECK(m[0].x == a[10].x);
+    CHECK(m[2].x == a[10].x);
+    CHECK(m[1].x == a[3].x);
+    CHECK(m[3].x == a[0].x);
+    long failures = 0;
+    for (std::size_t j = 0; j < 11; ++j) {
+      const auto r = gyro::integrate_dop853(all.models[j], 0.0, all.x0[j], t_end, gyro::NoObserver{}, o);
+      CHECK(a[j].t == t_end);
+      CHECK(a[j].stats.steps == r.stats.steps);
+      CHECK(a[j].stats.rhs_evals == r.stats.rhs_evals);
+      CHECK(a[j].stats.error_test_failures == r.stats.error_test_failures);
+      failures += r.stats.error_test_failures;
+      const double bound = 100 * 2.2e-16 * double(r.stats.steps) * r.x.cwiseAbs().maxCoeff();
+      CHECK((a[j].x - r.x).cwiseAbs().maxCoeff() < bound);
+    }
+    CHECK(failures > 0);  // rejected steps were exercised
+  }
+  o.fixed_step = 1e-3;
+  REQUIRE_THROWS_WITH(gyro::integrate_dop853_ensemble(std::span<const Cardan>(all.models),
+                                                      std::span<const Cardan::State>(all.x0), 0.0, t_end, o),
+                      Contains("fixed_step: expected 0 with the ensemble driver"));
 }
 
 }  // namespace

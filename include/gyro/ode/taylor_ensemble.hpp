@@ -46,6 +46,18 @@ int ensemble_lanes() {
 
 namespace detail {
 
+/// Lane l's constants of the generated kernel from model's own recorded tape (its parameter values).
+/// @throws std::logic_error when the kernel was generated from another rhs.
+template <class Kernel, class M, class C>
+void load_lane_constants(const M& model, C& c, int l) {
+  const gyro::taylor::Tape<double> tape = gyro::taylor::record<double>(model);
+  if (tape.signature() != Kernel::kSignature)
+    throw std::logic_error("the ensemble drivers: the generated Taylor kernel does not match the model's rhs");
+  int k = 0;
+  for (std::size_t n = 0; n < tape.nodes.size(); ++n)
+    if (tape.nodes[n].op == gyro::taylor::Op::constant) c[static_cast<std::size_t>(k++)][l] = tape.values[n];
+}
+
 template <int L, int S, class M>
 std::vector<SolveResult<double, M::kStateSize>> taylor_ensemble(std::span<const M> models,
                                                                 std::span<const typename M::State> x0, double t0,
@@ -72,12 +84,7 @@ std::vector<SolveResult<double, M::kStateSize>> taylor_ensemble(std::span<const 
   std::array<long, L> steps;
   // lane l takes trajectory j: its constants from its own model's recorded tape, its start
   const auto load = [&](int l, std::size_t j) {
-    const gyro::taylor::Tape<double> tape = gyro::taylor::record<double>(models[j]);
-    if (tape.signature() != Kernel::kSignature)
-      throw std::logic_error("integrate_taylor_ensemble: the generated Taylor kernel does not match the model");
-    int k = 0;
-    for (std::size_t n = 0; n < tape.nodes.size(); ++n)
-      if (tape.nodes[n].op == gyro::taylor::Op::constant) c[static_cast<std::size_t>(k++)][l] = tape.values[n];
+    load_lane_constants<Kernel>(models[j], c, l);
     for (int i = 0; i < N; ++i) s.x[i][l] = x0[j][i], s.xc[i][l] = 0;
     s.t[l] = t0, s.tc[l] = 0, steps[l] = 0, started[l] = clock.seconds();
   };
