@@ -21,7 +21,10 @@
 // heyoka, installed into .venv by `scripts/setup.sh bench`), run by bench/heyoka_nutation.py as a co-process of
 // this program, so its runs interleave with gyro's; its JIT compile time is reported apart and not counted.
 // The 1e-11 target is run for the drivers that reach it fast (gyro dop853, gyro taylor, heyoka); batches of 4
-// trajectories compare gyro's ensemble driver with heyoka's batch mode per trajectory at 1e-9 and 1e-11. Without
+// trajectories compare gyro's ensemble driver with heyoka's batch mode per trajectory at 1e-9 and 1e-11 (batches of
+// 4 and of gyro's widest lanes, 8 with AVX-512, against heyoka's batch of the same width); the DOP853 ensemble is
+// compared with gyro dop853 alone. --only-taylor runs only gyro dop853, gyro taylor, heyoka and the ensembles.
+// Without
 // heyoka (no venv, no package) the benchmark says so and runs the rest. Each figure is the median of `reps`
 // interleaved repetitions; the load average is printed before and after (a shared machine).
 //
@@ -56,6 +59,7 @@
 #include "gyro/ode/arkode.hpp"
 #include "gyro/ode/cvode.hpp"
 #include "gyro/ode/dop853.hpp"
+#include "gyro/ode/dop853_ensemble.hpp"
 #include "gyro/ode/taylor.hpp"
 #include "gyro/ode/taylor_ensemble.hpp"
 #include "gyro/generated/taylor_kernels.hpp"
@@ -632,6 +636,69 @@ int main(int argc, char** argv) {
                     (gx - ref).lpNorm<Eigen::Infinity>());
       }
     }
+  }
+  // the DOP853 ensemble (integrate_dop853_ensemble) per trajectory against gyro dop853 alone, both at dop853's
+  // tuned tolerance, interleaved; thread CPU time
+  std::printf("\nDOP853 ensemble, per trajectory, against gyro dop853 (median thread CPU time of %d runs):\n", reps);
+  std::printf("%7s %3s  %12s %9s  %12s %9s  %8s\n", "target", "L", "ensemble c/s", "end err", "dop853 c/s", "end err",
+              "ratio");
+  for (double target : {1e-6, 1e-9}) {
+    const Row& gd = find("gyro dop853", target);
+    for (int lanes : {4, 8}) {
+      if (lanes > widest && lanes != 4) continue;
+      const std::vector<Model> lane_models(static_cast<std::size_t>(lanes), model);
+      const std::vector<State> lane_x0(static_cast<std::size_t>(lanes), x0);
+      gyro::Dop853Options o;
+      o.tolerances.rtol = o.tolerances.atol = gd.rtol;
+      std::vector<double> es, ds;
+      State ex = x0, dxs = x0;
+      for (int rep = 0; rep < reps; ++rep) {
+        double c0 = thread_seconds();
+        const auto e = lanes == 8 ? gyro::integrate_dop853_ensemble<8>(std::span<const Model>(lane_models),
+                                                                      std::span<const State>(lane_x0), 0.0, t_end, o)
+                                  : gyro::integrate_dop853_ensemble<4>(std::span<const Model>(lane_models),
+                                                                      std::span<const State>(lane_x0), 0.0, t_end, o);
+        es.push_back((thread_seconds() - c0) / lanes);
+        ex = e[0].x;
+        c0 = thread_seconds();
+        dxs = gyro::integrate_dop853(model, 0.0, x0, t_end, gyro::NoObserver{}, o).x;
+        ds.push_back(thread_seconds() - c0);
+      }
+      std::sort(es.begin(), es.end());
+      std::sort(ds.begin(), ds.end());
+      const double e_cps = cycles / es[es.size() / 2], d_cps = cycles / ds[ds.size() / 2];
+      std::printf("%7.0e %3d  %12.4g %9.2e  %12.4g %9.2e  %8.2f\n", target, lanes, e_cps,
+                  (ex - ref).lpNorm<Eigen::Infinity>(), d_cps, (dxs - ref).lpNorm<Eigen::Infinity>(), e_cps / d_cps);
+    }
+  }
+  // the averaging driver's micro-integrations (analysis/marked_point_averaging.hpp: M + 2 = 5 first-kind points,
+  // at most 7.5 nutation cycles from a marked point, rtol = atol = 1e-13) cannot use the Taylor driver through
+  // the common interface: their model is the Cardan gyro with the event dF/dt added by with_events, a lambda on
+  // double that cannot be recorded, and no kernel is generated for it. What they would gain: the same short run
+  // without the event, Taylor (its construction, the tape recording, included) against DOP853, thread CPU time
+  std::printf("\nmicro-integration workload (7.5 cycles at rtol = atol = 1e-13, no events; median of %d x 200 "
+              "runs, CPU):\n", reps);
+  {
+    const double te = 7.5 * cycle;
+    std::vector<double> ts, ds;
+    State tx = x0, dxx = x0;
+    for (int rep = 0; rep < reps; ++rep) {
+      gyro::TaylorOptions to;
+      to.tolerances.rtol = to.tolerances.atol = 1e-13;
+      gyro::Dop853Options dopt;
+      dopt.tolerances.rtol = dopt.tolerances.atol = 1e-13;
+      double c0 = thread_seconds();
+      for (int k = 0; k < 200; ++k) tx = gyro::integrate_taylor(model, 0.0, x0, te, gyro::NoObserver{}, to).x;
+      ts.push_back((thread_seconds() - c0) / 200);
+      c0 = thread_seconds();
+      for (int k = 0; k < 200; ++k) dxx = gyro::integrate_dop853(model, 0.0, x0, te, gyro::NoObserver{}, dopt).x;
+      ds.push_back((thread_seconds() - c0) / 200);
+    }
+    std::sort(ts.begin(), ts.end());
+    std::sort(ds.begin(), ds.end());
+    const double tt = ts[ts.size() / 2], dd = ds[ds.size() / 2];
+    std::printf("  taylor %.1f us per run, dop853 %.1f us per run: taylor / dop853 speed %.2f (|x_taylor - x_dop853| "
+                "%.1e)\n", 1e6 * tt, 1e6 * dd, dd / tt, (tx - dxx).lpNorm<Eigen::Infinity>());
   }
   if (heyoka && heyoka->available())
     std::printf("heyoka JIT compile: %.2f s over %d integrators (not in its cycles/s)\n", heyoka->jit_seconds(),

@@ -4,7 +4,7 @@
 // whose rows the sanitizers check at a fraction of the compile time).
 #include "gyro/generated/taylor_kernels.hpp"
 
-#if defined(__x86_64__) && !defined(__SANITIZE_ADDRESS__) && defined(__GLIBC__)
+#if defined(__x86_64__) && !defined(GYRO_LANES_SANITIZED) && defined(__GLIBC__)
 #include <immintrin.h>
 
 // glibc's vector math (libmvec, the x86-64 vector function ABI): sin, cos, log and exp of 4 or 8 lanes in one
@@ -55,7 +55,7 @@ namespace gyro {
 
 using CardanLanes = TaylorLaneKernel<CardanGyro<double>>;
 
-#if defined(__x86_64__) && !defined(__SANITIZE_ADDRESS__)
+#if defined(__x86_64__) && !defined(GYRO_LANES_SANITIZED)
 int CardanLanes::width() { return detail::taylor::processor_lanes(); }
 void CardanLanes::series(const Lanes<4>* c, Lanes<4> (*w)[detail::taylor::kLaneStride], int p) {
   detail::taylor::lane_series<TaylorKernel<CardanGyro<double>>, 4, GYRO_LANES(4)>(c, w, p);

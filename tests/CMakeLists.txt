@@ -26,6 +26,9 @@ if(GYRO_SANITIZE)
   set(GYRO_TEST_LABELS sanitize)  # one label: catch_discover_tests cannot pass a list
   file(GLOB GYRO_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/ode/*_test.cpp
                                                ${CMAKE_CURRENT_SOURCE_DIR}/cli/*_test.cpp)
+  # the ensemble drivers' lanes are fixed-size arithmetic (test_taylor's ensemble case runs them under the
+  # sanitizers); their own tests cost 100 s of CPU time to compile under clang's ASan
+  list(FILTER GYRO_TEST_SOURCES EXCLUDE REGEX "taylor_ensemble_test")
 else()
   set(GYRO_TEST_LABELS unit)
   file(GLOB_RECURSE GYRO_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)

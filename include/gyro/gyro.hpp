@@ -9,6 +9,7 @@
 #include "gyro/ode/arkode.hpp"
 #include "gyro/ode/cvode.hpp"
 #include "gyro/ode/dop853.hpp"
+#include "gyro/ode/dop853_ensemble.hpp"
 #include "gyro/ode/model.hpp"
 #include "gyro/ode/piecewise.hpp"
 #include "gyro/ode/polled_model.hpp"

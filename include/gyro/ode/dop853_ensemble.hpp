@@ -280,9 +280,11 @@ std::vector<SolveResult<double, M::kStateSize>> integrate_dop853_ensemble(std::s
   constexpr int kL = L;
   const int lanes = kL == 0 ? ensemble_lanes<M>() : kL;
   const auto run = [&]<int W>() {
+#if !defined(GYRO_LANES_SANITIZED)
     if constexpr (HasTaylorLaneKernel<M>)
       if (TaylorLaneKernel<M>::width() >= W)
         return detail::dop853_ensemble<W, detail::taylor::kLaneStride>(models, x0, t0, t_end, opt);
+#endif
     return detail::dop853_ensemble<W, detail::taylor::kStride>(models, x0, t0, t_end, opt);
   };
   return lanes == 8 ? run.template operator()<8>() : run.template operator()<4>();

@@ -149,11 +149,13 @@ template <int L, class M>
 std::vector<SolveResult<double, M::kStateSize>> taylor_ensemble(std::span<const M> models,
                                                                 std::span<const typename M::State> x0, double t0,
                                                                 double t_end, const TaylorOptions& opt) {
+#if !defined(GYRO_LANES_SANITIZED)
   if constexpr (HasTaylorLaneKernel<M>) {
     const double eps = std::min(opt.tolerances.rtol, opt.tolerances.atol > 0 ? opt.tolerances.atol : 1.0);
     if (TaylorLaneKernel<M>::width() >= L && TaylorOptions::order_for(eps) <= detail::taylor::kMaxLaneOrder)
       return taylor_ensemble<L, detail::taylor::kLaneStride>(models, x0, t0, t_end, opt);
   }
+#endif
   return taylor_ensemble<L, detail::taylor::kStride>(models, x0, t0, t_end, opt);
 }
 

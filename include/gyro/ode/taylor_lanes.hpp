@@ -21,6 +21,17 @@
 
 #include "gyro/ode/detail/taylor_series.hpp"
 
+// The sanitizer build compiles no lane kernels (GYRO_LANES_SANITIZED: the ensembles run the loop kernel, whose
+// rows the sanitizers check): GCC says so by __SANITIZE_ADDRESS__, clang 14 only by __has_feature (compiling the
+// flattened kernels under clang's ASan took 4 min of CPU time).
+#if defined(__SANITIZE_ADDRESS__)
+#define GYRO_LANES_SANITIZED 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define GYRO_LANES_SANITIZED 1
+#endif
+#endif
+
 namespace gyro {
 
 namespace detail {
