@@ -282,7 +282,7 @@ void emit_kernel(std::ostream& os, const std::string& model_template, const M& m
 /// Declares the lane kernels of `model_type` (e.g. "gyro::CardanGyro<double>"), which a TU compiles
 /// (taylor_lanes.hpp: TaylorLaneKernel).
 inline void emit_lane_kernel_declaration(std::ostream& os, const std::string& model_type) {
-  os << "/// The lane kernels of " << model_type << ", compiled apart for AVX2 and AVX-512 (CMake gyro::taylor_lanes).\n";
+  os << "/// The lane kernels of " << model_type << ", compiled apart for AVX2 and AVX-512 (gyro::taylor_lanes).\n";
   os << "template <>\nstruct TaylorLaneKernel<" << model_type << "> {\n  static int width();\n";
   for (int L : {4, 8}) {
     const std::string lanes = "Lanes<" + std::to_string(L) + ">";

@@ -113,7 +113,11 @@ std::vector<SolveResult<double, M::kStateSize>> taylor_ensemble(std::span<const 
       s.active[l] = lanes.active(l) ? 1 : 0;
       if (lanes.active(l)) s.p_max = std::max(s.p_max, relative ? p_rel : p_abs);
     }
-    for (int l = 0; l < L; ++l) s.order[l] = std::min(s.order[l], double(s.p_max));  // idle lanes
+    s.uniform = true;
+    for (int l = 0; l < L; ++l) {
+      s.order[l] = std::min(s.order[l], double(s.p_max));  // idle lanes
+      s.uniform = s.uniform && s.order[l] == s.p_max;
+    }
     for (int i = 0; i < N; ++i) w[i][0] = s.x[i];
     w[N][0] = s.t;
     w[N][1] = T(1.0);
@@ -127,16 +131,17 @@ std::vector<SolveResult<double, M::kStateSize>> taylor_ensemble(std::span<const 
     }
     for (int l = 0; l < L; ++l) {
       if (!lanes.active(l)) continue;
-      const std::string which = " (trajectory " + std::to_string(lanes.trajectory(l)) + ")";
+      const auto which = [&] { return " (trajectory " + std::to_string(lanes.trajectory(l)) + ")"; };
       if (++steps[l] > opt.max_steps)
         throw SolverError("integrate_taylor_ensemble",
-                          "too many steps (max_steps = " + std::to_string(opt.max_steps) + ")", t_before[l], which);
+                          "too many steps (max_steps = " + std::to_string(opt.max_steps) + ")", t_before[l], which());
       if (!(0.1 * s.h[l] > std::abs(t_before[l]) * std::numeric_limits<double>::epsilon()))
         throw SolverError("integrate_taylor_ensemble", "step size too small", t_before[l],
-                          "h = " + detail::format_value(s.h[l]) + which);
+                          "h = " + detail::format_value(s.h[l]) + which());
       for (int i = 0; i < N; ++i)
         if (!std::isfinite(s.dx[i][l]))
-          throw SolverError("integrate_taylor_ensemble", "non-finite state", t_before[l], "the Taylor coefficients" + which);
+          throw SolverError("integrate_taylor_ensemble", "non-finite state", t_before[l],
+                            "the Taylor coefficients" + which());
       if (s.last[l] != 0) finish(l);
     }
   }

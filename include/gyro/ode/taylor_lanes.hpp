@@ -94,6 +94,7 @@ struct LaneStep {
   Lanes<L> m;                     ///< ‖x‖∞ (relative regime) or 1 (absolute)
   Lanes<L> active;                ///< 1: the lane integrates, 0: it idles (nothing of it is updated)
   int p_max = 2;                  ///< the order the series was computed to
+  bool uniform = true;            ///< every lane at order p_max (the masks left out: the same sums)
   double t_end = 0, max_step = 0; ///< the stop time; max_step > 0 caps h
   Lanes<L> h, last;               ///< out: the step size taken; 1 where it ended at t_end
   std::array<Lanes<L>, N> dx;     ///< out: the increment (the caller checks it is finite)
@@ -226,10 +227,11 @@ template <class T, int N, int S>
   V n1 = V{} + 0.0, n2 = V{} + 0.0;
   for (int i = 0; i < N; ++i) {
     V a1 = w[i][s.p_max - 1].v, a2 = w[i][s.p_max].v;  // x_{i,p−1} and x_{i,p} of each lane's own p
-    for (int k = 2; k < s.p_max; ++k) {
-      a1 = order == double(k) ? w[i][k - 1].v : a1;
-      a2 = order == double(k) ? w[i][k].v : a2;
-    }
+    if (!s.uniform)
+      for (int k = 2; k < s.p_max; ++k) {
+        a1 = order == double(k) ? w[i][k - 1].v : a1;
+        a2 = order == double(k) ? w[i][k].v : a2;
+      }
     n1 = n1 < abs(a1) ? abs(a1) : n1;  // std::max(n1, |a1|)
     n2 = n2 < abs(a2) ? abs(a2) : n2;
   }
@@ -248,8 +250,13 @@ template <class T, int N, int S>
   s.last = Lanes<T::kWidth>(last ? V{} + 1.0 : V{} + 0.0);
   const auto keep = s.active.v == 0;
   for (int i = 0; i < N; ++i) {
-    V v = order == double(s.p_max) ? w[i][s.p_max].v : V{} + 0.0;
-    for (int k = s.p_max - 1; k >= 1; --k) v = v * h + (order >= double(k) ? w[i][k].v : V{} + 0.0);
+    V v = w[i][s.p_max].v;
+    if (s.uniform) {
+      for (int k = s.p_max - 1; k >= 1; --k) v = v * h + w[i][k].v;
+    } else {
+      v = order == double(s.p_max) ? v : V{} + 0.0;
+      for (int k = s.p_max - 1; k >= 1; --k) v = v * h + (order >= double(k) ? w[i][k].v : V{} + 0.0);
+    }
     const V dx = v * h;
     s.dx[static_cast<std::size_t>(i)] = Lanes<T::kWidth>(dx);
     const V x = s.x[static_cast<std::size_t>(i)].v, xc = s.xc[static_cast<std::size_t>(i)].v;
