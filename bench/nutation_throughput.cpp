@@ -21,7 +21,10 @@
 // heyoka, installed into .venv by `scripts/setup.sh bench`), run by bench/heyoka_nutation.py as a co-process of
 // this program, so its runs interleave with gyro's; its JIT compile time is reported apart and not counted.
 // The 1e-11 target is run for the drivers that reach it fast (gyro dop853, gyro taylor, heyoka); batches of 4
-// trajectories compare gyro's ensemble driver with heyoka's batch mode per trajectory at 1e-9 and 1e-11. Without
+// trajectories compare gyro's ensemble driver with heyoka's batch mode per trajectory at 1e-9 and 1e-11 (batches of
+// 4 and of gyro's widest lanes, 8 with AVX-512, against heyoka's batch of the same width); the DOP853 ensemble is
+// compared with gyro dop853 alone. --only-taylor runs only gyro dop853, gyro taylor, heyoka and the ensembles.
+// Without
 // heyoka (no venv, no package) the benchmark says so and runs the rest. Each figure is the median of `reps`
 // interleaved repetitions; the load average is printed before and after (a shared machine).
 //
@@ -56,6 +59,7 @@
 #include "gyro/ode/arkode.hpp"
 #include "gyro/ode/cvode.hpp"
 #include "gyro/ode/dop853.hpp"
+#include "gyro/ode/dop853_ensemble.hpp"
 #include "gyro/ode/taylor.hpp"
 #include "gyro/ode/taylor_ensemble.hpp"
 #include "gyro/generated/taylor_kernels.hpp"
@@ -70,6 +74,7 @@ struct Run {
   long steps = 0;
   long rhs = 0;
   double seconds = 0;
+  double cpu_seconds = 0;  // thread CPU time (the ensemble rows; heyoka's time.thread_time)
 };
 
 struct Method {
@@ -140,8 +145,8 @@ class HeyokaPeer {
     const std::string line = read_line();
     Run r;
     double jit = 0;
-    if (std::sscanf(line.c_str(), "%lf %lf %lf %lf %ld %lf %lf", &r.x[0], &r.x[1], &r.x[2], &r.x[3], &r.steps,
-                    &r.seconds, &jit) != 7)
+    if (std::sscanf(line.c_str(), "%lf %lf %lf %lf %ld %lf %lf %lf", &r.x[0], &r.x[1], &r.x[2], &r.x[3], &r.steps,
+                    &r.seconds, &jit, &r.cpu_seconds) != 8)
       throw std::runtime_error("heyoka peer: unexpected reply '" + line + "'");
     r.rhs = r.steps;  // one Taylor expansion per step
     jit_seconds_ += jit;
@@ -177,6 +182,12 @@ std::string load_average() {
 
 double now_seconds() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+double thread_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
 long max_rss_kib() {
@@ -351,7 +362,7 @@ int main(int argc, char** argv) {
   double cycles = 2e4;
   int reps = 3;
   std::string csv = "nutation_throughput.csv";
-  bool scaling = false, long_scaling = false, check = true, use_heyoka = true;
+  bool scaling = false, long_scaling = false, check = true, use_heyoka = true, only_taylor = false;
   std::string python = GYRO_BENCH_PYTHON, heyoka_script = GYRO_BENCH_HEYOKA_SCRIPT;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -373,10 +384,12 @@ int main(int argc, char** argv) {
       heyoka_script = argv[++i];
     else if (a == "--no-heyoka")
       use_heyoka = false;
+    else if (a == "--only-taylor")
+      only_taylor = true;
     else {
       std::fprintf(stderr,
                    "usage: %s [--cycles N] [--reps R] [--csv FILE] [--scaling] [--long] [--no-check] [--python PATH] "
-                   "[--heyoka-script FILE] [--no-heyoka]\n",
+                   "[--heyoka-script FILE] [--no-heyoka] [--only-taylor]\n",
                    argv[0]);
       return 2;
     }
@@ -441,6 +454,8 @@ int main(int argc, char** argv) {
       {"Boost.Odeint rkf78", [&](double rtol, double te) { return boost_rkf78(model, x0, rtol, te); }},
   };
   for (auto& m : methods) m.min_target = m.name == "gyro dop853" ? 1e-11 : 1e-9;
+  // --only-taylor: gyro dop853, gyro taylor, heyoka and the ensembles (no issue-7 peers, no issue-7 checks)
+  if (only_taylor) methods.resize(1);
   methods.push_back({"gyro taylor",
                      [&](double rtol, double te) {
                        gyro::TaylorOptions o;
@@ -570,44 +585,120 @@ int main(int argc, char** argv) {
                   best->cycles_per_s, best->error);
     }
   }
-  // batches of 4 trajectories per trajectory: gyro's ensemble driver against heyoka's batch mode, each at the
-  // tolerance its scalar form was tuned to (identical trajectories: the end error is lane 0's)
-  std::printf("\nbatches of 4 trajectories, per trajectory (median of %d interleaved runs):\n", reps);
-  std::printf("%7s  %12s %9s  %12s %9s  %8s\n", "target", "ensemble c/s", "end err", "heyoka batch", "end err",
-              "ratio");
-  constexpr int kLanes = 4;
-  const std::vector<Model> lane_models(kLanes, model);
-  const std::vector<State> lane_x0(kLanes, x0);
-  std::vector<double> batch_ratios;
+  // batches of L trajectories, per trajectory: gyro's Taylor ensemble driver against heyoka's batch mode of the
+  // same width (4, and gyro's widest here: 8 with AVX-512), each at the tolerance its scalar form was tuned to
+  // (identical trajectories: the end error is lane 0's); wall time (median) and thread CPU time (median)
+  const int widest = gyro::ensemble_lanes<Model>();
+  std::printf("\nbatches of L trajectories, per trajectory (median of %d interleaved runs; gyro's widest lanes "
+              "here: %d):\n", reps, widest);
+  std::printf("%7s %3s  %12s %12s %9s  %12s %12s %9s  %8s %8s\n", "target", "L", "ensemble c/s", "(CPU c/s)",
+              "end err", "heyoka batch", "(CPU c/s)", "end err", "ratio", "CPU rat.");
+  std::vector<double> batch_ratios;  // at gyro's widest
   for (double target : {1e-9, 1e-11}) {
-    const Row& gt = find("gyro taylor", target);
-    std::vector<double> gs, hs;
-    State gx = x0, hx = x0;
-    for (int rep = 0; rep < reps; ++rep) {
-      gyro::TaylorOptions o;
-      o.tolerances.rtol = o.tolerances.atol = gt.rtol;
-      const double t0 = now_seconds();
-      const auto e = gyro::integrate_taylor_ensemble<kLanes>(std::span<const Model>(lane_models),
-                                                             std::span<const State>(lane_x0), 0.0, t_end, o);
-      gs.push_back((now_seconds() - t0) / kLanes);
-      gx = e[0].x;
+    for (int lanes : {4, 8}) {
+      if (lanes > widest && lanes != 4) continue;
+      const Row& gt = find("gyro taylor", target);
+      const std::vector<Model> lane_models(static_cast<std::size_t>(lanes), model);
+      const std::vector<State> lane_x0(static_cast<std::size_t>(lanes), x0);
+      std::vector<double> gs, gc, hs, hc;
+      State gx = x0, hx = x0;
+      for (int rep = 0; rep < reps; ++rep) {
+        gyro::TaylorOptions o;
+        o.tolerances.rtol = o.tolerances.atol = gt.rtol;
+        const double t0 = now_seconds(), c0 = thread_seconds();
+        const auto e = lanes == 8 ? gyro::integrate_taylor_ensemble<8>(std::span<const Model>(lane_models),
+                                                                      std::span<const State>(lane_x0), 0.0, t_end, o)
+                                  : gyro::integrate_taylor_ensemble<4>(std::span<const Model>(lane_models),
+                                                                      std::span<const State>(lane_x0), 0.0, t_end, o);
+        gc.push_back((thread_seconds() - c0) / lanes);
+        gs.push_back((now_seconds() - t0) / lanes);
+        gx = e[0].x;
+        if (with_heyoka) {
+          const Run h = heyoka->run(find("heyoka", target).rtol, t_end, lanes);
+          hs.push_back(h.seconds / lanes);
+          hc.push_back(h.cpu_seconds / lanes);
+          hx = h.x;
+        }
+      }
+      const auto median = [](std::vector<double> v) {
+        std::sort(v.begin(), v.end());
+        return v[v.size() / 2];
+      };
+      const double g_cps = cycles / median(gs), g_cpu = cycles / median(gc);
       if (with_heyoka) {
-        const Run h = heyoka->run(find("heyoka", target).rtol, t_end, kLanes);
-        hs.push_back(h.seconds / kLanes);
-        hx = h.x;
+        const double h_cps = cycles / median(hs), h_cpu = cycles / median(hc);
+        if (lanes == widest) batch_ratios.push_back(g_cps / h_cps);
+        std::printf("%7.0e %3d  %12.4g %12.4g %9.2e  %12.4g %12.4g %9.2e  %8.2f %8.2f\n", target, lanes, g_cps, g_cpu,
+                    (gx - ref).lpNorm<Eigen::Infinity>(), h_cps, h_cpu, (hx - ref).lpNorm<Eigen::Infinity>(),
+                    g_cps / h_cps, g_cpu / h_cpu);
+      } else {
+        std::printf("%7.0e %3d  %12.4g %12.4g %9.2e  (heyoka not available)\n", target, lanes, g_cps, g_cpu,
+                    (gx - ref).lpNorm<Eigen::Infinity>());
       }
     }
-    std::sort(gs.begin(), gs.end());
-    std::sort(hs.begin(), hs.end());
-    const double g_cps = cycles / gs[gs.size() / 2];
-    if (with_heyoka) {
-      const double h_cps = cycles / hs[hs.size() / 2];
-      batch_ratios.push_back(g_cps / h_cps);
-      std::printf("%7.0e  %12.4g %9.2e  %12.4g %9.2e  %8.2f\n", target, g_cps, (gx - ref).lpNorm<Eigen::Infinity>(),
-                  h_cps, (hx - ref).lpNorm<Eigen::Infinity>(), batch_ratios.back());
-    } else {
-      std::printf("%7.0e  %12.4g %9.2e  (heyoka not available)\n", target, g_cps, (gx - ref).lpNorm<Eigen::Infinity>());
+  }
+  // the DOP853 ensemble (integrate_dop853_ensemble) per trajectory against gyro dop853 alone, both at dop853's
+  // tuned tolerance, interleaved; thread CPU time
+  std::printf("\nDOP853 ensemble, per trajectory, against gyro dop853 (median thread CPU time of %d runs):\n", reps);
+  std::printf("%7s %3s  %12s %9s  %12s %9s  %8s\n", "target", "L", "ensemble c/s", "end err", "dop853 c/s", "end err",
+              "ratio");
+  for (double target : {1e-6, 1e-9}) {
+    const Row& gd = find("gyro dop853", target);
+    for (int lanes : {4, 8}) {
+      if (lanes > widest && lanes != 4) continue;
+      const std::vector<Model> lane_models(static_cast<std::size_t>(lanes), model);
+      const std::vector<State> lane_x0(static_cast<std::size_t>(lanes), x0);
+      gyro::Dop853Options o;
+      o.tolerances.rtol = o.tolerances.atol = gd.rtol;
+      std::vector<double> es, ds;
+      State ex = x0, dxs = x0;
+      for (int rep = 0; rep < reps; ++rep) {
+        double c0 = thread_seconds();
+        const auto e = lanes == 8 ? gyro::integrate_dop853_ensemble<8>(std::span<const Model>(lane_models),
+                                                                      std::span<const State>(lane_x0), 0.0, t_end, o)
+                                  : gyro::integrate_dop853_ensemble<4>(std::span<const Model>(lane_models),
+                                                                      std::span<const State>(lane_x0), 0.0, t_end, o);
+        es.push_back((thread_seconds() - c0) / lanes);
+        ex = e[0].x;
+        c0 = thread_seconds();
+        dxs = gyro::integrate_dop853(model, 0.0, x0, t_end, gyro::NoObserver{}, o).x;
+        ds.push_back(thread_seconds() - c0);
+      }
+      std::sort(es.begin(), es.end());
+      std::sort(ds.begin(), ds.end());
+      const double e_cps = cycles / es[es.size() / 2], d_cps = cycles / ds[ds.size() / 2];
+      std::printf("%7.0e %3d  %12.4g %9.2e  %12.4g %9.2e  %8.2f\n", target, lanes, e_cps,
+                  (ex - ref).lpNorm<Eigen::Infinity>(), d_cps, (dxs - ref).lpNorm<Eigen::Infinity>(), e_cps / d_cps);
     }
+  }
+  // the averaging driver's micro-integrations (analysis/marked_point_averaging.hpp: M + 2 = 5 first-kind points,
+  // at most 7.5 nutation cycles from a marked point, rtol = atol = 1e-13) cannot use the Taylor driver through
+  // the common interface: their model is the Cardan gyro with the event dF/dt added by with_events, a lambda on
+  // double that cannot be recorded, and no kernel is generated for it. What they would gain: the same short run
+  // without the event, Taylor (its construction, the tape recording, included) against DOP853, thread CPU time
+  std::printf("\nmicro-integration workload (7.5 cycles at rtol = atol = 1e-13, no events; median of %d x 200 "
+              "runs, CPU):\n", reps);
+  {
+    const double te = 7.5 * cycle;
+    std::vector<double> ts, ds;
+    State tx = x0, dxx = x0;
+    for (int rep = 0; rep < reps; ++rep) {
+      gyro::TaylorOptions to;
+      to.tolerances.rtol = to.tolerances.atol = 1e-13;
+      gyro::Dop853Options dopt;
+      dopt.tolerances.rtol = dopt.tolerances.atol = 1e-13;
+      double c0 = thread_seconds();
+      for (int k = 0; k < 200; ++k) tx = gyro::integrate_taylor(model, 0.0, x0, te, gyro::NoObserver{}, to).x;
+      ts.push_back((thread_seconds() - c0) / 200);
+      c0 = thread_seconds();
+      for (int k = 0; k < 200; ++k) dxx = gyro::integrate_dop853(model, 0.0, x0, te, gyro::NoObserver{}, dopt).x;
+      ds.push_back((thread_seconds() - c0) / 200);
+    }
+    std::sort(ts.begin(), ts.end());
+    std::sort(ds.begin(), ds.end());
+    const double tt = ts[ts.size() / 2], dd = ds[ds.size() / 2];
+    std::printf("  taylor %.1f us per run, dop853 %.1f us per run: taylor / dop853 speed %.2f (|x_taylor - x_dop853| "
+                "%.1e)\n", 1e6 * tt, 1e6 * dd, dd / tt, (tx - dxx).lpNorm<Eigen::Infinity>());
   }
   if (heyoka && heyoka->available())
     std::printf("heyoka JIT compile: %.2f s over %d integrators (not in its cycles/s)\n", heyoka->jit_seconds(),
@@ -636,13 +727,15 @@ int main(int argc, char** argv) {
     std::printf("%s: %s\n", cond ? "PASS" : "MISS", what);
     ok = ok && cond;
   };
-  std::printf("\nissue 7 acceptance:\n");
-  require(d6.met && d6.cycles_per_s >= 1.4 * find("Boost.Odeint rkf78", 1e-6).cycles_per_s,
-          "dop853 >= 1.4x Boost.Odeint rkf78 at 1e-6");
-  require(d6.cycles_per_s >= 15 * find("plain CVODE adams", 1e-6).cycles_per_s, "dop853 >= 15x plain CVODE at 1e-6");
-  require(fraction >= 0.7, "dop853 >= 70 % of the floor at 1e-6");
-  require(find("gyro dop853", 1e-9).met, "dop853 reaches end error <= 1e-9");
-  require(find("gyro cvode long_run", 1e-9).error <= 1e-8, "gyro cvode long_run reaches <= 1e-8");
+  if (!only_taylor) {  // the issue-7 peers ran
+    std::printf("\nissue 7 acceptance:\n");
+    require(d6.met && d6.cycles_per_s >= 1.4 * find("Boost.Odeint rkf78", 1e-6).cycles_per_s,
+            "dop853 >= 1.4x Boost.Odeint rkf78 at 1e-6");
+    require(d6.cycles_per_s >= 15 * find("plain CVODE adams", 1e-6).cycles_per_s, "dop853 >= 15x plain CVODE at 1e-6");
+    require(fraction >= 0.7, "dop853 >= 70 % of the floor at 1e-6");
+    require(find("gyro dop853", 1e-9).met, "dop853 reaches end error <= 1e-9");
+    require(find("gyro cvode long_run", 1e-9).error <= 1e-8, "gyro cvode long_run reaches <= 1e-8");
+  }
   std::printf("\nissue 13 acceptance:\n");
   require(find("gyro taylor", 1e-11).met || find("gyro dop853", 1e-11).met, "gyro reaches end error <= 1e-11");
   if (with_heyoka) {
