@@ -10,7 +10,7 @@ mkdir -p "$out" && cd "$out"
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 now() { date +%s.%N; }
 calc() { awk "BEGIN { print $1 }"; }  # floating-point arithmetic (bc reads no 1e9)
-elapsed() { sed -n 's/^  "elapsed \[s\]": \(.*\),$/\1/p' "$1"; }
+elapsed() { sed -n 's/^  "elapsed_s": \(.*\),$/\1/p' "$1"; }
 echo "machine: $(nproc) cores, $(sed -n 's/^model name\s*: //p' /proc/cpuinfo | head -1)"
 printf '%-12s %-10s %8s %10s %12s %10s\n' study backend points wall_s points_per_s efficiency | tee sweep_bench.txt
 for study in atlas monte_carlo; do

@@ -3,10 +3,11 @@
 // atomically (cli/output.hpp; main removes any previous file at that path before the run), with the gyro
 // version and the effective value of every option of the run (run_inputs(), filled by main).
 //
-// Each item has a display label ("max |lambda|", printed) and a machine key (`abs_lambda_max`: what a sweep
-// spec's `keep` names, docs/sweep.md): given with add(key, label, value), or derived from the label by
-// machine_key() where only a label is given. Under a capturing run context (a sweep's point) the summary is
-// stored there, keyed by machine key, instead of printed.
+// Each item has a display label ("max |lambda|", printed) and a machine key (`abs_lambda_max`: the JSON's key,
+// what a sweep spec's `keep` names, docs/sweep.md): the label's key in gyro/summary_key.hpp (which the Python
+// package's summary uses too) where only a label is given, or given with add(key, label, value) for an item
+// only the CLI reports. Under a capturing run context (a sweep's point) the summary is stored there, keyed by
+// machine key, instead of printed.
 
 #include <charconv>
 #include <cmath>
@@ -25,6 +26,7 @@
 #include "cli/output.hpp"
 #include "cli/run_context.hpp"
 #include "gyro/errors.hpp"
+#include "gyro/summary_key.hpp"
 #include "gyro/version.hpp"
 
 namespace gyro::cli {
@@ -41,23 +43,8 @@ inline std::vector<RunInput>& run_inputs() {
   return inputs;
 }
 
-/// The machine key of a display label: each run of characters other than ASCII letters and digits becomes one
-/// '_', none at either end; the case is kept (Omega and omega differ): "nu [rad/s]" -> nu_rad_s.
-inline std::string machine_key(const std::string& label) {
-  std::string key;
-  bool gap = false;
-  for (const char c : label) {
-    const bool word = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_';
-    if (!word) {
-      gap = true;
-      continue;
-    }
-    if (gap && !key.empty()) key += '_';
-    gap = false;
-    key += c;
-  }
-  return key;
-}
+/// The machine key of a display label (gyro/summary_key.hpp: derived, or the library's where that would be ugly).
+inline std::string machine_key(const std::string& label) { return gyro::summary_key(label); }
 
 class Summary {
  public:
@@ -93,13 +80,14 @@ class Summary {
       os << '\n';
     }
   }
-  /// A JSON object: "gyro_version", the summary's items (non-finite numbers become null) and "options", an
-  /// object of every option's effective value as text (null: not given, no default).
+  /// A JSON object: "gyro_version", the summary's items by machine key (non-finite numbers become null),
+  /// "labels", an object of each key's display label, and "options", an object of every option's effective
+  /// value as text (null: not given, no default).
   std::string json() const {
     std::ostringstream os;
     os << "{\n  \"gyro_version\": " << quote(gyro::kVersion);
     for (std::size_t i = 0; i < items_.size(); ++i) {
-      os << ",\n  " << quote(items_[i].first) << ": ";
+      os << ",\n  " << quote(keys_[i]) << ": ";
       std::visit(
           [&](const auto& x) {
             using T = std::decay_t<decltype(x)>;
@@ -116,6 +104,10 @@ class Summary {
           },
           items_[i].second);
     }
+    os << ",\n  \"labels\": {";
+    for (std::size_t i = 0; i < items_.size(); ++i)
+      os << (i ? ",\n    " : "\n    ") << quote(keys_[i]) << ": " << quote(items_[i].first);
+    os << (items_.empty() ? "}" : "\n  }");
     os << ",\n  \"options\": {";
     const auto& in = run_inputs();
     for (std::size_t i = 0; i < in.size(); ++i)

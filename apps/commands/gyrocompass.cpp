@@ -8,13 +8,16 @@
 // Stability: one CSV row per parameter point:
 //   omega,mu,a,b,abs_lambda_max,stable,lambda1_re,lambda1_im,...,lambda4_im,p,kind,criterion_41
 //   [,a_paper,b_paper,a_corrected,b_corrected]      (--series: the O(mu^2) invariants, paper (3.3)-(3.4) vs corrected)
+//   ,status,message
 // kind: 0 stable, 1 real pair (parametric), 2 complex quadruplet (combination); criterion_41: the paper's
-// insufficient test |Re lambda| < 1.
+// insufficient test |Re lambda| < 1. status, message as `gyro sweep` writes them (cli/csv.hpp): ok and empty, or
+// a failed grid point's row (its omega, mu and p, nan results) with the failure's text; the grid goes on.
 
 #include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -122,15 +125,15 @@ int run_trajectory(const Options& o, const gyro::GyrocompassParams<double>& prm)
   gyro::cli::Summary s;
   s.add("model", "double-rotor gyrocompass in a circulation (seed 001, eq. 2.1), trajectory");
   s.add("g", prm.g);
-  s.add("nu_rad_s", "nu [rad/s]", prm.nu);
-  s.add("p_rad_s", "p [rad/s]", prm.p);
+  s.add("nu [rad/s]", prm.nu);
+  s.add("p [rad/s]", prm.p);
   s.add("mu", prm.mu);
-  s.add("omega_rad_s", "omega [rad/s]", prm.omega);
-  s.add("t_end_s", "t_end [s]", res.t);
-  for (int i = 0; i < 4; ++i) s.add("x" + std::to_string(i + 1) + "_final", "final x" + std::to_string(i + 1), res.x[i]);
+  s.add("omega [rad/s]", prm.omega);
+  s.add("t_end [s]", res.t);
+  for (int i = 0; i < 4; ++i) s.add("final x" + std::to_string(i + 1), res.x[i]);
   s.add("steps", res.stats.steps);
-  s.add("rejected_steps", "rejected steps", res.stats.error_test_failures);
-  s.add("rows_written", "rows written", csv.rows());
+  s.add("rejected steps", res.stats.error_test_failures);
+  s.add("rows written", csv.rows());
   const bool stopped = res.termination != gyro::Termination::reached_end;
   std::cerr << (stopped ? "gyro gyrocompass: interrupted at t = " + std::to_string(res.t) + " s\n" : "");
   return gyro::cli::finish_run("gyrocompass", s, stopped, o.summary);
@@ -244,8 +247,10 @@ int run_gyrocompass(const Options& o) {
   for (const char* c : {"p", "kind", "criterion_41"}) cols.emplace_back(c);
   if (o.series)
     for (const char* c : {"a_paper", "b_paper", "a_corrected", "b_corrected"}) cols.emplace_back(c);
+  const std::size_t numeric = cols.size();
+  for (const char* c : {"status", "message"}) cols.emplace_back(c);
   gyro::cli::CsvWriter csv(o.out, cols);
-  long unstable = 0, missed_by_41 = 0;
+  long unstable = 0, missed_by_41 = 0, failed = 0;
   // the grid in chunks of a few points per thread, streamed: rows reach the CSV as the grid goes, and an
   // interrupt stops it after the chunk in progress's integrations (each polls the flag)
   const unsigned threads = o.threads ? o.threads : std::max(1u, std::thread::hardware_concurrency());
@@ -254,18 +259,33 @@ int run_gyrocompass(const Options& o) {
   long done = 0;
   bool stopped = false;
   for (std::size_t k0 = 0; k0 < pts.size() && !stopped; k0 += chunk) {
-    std::vector<gyro::StabilityPoint> part;
-    try {
-      gyro::cli::throw_if_interrupted();
-      const std::vector<gyro::GyrocompassParams<double>> sub(
-          pts.begin() + static_cast<std::ptrdiff_t>(k0),
-          pts.begin() + static_cast<std::ptrdiff_t>(std::min(pts.size(), k0 + chunk)));
-      part = gyro::stability_points(sub, o.threads, fopt);
-    } catch (const gyro::cli::Interrupted&) {
+    if (gyro::cli::interrupted()) {
       stopped = true;
       break;
     }
-    for (const auto& r : part) {
+    const std::vector<gyro::GyrocompassParams<double>> sub(
+        pts.begin() + static_cast<std::ptrdiff_t>(k0),
+        pts.begin() + static_cast<std::ptrdiff_t>(std::min(pts.size(), k0 + chunk)));
+    // a point that fails (a bad parameter, a solver failure) is a row saying so, and the grid goes on; the
+    // single point's failure is the run's (exit 2 or 3)
+    for (const auto& [r, error] : gyro::stability_outcomes(sub, o.threads, fopt)) {
+      if (error) {
+        try {
+          std::rethrow_exception(error);
+        } catch (const gyro::cli::Interrupted&) {
+          stopped = true;
+        } catch (...) {
+          if (pts.size() == 1) throw;
+        }
+        if (stopped) break;
+        std::vector<double> row(numeric, std::numeric_limits<double>::quiet_NaN());
+        row[0] = r.params.omega, row[1] = r.params.mu, row[14] = r.params.p;
+        const auto [status, message] = gyro::cli::failure_status(error);
+        csv.row(row, std::vector<std::string>{status, message});
+        ++failed;
+        ++done;
+        continue;
+      }
       const bool st = r.stability == gyro::Stability::stable;
       unstable += !st;
       missed_by_41 += !st && r.criterion_41;
@@ -280,7 +300,7 @@ int run_gyrocompass(const Options& o) {
         const auto co = gyro::gyrocompass_invariants_corrected(r.params).at(r.params.mu);
         row.insert(row.end(), {pa.a, pa.b, co.a, co.b});
       }
-      csv.row(row);
+      csv.row(row, std::vector<std::string>{"ok", ""});
       if (!first) first = r;
       ++done;
     }
@@ -290,18 +310,23 @@ int run_gyrocompass(const Options& o) {
   gyro::cli::Summary s;
   s.add("model", "double-rotor gyrocompass in a circulation (seed 001, eq. 2.1)");
   s.add("g", base.g);
-  s.add("nu_rad_s", "nu [rad/s]", base.nu);
+  s.add("nu [rad/s]", base.nu);
   s.add("points", done);
   if (done == 1 && pts.size() == 1) {
-    s.add("p_rad_s", "p [rad/s]", base.p);
+    s.add("p [rad/s]", base.p);
     s.add("mu", base.mu);
-    s.add("omega_rad_s", "omega [rad/s]", base.omega);
-    s.add("abs_lambda_max", "max |lambda|", first->max_abs_multiplier);
+    s.add("omega [rad/s]", base.omega);
+    s.add("max |lambda|", first->max_abs_multiplier);
     s.add("verdict", std::string(gyro::to_string(first->stability)));
-    s.add("criterion_41", "criterion (4.1) (insufficient)", first->criterion_41 ? "stable" : "unstable");
+    s.add("criterion (4.1) (insufficient)", first->criterion_41 ? "stable" : "unstable");
   }
-  s.add("unstable_points", "unstable points", unstable);
-  s.add("unstable_points_41_stable", "unstable points that (4.1) calls stable", missed_by_41);
+  s.add("unstable points", unstable);
+  s.add("unstable points that (4.1) calls stable", missed_by_41);
+  if (failed > 0) {
+    s.add("points_failed", "points failed (a row with its message)", failed);
+    std::cerr << "gyro gyrocompass: " << failed << " of " << done
+              << " points failed: their rows say why (status, message)\n";
+  }
 
   if (o.resonances && !stopped) {
     // tongues along the scanned axis (omega-range, else p-range, else omega in [0.2, 3] x the base omega)
@@ -325,7 +350,7 @@ int run_gyrocompass(const Options& o) {
       for (const auto& x : t)
         std::cerr << "  [" << x.lo << ", " << x.hi << "]  width " << x.width() << "  " << gyro::to_string(x.kind)
                   << "  max|lambda| " << x.max_abs_multiplier << " at " << x.at << "\n";
-      s.add("tongues_found", "tongues found", long(t.size()));
+      s.add("tongues found", long(t.size()));
     } catch (const gyro::cli::Interrupted&) {
       stopped = true;
     }

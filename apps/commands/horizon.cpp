@@ -334,6 +334,17 @@ int run(Options o) {
   const gyro::EarthParameters E = earth_model(o);
   TrackReport track;
   auto base = o.trajectory.empty() ? make_base(o, E) : make_track(o, E, track);
+  // a rhumb line that reaches a pole before the end: named as typed, --t-end or (at the default span) --speed
+  try {
+    base.check_span(o.t_end);
+  } catch (const gyro::InvalidParameter& e) {
+    if (e.field() != "t_end") throw;
+    const std::string span = "--t-end " + gyro::detail::format_value(o.t_end) + " s at --speed " +
+                             gyro::detail::format_value(o.speed) + " m/s";
+    throw gyro::InvalidParameter(o.t_end_given ? "t-end" : "speed",
+                                 "a route that does not reach a pole within the run (" + span + ")",
+                                 gyro::detail::format_value(o.t_end_given ? o.t_end : o.speed));
+  }
   gyro::HorizonCompassParameters p;
   p.earth = E;
   p.delta = o.delta;

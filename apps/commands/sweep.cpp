@@ -25,9 +25,11 @@
 #include <sstream>
 #include <streambuf>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "cli/command.hpp"
+#include "cli/csv.hpp"
 #include "cli/output.hpp"
 #include "cli/prepare_run.hpp"
 #include "cli/run_context.hpp"
@@ -48,16 +50,6 @@ struct SweepOptions {
   std::vector<std::string> parts;
   std::string merge_out;
 };
-
-/// A CSV field: quoted when it holds a comma, a quote or a line end (a line end becomes a space: one row a line).
-std::string csv_field(std::string s) {
-  for (char& c : s)
-    if (c == '\n' || c == '\r') c = ' ';
-  if (s.find_first_of(",\"") == std::string::npos) return s;
-  std::string q = "\"";
-  for (const char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return q + "\"";
-}
 
 std::vector<std::string> split_commas(std::string line) {
   while (!line.empty() && (line.back() == '\n' || line.back() == '\r')) line.pop_back();
@@ -111,14 +103,8 @@ std::optional<std::string> run_point(const SweepSpec& spec, long i) {
       return std::nullopt;
     } catch (const CLI::ParseError& e) {
       status = "bad_input", message = e.what();
-    } catch (const gyro::InvalidParameter& e) {
-      status = "bad_input", message = e.what();
-    } catch (const gyro::SolverError& e) {
-      status = "solver_failure", message = e.what();
-    } catch (const IoError& e) {
-      status = "io_error", message = e.what();
-    } catch (const std::exception& e) {
-      status = "error", message = e.what();
+    } catch (...) {
+      std::tie(status, message) = failure_status(std::current_exception());
     }
   }
   // the kept results: the summary's machine keys first, then the columns of the main output's last row

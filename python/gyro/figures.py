@@ -355,8 +355,8 @@ def draw_smolitsky_day(outdir, **kw):
                  f"(phi 60 deg, "
                  f"omega = U) with Omega {p['Omega']:.4g} rad/s (mu = {d['mu']:.2g}), released from (0.3, 0.2); direct "
                  f"DOP853 (rtol 1e-10, {d['direct_summary']['steps']} steps) against marked-point averaging "
-                 f"({d['averaged_summary']['macro steps']} macro steps, "
-                 f"{d['averaged_summary']['micro cycles integrated']} cycles integrated); final points {gap:.1e} rad apart.")
+                 f"({d['averaged_summary']['macro_steps']} macro steps, "
+                 f"{d['averaged_summary']['micro_cycles_integrated']} cycles integrated); final points {gap:.1e} rad apart.")
 
 
 _KIND_COLORS = ["#ffffff", "#d62728", "#1f77b4"]  # stable, real pair, complex quadruplet

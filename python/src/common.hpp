@@ -18,6 +18,7 @@
 #include "gyro/ode/dop853.hpp"
 #include "gyro/ode/model.hpp"
 #include "gyro/ode/polled_model.hpp"
+#include "gyro/summary_key.hpp"
 
 namespace gyro::py {
 
@@ -118,15 +119,16 @@ class Columns {
   std::vector<std::vector<double>> data_;
 };
 
-/// The JSON summary's content, in the CLI's order and with its keys.
+/// The JSON summary's content, in the CLI's order and with its machine keys (the CLI's display label given,
+/// keyed by gyro::summary_key as the CLI keys it).
 class Summary {
  public:
   using Value = std::variant<double, long, std::string>;
-  void add(std::string key, double v) { items_.emplace_back(std::move(key), v); }
-  void add(std::string key, long v) { items_.emplace_back(std::move(key), v); }
-  void add(std::string key, int v) { items_.emplace_back(std::move(key), long(v)); }
-  void add(std::string key, std::string v) { items_.emplace_back(std::move(key), std::move(v)); }
-  void add(std::string key, const char* v) { items_.emplace_back(std::move(key), std::string(v)); }
+  void add(const std::string& label, double v) { items_.emplace_back(summary_key(label), v); }
+  void add(const std::string& label, long v) { items_.emplace_back(summary_key(label), v); }
+  void add(const std::string& label, int v) { items_.emplace_back(summary_key(label), long(v)); }
+  void add(const std::string& label, std::string v) { items_.emplace_back(summary_key(label), std::move(v)); }
+  void add(const std::string& label, const char* v) { items_.emplace_back(summary_key(label), std::string(v)); }
   nb::dict to_dict() const {
     nb::dict d;
     for (const auto& [k, v] : items_)

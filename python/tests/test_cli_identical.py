@@ -27,18 +27,20 @@ def run_cli(cli, tmp_path, sub, options, marks=False):
 
 
 def assert_identical(cli_cols, columns):
-    assert list(cli_cols.dtype.names) == list(columns)
-    for name in cli_cols.dtype.names:
+    # a CLI grid's rows end with each point's status and message (text; the package raises instead)
+    names = [n for n in cli_cols.dtype.names if n not in ("status", "message")]
+    assert names == list(columns)
+    for name in names:
         assert columns[name].dtype == np.float64
         assert np.array_equal(cli_cols[name], columns[name], equal_nan=True), name  # the paper's series is nan at a pole
 
 
 def assert_summary(cli_summary, summary):
-    # the CLI's JSON wraps the summary in its version and options (a newer CLI; absent in older ones)
-    cli_summary = {k: v for k, v in cli_summary.items() if k not in ("gyro_version", "options")}
+    # the CLI's JSON wraps the summary (its machine keys) in its version, its display labels and its options
+    cli_summary = {k: v for k, v in cli_summary.items() if k not in ("gyro_version", "labels", "options")}
     assert list(cli_summary) == list(summary)
     for k, v in cli_summary.items():
-        if k != "wall time [s]":
+        if k != "wall_time_s":
             assert summary[k] == v, k
 
 

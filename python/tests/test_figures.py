@@ -36,7 +36,7 @@ def test_fig2_one_loop_per_nutation_cycle_and_cusps_only_for_the_released_gyro()
     d = F.smolitsky_fig2_data()
     released, compensating, reversed_ = (run["result"] for run in d["runs"])
     for r in (released, reversed_):
-        cycles = r.summary["nutation cycles"]  # |A| t/2pi, A = Omega cos(beta0)/sqrt(P f0) (section 3)
+        cycles = r.summary["nutation_cycles"]  # |A| t/2pi, A = Omega cos(beta0)/sqrt(P f0) (section 3)
         n1 = int((r.marks["kind"] == 1).sum())
         assert abs(n1 - cycles) <= 1, (n1, cycles)  # one first-kind point per loop
     speed = lambda r: np.hypot(r.columns["alpha_dot"], r.columns["beta_dot"])

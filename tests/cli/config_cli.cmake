@@ -57,13 +57,13 @@ gyro_cli_test("config: inf reaches the option's own validation" 2 "P: expected a
 gyro_cli_test("config: a negative number reaches the option's own validation" 2 "omega: expected a finite value > 0, got -1"
               -- ${GYRO} cardan --config ${OUT}/cfg_negative.toml --out ${OUT}/x.csv)
 
-# booleans for a flag (gyrocompass --series adds 4 CSV columns: 21 instead of 17)
+# booleans for a flag (gyrocompass --series adds 4 CSV columns: 23 instead of 19, with the status and message)
 gyro_cli_test("config: series = true sets the flag" 0 "verdict"
-              --csv ${OUT}/cfg5.csv 21 -- ${GYRO} gyrocompass --config ${OUT}/cfg_series_true.toml --out ${OUT}/cfg5.csv)
+              --csv ${OUT}/cfg5.csv 23 -- ${GYRO} gyrocompass --config ${OUT}/cfg_series_true.toml --out ${OUT}/cfg5.csv)
 gyro_cli_test("config: series = false leaves the flag off" 0 "verdict"
-              --csv ${OUT}/cfg6.csv 17 -- ${GYRO} gyrocompass --config ${OUT}/cfg_series_false.toml --out ${OUT}/cfg6.csv)
+              --csv ${OUT}/cfg6.csv 19 -- ${GYRO} gyrocompass --config ${OUT}/cfg_series_false.toml --out ${OUT}/cfg6.csv)
 gyro_cli_test("config: series = false yields to --series on the command line" 0 "verdict"
-              --csv ${OUT}/cfg7.csv 21 -- ${GYRO} gyrocompass --config ${OUT}/cfg_series_false.toml --series --out ${OUT}/cfg7.csv)
+              --csv ${OUT}/cfg7.csv 23 -- ${GYRO} gyrocompass --config ${OUT}/cfg_series_false.toml --series --out ${OUT}/cfg7.csv)
 gyro_cli_test("config: a non-boolean for a flag is rejected by name" 2 "cfg_series_int.toml:1: expected true or false for 'series', got 1"
               -- ${GYRO} gyrocompass --config ${OUT}/cfg_series_int.toml --out ${OUT}/x.csv)
 

@@ -101,10 +101,10 @@ add_test(NAME "cli: interrupt: cardan --driver averaged keeps its rows so far"
 --driver averaged --t-end 8616400 --out ${OUT}/int-avg2.csv && n=$(wc -l < ${OUT}/int-avg2.csv) && echo rows $n && \
 [ $n -ge 3 ] && awk -F, 'NR > 2 && $1 <= t { exit 1 } { t = $1 }' ${OUT}/int-avg2.csv")
 set_tests_properties("cli: interrupt: cardan --driver averaged keeps its rows so far" PROPERTIES LABELS unit TIMEOUT 60)
-gyro_interrupt_test("interrupt: gyrocompass, a stability grid" INT 1.3 17 ${OUT}/int-grid.csv ${OUT}/int-grid.json
+gyro_interrupt_test("interrupt: gyrocompass, a stability grid" INT 1.3 19 ${OUT}/int-grid.csv ${OUT}/int-grid.json
                     ${GYRO} gyrocompass --omega-range 0.25:1.8:2000 --mu-range 0:0.3:100 --threads 2
                     --out ${OUT}/int-grid.csv --summary ${OUT}/int-grid.json)
-gyro_interrupt_test("interrupt: gyrocompass --resonances over a long grid" TERM 1.0 17 ${OUT}/int-res.csv ${OUT}/int-res.json
+gyro_interrupt_test("interrupt: gyrocompass --resonances over a long grid" TERM 1.0 19 ${OUT}/int-res.csv ${OUT}/int-res.json
                     ${GYRO} gyrocompass --resonances --omega-range 0.1:3:200000 --threads 2
                     --out ${OUT}/int-res.csv --summary ${OUT}/int-res.json)
 gyro_interrupt_test("interrupt: gyrocompass, a trajectory" HUP 0.9 5 ${OUT}/int-traj.csv ${OUT}/int-traj.json
@@ -120,5 +120,15 @@ gyro_interrupt_test("interrupt: cardan --a 1e308 (stalled)" INT 0.9 6 ${OUT}/int
 gyro_interrupt_test("interrupt: cardan --omega 1e-300 (stalled)" TERM 1.0 6 ${OUT}/int-w.csv ${OUT}/int-w.json
                     ${GYRO} cardan --driver dop853 --omega 1e-300 --out ${OUT}/int-w.csv --summary ${OUT}/int-w.json)
 # one Floquet point over a period of 6e300 s: its integration polls the flag at every right-hand side
-gyro_interrupt_test("interrupt: gyrocompass, one point of an endless period" INT 0.8 17 ${OUT}/int-gw.csv ${OUT}/int-gw.json
+gyro_interrupt_test("interrupt: gyrocompass, one point of an endless period" INT 0.8 19 ${OUT}/int-gw.csv ${OUT}/int-gw.json
                     ${GYRO} gyrocompass --omega 1e-300 --out ${OUT}/int-gw.csv --summary ${OUT}/int-gw.json)
+# ... and with --marks: both files keep a header and whole rows only (the marks, sorted when the run completes,
+# keep their header), and the summary says "interrupted"
+add_test(NAME "cli: interrupt: cardan --driver averaged --marks keeps whole rows in both files"
+         COMMAND sh -c "sh ${OUT}/interrupt.sh INT 0.7 6 ${OUT}/int-avgm.csv ${OUT}/int-avgm.json -- ${GYRO} cardan \
+--scenario earth --driver averaged --t-end 8616400 --out ${OUT}/int-avgm.csv --marks ${OUT}/int-avgm-marks.csv \
+--summary ${OUT}/int-avgm.json && [ \"$(head -1 ${OUT}/int-avgm-marks.csv)\" = t,alpha,beta,kind,F ] && \
+awk -F, 'NF != 5 { exit 1 }' ${OUT}/int-avgm-marks.csv && [ \"$(tail -c 1 ${OUT}/int-avgm-marks.csv | od -An -c | tr -d ' ')\" = '\\n' ] \
+&& echo marks whole")
+set_tests_properties("cli: interrupt: cardan --driver averaged --marks keeps whole rows in both files" PROPERTIES
+                     LABELS unit TIMEOUT 60)

@@ -96,3 +96,7 @@ gyro_cli_test("output: a slow run's rows reach the file within seconds" 0 "^flus
                         kill -INT $!
                         wait $!
                         [ $n -ge 2 ] && echo flushed 1>&2")
+# the estimator's report is its result: a full standard output is an I/O error, not exit 0 (issue 14)
+gyro_cli_test("output: horizon --estimate-delta to a full standard output exits 4" 4
+              "I/O error: writing standard output failed: No space left on device"
+              -- sh -c "${GYRO} horizon --latitude-deg 60 --delta 2e-4 --tilt0-arcmin 1 --t-end 172800 --out ${O}/est-full.csv 2>/dev/null && ${GYRO} horizon --estimate-delta ${O}/est-full.csv > /dev/full")

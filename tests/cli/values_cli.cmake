@@ -88,3 +88,12 @@ gyro_cli_test("values: gyrocompass grids beyond 1e7 points are refused before an
               -- ${GYRO} gyrocompass --omega-range 0.5:1:100000 --mu-range 0:0.3:1000 --out ${OUT}/x.csv)
 gyro_cli_test("values: sweep --threads 0 is refused by name" 2 "threads: expected an integer in 1..256, got 0"
               -- ${GYRO} sweep --spec ${CMAKE_CURRENT_SOURCE_DIR}/../examples/sweeps/gyrocompass_atlas.toml --threads 0 --out ${OUT}/x.csv)
+# messages name the option as typed, not the library's field (issue 14's defect list)
+gyro_cli_test("values: horizon --rtol 1e308 is named --rtol, not atol_vector" 2 "^gyro horizon: error: rtol: expected a tolerance < 1, got 1e\\+308$"
+              -- ${GYRO} horizon --rtol 1e308 --out ${OUT}/x.csv)
+gyro_cli_test("values: horizon --speed 1e308 is named --speed, not t_end" 2
+              "^gyro horizon: error: speed: expected a route that does not reach a pole within the run \\(--t-end 86400 s at --speed 1e\\+308 m/s\\), got 1e\\+308$"
+              -- ${GYRO} horizon --speed 1e308 --out ${OUT}/x.csv)
+gyro_cli_test("values: horizon --t-end past the pole is named --t-end" 2
+              "^gyro horizon: error: t-end: expected a route that does not reach a pole within the run \\(--t-end 10000000 s at --speed 10 m/s\\), got 10000000$"
+              -- ${GYRO} horizon --speed 10 --t-end 1e7 --out ${OUT}/x.csv)

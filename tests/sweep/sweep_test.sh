@@ -51,7 +51,7 @@ single-run)
   # every 4th row: index,beta0,a,final_alpha_rad,final_beta_rad,return_time_T_s,status,message
   while IFS=, read -r i beta0 a alpha beta T status msg; do
     "$gyro" cardan --t-end 0.2 --beta0 "$beta0" --a "$a" --out /dev/null --summary single.json 2>/dev/null || fail "cardan $i"
-    for pair in "final alpha \\[rad\\]:$alpha" "final beta \\[rad\\]:$beta" "return time T \\[s\\]:$T"; do
+    for pair in "final_alpha_rad:$alpha" "final_beta_rad:$beta" "return_time_T_s:$T"; do
       key=${pair%%:*} want=${pair##*:}
       got=$(sed -n "s/^  \"$key\": \\(.*\\),\$/\\1/p" single.json)
       [ "$got" = "$want" ] || fail "cardan row $i: $key is $want in the sweep, $got in the single run"

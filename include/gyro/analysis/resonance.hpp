@@ -19,7 +19,6 @@
 #include <cstdlib>
 #include <exception>
 #include <functional>
-#include <mutex>
 #include <string>
 #include <thread>
 #include <vector>
@@ -159,33 +158,62 @@ inline std::vector<ResonanceCandidate> resonance_candidates(double nu, double p,
   return out;
 }
 
-/// The verdict at each of `points`, computed on `threads` threads (0: all cores), in order. Exceptions from a
-/// worker are rethrown (the first one).
-template <class Driver = Dop853Options>
-std::vector<StabilityPoint> stability_points(const std::vector<GyrocompassParams<double>>& points,
-                                                    unsigned threads = 0, const BasicFloquetOptions<Driver>& opt = {}) {
+/// A point's verdict, or the exception its analysis threw (then `point` holds only its parameters).
+struct StabilityOutcome {
+  StabilityPoint point;
+  std::exception_ptr error;
+};
+
+namespace detail {
+/// The outcome of each of `points` on `threads` threads (0: all cores), in order; with `stop_at_error`, the first
+/// failure leaves the points not yet started without an outcome (neither verdict nor error).
+template <class Driver>
+std::vector<StabilityOutcome> stability_work(const std::vector<GyrocompassParams<double>>& points, unsigned threads,
+                                             const BasicFloquetOptions<Driver>& opt, bool stop_at_error) {
   const std::size_t n = points.size();
-  std::vector<StabilityPoint> out(n);
+  std::vector<StabilityOutcome> out(n);
   if (n == 0) return out;
   if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
   threads = unsigned(std::min<std::size_t>(threads, n));
   std::atomic<std::size_t> next{0};
-  std::exception_ptr error;
-  std::mutex error_mutex;
   const auto work = [&] {
-    try {
-      for (std::size_t k = next++; k < n; k = next++) out[k] = gyrocompass_stability(points[k], opt);
-    } catch (...) {
-      std::lock_guard<std::mutex> lock(error_mutex);
-      if (!error) error = std::current_exception();
-      next = n;
+    for (std::size_t k = next++; k < n; k = next++) {
+      try {
+        out[k].point = gyrocompass_stability(points[k], opt);
+      } catch (...) {
+        out[k].point.params = points[k];
+        out[k].error = std::current_exception();
+        if (stop_at_error) next = n;
+      }
     }
   };
   std::vector<std::thread> pool;
   for (unsigned t = 1; t < threads; ++t) pool.emplace_back(work);
   work();
   for (auto& th : pool) th.join();
-  if (error) std::rethrow_exception(error);
+  return out;
+}
+}  // namespace detail
+
+/// The verdict at each of `points`, or the exception its analysis threw, computed on `threads` threads (0: all
+/// cores), in order: a failing point does not stop the others (a grid's row per point says which failed).
+template <class Driver = Dop853Options>
+std::vector<StabilityOutcome> stability_outcomes(const std::vector<GyrocompassParams<double>>& points,
+                                                 unsigned threads = 0, const BasicFloquetOptions<Driver>& opt = {}) {
+  return detail::stability_work(points, threads, opt, false);
+}
+
+/// The verdict at each of `points`, computed on `threads` threads (0: all cores), in order. The first failure
+/// stops the points not yet started, and the failure of the lowest index is rethrown.
+template <class Driver = Dop853Options>
+std::vector<StabilityPoint> stability_points(const std::vector<GyrocompassParams<double>>& points,
+                                                    unsigned threads = 0, const BasicFloquetOptions<Driver>& opt = {}) {
+  std::vector<StabilityOutcome> all = detail::stability_work(points, threads, opt, true);
+  for (const auto& r : all)
+    if (r.error) std::rethrow_exception(r.error);
+  std::vector<StabilityPoint> out;
+  out.reserve(all.size());
+  for (auto& r : all) out.push_back(std::move(r.point));
   return out;
 }
 
