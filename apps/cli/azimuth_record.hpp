@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "cli/run_control.hpp"
 #include "gyro/analysis/imbalance_estimator.hpp"
 #include "gyro/errors.hpp"
 
@@ -17,7 +18,8 @@ namespace gyro::cli {
 /// `latitude_deg`, `longitude_deg` [deg] where the header has them (a `gyro horizon` output file has, so the
 /// estimator checks that the base was fixed and takes its latitude); other columns are ignored. Blank lines and
 /// lines starting with '#' are skipped.
-/// @throws InvalidParameter naming the line of a malformed row or a missing column.
+/// Polls the interrupt flag every 4096 lines (a record may be long, or a pipe that never ends).
+/// @throws InvalidParameter naming the line of a malformed row or a missing column; Interrupted.
 inline gyro::AzimuthRecord read_azimuth_record(std::istream& in, const std::string& source = "record") {
   const auto split = [](const std::string& line) {
     std::vector<std::string> out;
@@ -34,7 +36,7 @@ inline gyro::AzimuthRecord read_azimuth_record(std::istream& in, const std::stri
   long lineno = 0;
   std::vector<std::string> header;
   while (std::getline(in, line)) {
-    ++lineno;
+    if (++lineno % 4096 == 0) throw_if_interrupted();
     if (line.find_first_not_of(" \t\r") == std::string::npos || line[0] == '#') continue;
     header = split(line);
     break;
@@ -57,7 +59,7 @@ inline gyro::AzimuthRecord read_azimuth_record(std::istream& in, const std::stri
   gyro::AzimuthRecord rec;
   std::vector<double> v(idx.size());
   while (std::getline(in, line)) {
-    ++lineno;
+    if (++lineno % 4096 == 0) throw_if_interrupted();
     if (line.find_first_not_of(" \t\r") == std::string::npos || line[0] == '#') continue;
     const auto cells = split(line);
     const std::string where = source + " line " + std::to_string(lineno);

@@ -278,7 +278,9 @@ int estimate(const Options& o) {
                                      " deg (its latitude_deg column), or no --latitude-deg",
                                  as_typed(o.latitude_deg));
   const double latitude = own ? *own : deg(o.latitude_deg);
+  gyro::cli::throw_if_interrupted();
   const auto est = gyro::estimate_imbalance(rec, latitude);
+  gyro::cli::throw_if_interrupted();  // an estimate finished after an interrupt is not reported as a result
   gyro::cli::Summary s;
   s.add("delta [rad]", est.delta);
   s.add("delta standard error [rad]", est.delta_std_error);

@@ -132,3 +132,16 @@ awk -F, 'NF != 5 { exit 1 }' ${OUT}/int-avgm-marks.csv && [ \"$(tail -c 1 ${OUT}
 && echo marks whole")
 set_tests_properties("cli: interrupt: cardan --driver averaged --marks keeps whole rows in both files" PROPERTIES
                      LABELS unit TIMEOUT 60)
+# the estimator's reader polls the flag: an endless record (a pipe) stops on SIGINT with exit 130, not read forever
+add_test(NAME "cli: interrupt: horizon --estimate-delta reading an endless record"
+         COMMAND sh -c "rm -f ${OUT}/int-rec.fifo && mkfifo ${OUT}/int-rec.fifo || exit 1
+(awk 'BEGIN { print \"t,azimuth_error\"; for (i = 0; ; i++) print i * 60 \",\" 1e-4 * sin(i * 0.07) }' > ${OUT}/int-rec.fifo 2>/dev/null &)
+${GYRO} horizon --estimate-delta ${OUT}/int-rec.fifo --latitude-deg 60 > /dev/null 2> ${OUT}/int-rec.err &
+pid=$!
+sleep 0.5
+kill -INT $pid
+wait $pid
+rc=$?
+echo exit $rc
+[ $rc = 130 ] && grep -q interrupted ${OUT}/int-rec.err")
+set_tests_properties("cli: interrupt: horizon --estimate-delta reading an endless record" PROPERTIES LABELS unit TIMEOUT 30)
