@@ -51,5 +51,6 @@ void install_signal_handlers() {
   std::signal(SIGXFSZ, SIG_IGN);
 }
 bool interrupted() { return g_interrupted != 0; }
+void clear_interrupted() { g_interrupted = 0; }
 
 }  // namespace gyro::cli

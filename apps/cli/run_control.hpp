@@ -29,6 +29,9 @@ namespace gyro::cli {
 void install_signal_handlers();
 /// True once SIGINT, SIGTERM or SIGHUP arrived: stop the run at the next poll, keep what was written.
 bool interrupted();
+/// Lowers the flag again: for a process that runs one subcommand after another (the CLI's fuzz target,
+/// tests/fuzz/cli_args_fuzz.cpp); `gyro` itself never does.
+void clear_interrupted();
 
 /// Bounds on what one run may ask for (README "Exit status"): threads, and grid points held in memory.
 inline constexpr unsigned kMaxThreads = 256;
