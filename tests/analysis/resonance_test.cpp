@@ -168,6 +168,22 @@ TEST_CASE("the stability chart agrees with single-point analyses on several thre
   for (int i = 0; i < 13; ++i) CHECK(chart[std::size_t(i)].stability == Stability::stable);
 }
 
+TEST_CASE("a failing point is an outcome of its own and the others are computed", "[analysis][resonance][errors]") {
+  std::vector<gyro::GyrocompassParams<double>> pts(3, kBase);
+  pts[0].omega = 0.9, pts[1].omega = -1, pts[2].omega = 1.1;  // omega <= 0: Gyrocompass refuses the middle point
+  const auto out = gyro::stability_outcomes(pts, 2);
+  REQUIRE(out.size() == 3u);
+  for (std::size_t k : {0u, 2u}) {
+    REQUIRE_FALSE(out[k].error);
+    CHECK(out[k].point.max_abs_multiplier == gyro::gyrocompass_stability(pts[k]).max_abs_multiplier);  // same run
+  }
+  REQUIRE(out[1].error);
+  CHECK(out[1].point.params.omega == -1);
+  CHECK_THROWS_AS(std::rethrow_exception(out[1].error), gyro::InvalidParameter);
+  // stability_points stops and rethrows it
+  CHECK_THROWS_WITH(gyro::stability_points(pts, 2), "omega: expected a finite value > 0, got -1");
+}
+
 TEST_CASE("bad chart and scan input is rejected with named errors", "[analysis][resonance][errors]") {
   CHECK_THROWS_WITH(gyro::stability_chart(kBase, GridAxis{1, 0.5, 10}, GridAxis{0, 0.1, 2}),
                     "omega hi: expected hi > lo = 1, got 0.5");
