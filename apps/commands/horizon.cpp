@@ -297,6 +297,11 @@ int estimate(const Options& o) {
   s.add("record duration [h]", est.duration / 3600);
   s.add("latitude [deg]", own ? *own * 180 / std::numbers::pi : o.latitude_deg);  // as typed when given
   s.add("latitude from", own ? "the record" : "--latitude-deg");
+  // under a capturing context (a sweep's point) the summary is the result: stored, nothing printed
+  if (gyro::cli::current_run_context()) {
+    gyro::cli::report_summary("horizon", s, o.summary);
+    return gyro::cli::kExitOk;
+  }
   // the report is the result: written whole and checked (a full standard output is an I/O error, exit 4)
   std::ostringstream report;
   report << "gyro horizon: imbalance estimate from " << o.estimate_delta << "\n";

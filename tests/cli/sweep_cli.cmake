@@ -53,3 +53,14 @@ gyro_cli_test("sweep: merge reports the missing points" 1 "1092 points missing: 
 gyro_cli_test("sweep: --resume refuses the output of another spec" 2 "resume: expected an output of this spec"
               -- sh -c "${GYRO} sweep --spec ${SWEEP}/failing_point.toml --out ${SWEEP_OUT}/another.csv 2>/dev/null
                         exec ${GYRO} sweep --spec ${SWEEP}/atlas.toml --resume --out ${SWEEP_OUT}/another.csv")
+# a point of `horizon --estimate-delta` keeps its summary (no report on the sweep's standard output): the kept
+# delta_rad is the single run's to the last digit
+file(WRITE ${SWEEP_OUT}/estimate.toml "command = \"horizon\"\nkeep = [\"delta_rad\", \"latitude_from\"]\n[fixed]\nestimate-delta = \"${SWEEP_OUT}/estimate-rec.csv\"\n[grid]\nlatitude-deg = [60]\n")
+gyro_cli_test("sweep: a horizon --estimate-delta point keeps the estimate, nothing on standard output" 0 "^same delta, empty stdout$"
+              -- sh -c "${GYRO} horizon --latitude-deg 60 --delta 2e-4 --tilt0-arcmin 1 --t-end 172800 --out ${SWEEP_OUT}/estimate-run.csv 2>/dev/null &&
+                        cut -d, -f1,4 ${SWEEP_OUT}/estimate-run.csv > ${SWEEP_OUT}/estimate-rec.csv &&
+                        ${GYRO} sweep --spec ${SWEEP_OUT}/estimate.toml --out ${SWEEP_OUT}/estimate.csv > ${SWEEP_OUT}/estimate.stdout 2>/dev/null &&
+                        ${GYRO} horizon --estimate-delta ${SWEEP_OUT}/estimate-rec.csv --latitude-deg 60 --summary ${SWEEP_OUT}/estimate.json > /dev/null 2>&1 &&
+                        d=$(sed -n 's/^  \"delta_rad\": \\(.*\\),$/\\1/p' ${SWEEP_OUT}/estimate.json) &&
+                        grep -q \"^0,60,$d,--latitude-deg,ok,$\" ${SWEEP_OUT}/estimate.csv && [ ! -s ${SWEEP_OUT}/estimate.stdout ] &&
+                        echo same delta, empty stdout 1>&2")
