@@ -97,16 +97,26 @@ int run_curve(const Options& o, const CardanGyro<double>& gyro, const CardanInit
     double drift = 0;
     const auto trace = [&](const auto& model, const char* invariant) {
       const double I0 = model.first_integral(0.0, x0);
-      const auto r = gyro::integrate_dop853(
-          model, 0.0, x0, span,
-          [&](double t, const Eigen::Vector2d& x) {
-            require_finite_state(t, x);
-            csv.row({t, x[0], x[1]});
-            drift = std::max(drift, std::abs(model.first_integral(t, x) - I0));
-            return !gyro::cli::interrupted();
-          },
-          dop);
-      stopped = r.termination != gyro::Termination::reached_end;
+      gyro::SolveResult<double, 2> r{};
+      double t_last = 0;
+      try {
+        // the right-hand side polls the interrupt flag: a span whose outputs are far apart (--t-end 1e96, found
+        // by tests/fuzz/cli_args_fuzz.cpp) stops within a step too
+        r = gyro::integrate_dop853(
+            gyro::cli::InterruptibleModel(model), 0.0, x0, span,
+            [&](double t, const Eigen::Vector2d& x) {
+              require_finite_state(t, x);
+              csv.row({t, x[0], x[1]});
+              t_last = t;
+              drift = std::max(drift, std::abs(model.first_integral(t, x) - I0));
+              return !gyro::cli::interrupted();
+            },
+            dop);
+        stopped = r.termination != gyro::Termination::reached_end;
+      } catch (const gyro::cli::Interrupted&) {
+        stopped = true;
+        r.t = t_last;  // the last row's time
+      }
       s.add("t_end [s]", r.t);
       s.add(std::string("max |") + invariant + " - its start value|", drift);
       s.add("steps", r.stats.steps);

@@ -151,3 +151,7 @@ add_test(NAME "cli: interrupt: fluid-top, 5e7 points under a 1 GB memory limit"
          COMMAND sh -c "ulimit -v 1000000 && exec sh ${OUT}/interrupt.sh INT 0.5 10 ${OUT}/int-fluid3.fifo ${OUT}/int-fluid3.json -- \
 ${GYRO} fluid-top --omega-range 1:2:50000000 --out ${OUT}/int-fluid3.fifo --summary ${OUT}/int-fluid3.json")
 set_tests_properties("cli: interrupt: fluid-top, 5e7 points under a 1 GB memory limit" PROPERTIES LABELS unit TIMEOUT 60)
+# a traced curve whose outputs are far apart (found by the CLI fuzz target: --t-end 4.66e96, so --dt-out
+# defaults to 4.66e93 s) stops within a step of the signal
+gyro_interrupt_test("interrupt: cardan --curve potential with outputs far apart" INT 0.5 3 ${OUT}/int-curve.csv ${OUT}/int-curve.json
+                    ${GYRO} cardan --curve potential --t-end 4.66e96 --out ${OUT}/int-curve.csv --summary ${OUT}/int-curve.json)
