@@ -36,6 +36,9 @@ inline bool interrupted(const RunContext* context) {
 }
 /// interrupted() for the run on this thread.
 inline bool interrupted() { return interrupted(current_run_context()); }
+/// Lowers the signal flag again: for a process that runs one subcommand after another (the CLI's fuzz target,
+/// tests/fuzz/cli_args_fuzz.cpp); `gyro` itself never does.
+void clear_interrupted();
 
 /// Bounds on what one run may ask for (README "Exit status"): threads, and grid points held in memory.
 inline constexpr unsigned kMaxThreads = 256;

@@ -39,26 +39,28 @@ def run_cli(cli, tmp_path, sub, options, marks=False):
 
 
 def assert_identical(cli_cols, columns):
-    assert list(cli_cols.dtype.names) == list(columns)
-    for name in cli_cols.dtype.names:
+    # a CLI grid's rows end with each point's status and message (text; the package raises instead)
+    names = [n for n in cli_cols.dtype.names if n not in ("status", "message")]
+    assert names == list(columns)
+    for name in names:
         assert columns[name].dtype == np.float64
         assert np.array_equal(cli_cols[name], columns[name], equal_nan=True), name  # the paper's series is nan at a pole
 
 
 def assert_summary(cli_summary, summary):
-    """The same items in the same order with the same values. The package's keys are the summary's machine keys;
-    the JSON's are those or its display labels (before issue 14's machine keys), so the values are compared by
-    place. Non-finite numbers are null in the JSON."""
-    cli = [(k, v) for k, v in cli_summary.items() if k not in ("gyro_version", "options")]
-    assert len(cli) == len(summary), (list(k for k, _ in cli), list(summary))
-    for (label, expected), (key, value) in zip(cli, summary.items()):
+    """The same machine keys in the same order with the same values (the CLI's JSON wraps them in its version, its
+    display labels and its options). Non-finite numbers are null in the JSON."""
+    cli = {k: v for k, v in cli_summary.items() if k not in ("gyro_version", "labels", "options")}
+    assert list(cli) == list(summary)
+    for key, expected in cli.items():
+        value = summary[key]
         if key.startswith("wall_time"):
             continue
         if isinstance(value, float) and not math.isfinite(value):
-            assert expected is None, (label, key)
+            assert expected is None, key
         else:
             # (the JSON writes a whole double without a point, "2": it reads back as an int, equal)
-            assert value == expected and isinstance(value, str) == isinstance(expected, str), (label, key, value, expected)
+            assert value == expected and isinstance(value, str) == isinstance(expected, str), (key, value, expected)
 
 
 CARDAN = [
