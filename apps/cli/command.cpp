@@ -37,8 +37,7 @@ std::vector<std::pair<CLI::App*, RunFn>> add_subcommands(CLI::App& app) {
 }
 
 namespace {
-volatile std::sig_atomic_t g_interrupted = 0;
-extern "C" void on_signal(int) { g_interrupted = 1; }
+extern "C" void on_signal(int) { detail::signal_flag = 1; }
 }  // namespace
 
 void install_signal_handlers() {
@@ -50,7 +49,5 @@ void install_signal_handlers() {
   // a file-size limit (ulimit -f) fails the write with EFBIG, reported with the file's name (exit 4)
   std::signal(SIGXFSZ, SIG_IGN);
 }
-bool signal_received() { return g_interrupted != 0; }
-void clear_interrupted() { g_interrupted = 0; }
 
 }  // namespace gyro::cli

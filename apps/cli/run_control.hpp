@@ -12,6 +12,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <exception>
 #include <string>
@@ -27,8 +28,13 @@ namespace gyro::cli {
 /// Installs handlers that turn SIGINT/SIGTERM/SIGHUP into a flag the run loops poll, and ignores SIGXFSZ (a
 /// file-size limit then fails the write, which is reported, instead of killing the run) (called by main).
 void install_signal_handlers();
+namespace detail {
+/// The flag the handlers of install_signal_handlers set (in the header, so that code polling it — the record
+/// reader, the library loops' polls — links without the CLI's objects).
+inline volatile std::sig_atomic_t signal_flag = 0;
+}  // namespace detail
 /// True once SIGINT, SIGTERM or SIGHUP arrived (the handlers of install_signal_handlers).
-bool signal_received();
+inline bool signal_received() { return detail::signal_flag != 0; }
 /// True once a signal arrived, or the run of `context` was asked to stop (cli/run_context.hpp): stop the run at
 /// the next poll, keep what was written. Worker threads of a run poll with its context, taken on its thread.
 inline bool interrupted(const RunContext* context) {
@@ -38,7 +44,7 @@ inline bool interrupted(const RunContext* context) {
 inline bool interrupted() { return interrupted(current_run_context()); }
 /// Lowers the signal flag again: for a process that runs one subcommand after another (the CLI's fuzz target,
 /// tests/fuzz/cli_args_fuzz.cpp); `gyro` itself never does.
-void clear_interrupted();
+inline void clear_interrupted() { detail::signal_flag = 0; }
 
 /// Bounds on what one run may ask for (README "Exit status"): threads, and grid points held in memory.
 inline constexpr unsigned kMaxThreads = 256;
