@@ -62,6 +62,7 @@ class CsvWriter {
       kept_ = &context_->outputs[path];
       kept_->columns = columns_;
       kept_->values.clear();
+      kept_->fields.clear();
     }
     std::string header;
     for (std::size_t i = 0; i < columns_.size(); ++i) header += (i ? "," : "") + columns_[i];
@@ -82,7 +83,11 @@ class CsvWriter {
       throw std::logic_error("CsvWriter: row of " + std::to_string(values.size() + fields.size()) + " values for " +
                              std::to_string(columns_.size()) + " columns");
     if (context_) {
-      if (kept_) kept_->values.insert(kept_->values.end(), values.begin(), values.end());
+      if (kept_) {
+        kept_->values.insert(kept_->values.end(), values.begin(), values.end());
+        kept_->text_columns = fields.size();
+        for (const auto& f : fields) kept_->fields.push_back(f);
+      }
       last_.assign(values.begin(), values.end());
       last_fields_.clear();  // (an empty span may hold a null pointer: no assign from it)
       for (const auto& f : fields) last_fields_.push_back(f);

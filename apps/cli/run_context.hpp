@@ -24,9 +24,12 @@ namespace gyro::cli {
 
 /// Every record of one output of a captured run (keep_records).
 struct CapturedOutput {
-  /// A CSV's columns (cli/csv.hpp), and its rows row-major: the doubles the command passed, before formatting.
+  /// A CSV's columns (cli/csv.hpp), and its rows row-major: the doubles the command passed, before formatting,
+  /// and the text fields of its last `text_columns` columns (a grid point's status and message).
   std::vector<std::string> columns;
   std::vector<double> values;
+  std::size_t text_columns = 0;
+  std::vector<std::string> fields;
   /// Any other record file's text (cli/output.hpp RecordFile: NMEA sentences, a sweep's rows): preamble and records.
   std::string text;
 };

@@ -85,6 +85,11 @@ def _options(command):
     return {o.key: o for o in map(lambda t: _Option(*t), _gyro._options(command)) if o.name not in _CLI_ONLY}
 
 
+def _text_as_objects(columns):
+    """A CSV's text columns (a grid point's status and message) come as lists: numpy object arrays, as a sweep's."""
+    return {k: np.array(v, dtype=object) if isinstance(v, list) else v for k, v in columns.items()}
+
+
 def _run(command, fn, options, kwargs, extra=()):
     args = list(extra)
     for key, value in kwargs.items():
@@ -120,7 +125,7 @@ def _make(command, fn, returns):
 
     def run(**kwargs):
         outputs, summary = _run(command, fn, options, kwargs, ["--out", "-"])
-        return Result(outputs.get("-", {}), summary, outputs.get("marks"))
+        return Result(_text_as_objects(outputs.get("-", {})), summary, outputs.get("marks"))
 
     run.__name__ = run.__qualname__ = fn
     run.__signature__ = _signature(options)

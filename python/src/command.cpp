@@ -56,11 +56,18 @@ const cli::Command& find_command(const std::string& name) {
 /// A CSV captured row-major: name -> 1-D float64 array (owning its data), in the CSV's column order.
 nb::dict columns_of(const cli::CapturedOutput& out) {
   nb::dict d;
-  const std::size_t n = out.columns.size(), rows = n ? out.values.size() / n : 0;
-  for (std::size_t c = 0; c < n; ++c) {
+  const std::size_t text = out.text_columns, numbers = out.columns.size() - text;
+  const std::size_t rows = numbers ? out.values.size() / numbers : text ? out.fields.size() / text : 0;
+  for (std::size_t c = 0; c < numbers; ++c) {
     std::vector<double> v(rows);
-    for (std::size_t r = 0; r < rows; ++r) v[r] = out.values[r * n + c];
+    for (std::size_t r = 0; r < rows; ++r) v[r] = out.values[r * numbers + c];
     d[out.columns[c].c_str()] = array_of(std::move(v));
+  }
+  // text columns (a grid point's status and message) as lists of str: the package makes them object arrays
+  for (std::size_t c = 0; c < text; ++c) {
+    nb::list v;
+    for (std::size_t r = 0; r < rows; ++r) v.append(nb::str(out.fields[r * text + c].c_str()));
+    d[out.columns[numbers + c].c_str()] = v;
   }
   return d;
 }

@@ -8,6 +8,7 @@ default rtol, CVODE and ARKODE), the averaged driver and the curves, the horizon
 logged track and following helm orders, a Floquet grid, the estimator and a sweep.
 """
 
+import csv
 import json
 import math
 import subprocess
@@ -38,13 +39,23 @@ def run_cli(cli, tmp_path, sub, options, marks=False):
     return read(out), json.loads(summary.read_text()), (read(tmp_path / "marks.csv") if marks else None)
 
 
-def assert_identical(cli_cols, columns):
-    # a CLI grid's rows end with each point's status and message (text; the package raises instead)
+def csv_text(path):
+    """A CSV's columns as text, quoted fields read back (a failed grid point's message holds commas)."""
+    with open(path, newline="") as f:
+        rows = list(csv.reader(f))
+    return {name: [r[j] for r in rows[1:]] for j, name in enumerate(rows[0])}
+
+
+def assert_identical(cli_cols, columns, cli_text=None):
+    # a CLI grid's rows end with each point's status and message: text, compared as the CSV's text (cli_text)
     names = [n for n in cli_cols.dtype.names if n not in ("status", "message")]
-    assert names == list(columns)
+    text = [n for n in columns if n in ("status", "message")]
+    assert names + text == list(columns)
     for name in names:
         assert columns[name].dtype == np.float64
         assert np.array_equal(cli_cols[name], columns[name], equal_nan=True), name  # the paper's series is nan at a pole
+    for name in text:
+        assert list(columns[name]) == cli_text[name], name
 
 
 def assert_summary(cli_summary, summary):
@@ -145,6 +156,7 @@ GYROCOMPASS = [
     {},
     {"omega_range": "0.5:2.5:7", "mu": 0.2, "series": True, "threads": 1},
     {"speed_kn": 30.0, "circulation_min": 4.0, "latitude_deg": 70.0, "p": 0.02, "gravity": 9.81},
+    {"mu_range": "0:1e200:3"},  # two of the three points fail: rows with their status and message
 ]
 
 
@@ -152,7 +164,7 @@ GYROCOMPASS = [
 def test_gyrocompass_identical(gyro_cli, tmp_path, options):
     cols, summary, _ = run_cli(gyro_cli, tmp_path, "gyrocompass", options)
     r = gyro.gyrocompass(**options)
-    assert_identical(cols, r.columns)
+    assert_identical(cols, r.columns, csv_text(tmp_path / "out.csv"))
     assert_summary(summary, r.summary)
 
 

@@ -41,5 +41,5 @@ gyro_cli_test("nmea: --nmea on the --out file is refused" 2 "nmea: expected an o
 # a run refused once the outputs exist (the rhumb line due north reaches the pole before t-end) leaves an
 # earlier NMEA file as it was: files are opened at their first sentence
 file(WRITE ${OUT}/nmea6.nmea "earlier\n")
-gyro_cli_test("nmea: a refused run leaves an existing NMEA file untouched" 2 "t_end: expected a time before the rhumb line reaches a pole"
+gyro_cli_test("nmea: a refused run leaves an existing NMEA file untouched" 2 "t-end: expected a route that does not reach a pole within the run"
               -- sh -c "${GYRO} horizon --speed 30 --t-end 1e9 --nmea ${OUT}/nmea6.nmea --out ${OUT}/nmea6.csv; s=$?; grep -qx earlier ${OUT}/nmea6.nmea && exit $s")
