@@ -9,7 +9,9 @@ endif()
 add_test(NAME "python: pip install . and pytest python/tests"
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_pytest.sh ${GYRO_PYTHON_VENV} ${PROJECT_SOURCE_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/work ${cli_arg})
-set_tests_properties("python: pip install . and pytest python/tests" PROPERTIES LABELS unit TIMEOUT 900)
+# the longest test of the default run (the package's build compiles the CLI's subcommands again, ~3 min on 2
+# cores from a cold cache): a high COST makes ctest start it first, so the other tests run beside it
+set_tests_properties("python: pip install . and pytest python/tests" PROPERTIES LABELS unit TIMEOUT 900 COST 10000)
 # the full figure set (python -m gyro.figures, every PNG and SVG) and any other slow-marked case: its own work
 # folder, so that it never races the default test's install
 add_test(NAME "python: python -m gyro.figures writes every figure (slow)"

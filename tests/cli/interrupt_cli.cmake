@@ -146,11 +146,14 @@ echo exit $rc
 [ $rc = 130 ] && grep -q interrupted ${OUT}/int-rec.err")
 set_tests_properties("cli: interrupt: horizon --estimate-delta reading an endless record" PROPERTIES LABELS unit TIMEOUT 30)
 # a grid holds nothing per point: 5e7 fluid-top points (11 GB if held as they once were) run under a 1 GB
-# address-space limit until the interrupt
+# address-space limit until the interrupt (not under AddressSanitizer, whose shadow memory alone needs far more
+# address space than the limit)
+if(NOT GYRO_SANITIZE)
 add_test(NAME "cli: interrupt: fluid-top, 5e7 points under a 1 GB memory limit"
          COMMAND sh -c "ulimit -v 1000000 && exec sh ${OUT}/interrupt.sh INT 0.5 10 ${OUT}/int-fluid3.fifo ${OUT}/int-fluid3.json -- \
 ${GYRO} fluid-top --omega-range 1:2:50000000 --out ${OUT}/int-fluid3.fifo --summary ${OUT}/int-fluid3.json")
 set_tests_properties("cli: interrupt: fluid-top, 5e7 points under a 1 GB memory limit" PROPERTIES LABELS unit TIMEOUT 60)
+endif()
 # a traced curve whose outputs are far apart (found by the CLI fuzz target: --t-end 4.66e96, so --dt-out
 # defaults to 4.66e93 s) stops within a step of the signal
 gyro_interrupt_test("interrupt: cardan --curve potential with outputs far apart" INT 0.5 3 ${OUT}/int-curve.csv ${OUT}/int-curve.json
