@@ -106,12 +106,17 @@ void emit_kernel(std::ostream& os, const std::string& model_template, const M& m
   os << "  static constexpr int kRows = " << fixed_rows << ";  // " << rows << " rows, the rest their copies\n";
   os << "  static constexpr int kConstants = " << consts << ";\n";
   os << "  static constexpr int kNodes = " << n_nodes << ";  // recorded, constants included\n";
-  // the run-time-order statements, one per live node
-  const auto node_statements = [&]() {
-    const std::string k = "k";
+  // the statements of every live node at one order, as the run-time-order kernel spells them (order k, the
+  // recurrences called with k and the reciprocals inv) or the lane kernels (taylor_lanes.hpp: a compile-time order
+  // K, the sums spelled out): one walk of the tape, two spellings of its calls
+  const auto order_statements = [&](bool lanes) {
+    const std::string k = lanes ? "K" : "k";
     const auto at = [&](int n) { return W(n) + "[" + k + "]"; };
-    const auto cst = [&](int n) { return "(" + k + " == 0 ? " + C(n) + " : T(0))"; };
-    const auto call = [&](const std::string& f, const std::string& args) { return f + "(" + args + ", k)"; };
+    const auto cst = [&](int n) { return "(" + k + " == 0 ? " + C(n) + (lanes ? " : T(0.0))" : " : T(0))"); };
+    // f(args) at this order: f_k<K>(args), or f(args, k[, inv]) with the series' reciprocals
+    const auto call = [&](const std::string& f, const std::string& args, bool inv = false) {
+      return lanes ? f + "_k<K>(" + args + ")" : f + "(" + args + ", k" + (inv ? ", inv)" : ")");
+    };
     for (int n = 0; n < n_nodes; ++n) {
       const Node& d = tape.node(n);
       if (row[static_cast<std::size_t>(n)] < 0 || d.op == Op::state || d.op == Op::time) continue;
@@ -126,13 +131,9 @@ void emit_kernel(std::ostream& os, const std::string& model_template, const M& m
         case Op::c_sub: os << w << cst(d.b) << " - " << at(d.a) << ";\n"; break;
         case Op::mul_c: os << w << C(d.b) << " * " << at(d.a) << ";\n"; break;
         case Op::c_div: os << w << call("quotient", cst(d.b) + ", " + W(d.a) + ", " + W(n)) << ";\n"; break;
-        case Op::sin:
-          os << "    sin_cos(" << W(d.a) << ", " << W(n) << ", " << W(d.b) << ", k, inv);\n";
-          break;
+        case Op::sin: os << "    " << call("sin_cos", W(d.a) + ", " + W(n) + ", " + W(d.b), true) << ";\n"; break;
         case Op::cos: break;  // with its sin
-        case Op::exp:
-          os << w << "exp_series(" << W(d.a) << ", " << W(n) << ", k, inv);\n";
-          break;
+        case Op::exp: os << w << call(lanes ? "exp" : "exp_series", W(d.a) + ", " + W(n), true) << ";\n"; break;
         default: break;
       }
     }
@@ -191,36 +192,11 @@ void emit_kernel(std::ostream& os, const std::string& model_template, const M& m
       os << indent << "w[" << i << "][" << k << " + 1] = " << inv << " * " << f << ";\n";
     }
   };
-  // the lane kernels' statements at a compile-time order K (taylor_lanes.hpp): the sums spelled out per node
-  const auto lane_statements = [&]() {
-    const auto at = [&](int n) { return W(n) + "[K]"; };
-    const auto cst = [&](int m) { return "(K == 0 ? " + C(m) + " : T(0.0))"; };
-    for (int n = 0; n < n_nodes; ++n) {
-      const Node& d = tape.node(n);
-      if (row[static_cast<std::size_t>(n)] < 0 || d.op == Op::state || d.op == Op::time) continue;
-      const std::string w = "    " + at(n) + " = ";
-      switch (d.op) {
-        case Op::add: os << w << at(d.a) << " + " << at(d.b) << ";\n"; break;
-        case Op::sub: os << w << at(d.a) << " - " << at(d.b) << ";\n"; break;
-        case Op::mul: os << w << "cauchy_k<K>(" << W(d.a) << ", " << W(d.b) << ");\n"; break;
-        case Op::square: os << w << "square_k<K>(" << W(d.a) << ");\n"; break;
-        case Op::div: os << w << "quotient_k<K>(" << at(d.a) << ", " << W(d.b) << ", " << W(n) << ");\n"; break;
-        case Op::add_c: os << w << at(d.a) << " + " << cst(d.b) << ";\n"; break;
-        case Op::c_sub: os << w << cst(d.b) << " - " << at(d.a) << ";\n"; break;
-        case Op::mul_c: os << w << C(d.b) << " * " << at(d.a) << ";\n"; break;
-        case Op::c_div: os << w << "quotient_k<K>(" << cst(d.b) << ", " << W(d.a) << ", " << W(n) << ");\n"; break;
-        case Op::sin: os << "    sin_cos_k<K>(" << W(d.a) << ", " << W(n) << ", " << W(d.b) << ");\n"; break;
-        case Op::cos: break;  // with its sin
-        case Op::exp: os << w << "exp_k<K>(" << W(d.a) << ", " << W(n) << ");\n"; break;
-        default: break;
-      }
-    }
-  };
   os << "  /// The order-k coefficients of every live node, from the state's coefficients up to order k.\n";
   os << "  template <class T>\n  static void nodes_at(const T* c, T (*w)[detail::taylor::kStride], const T* inv, "
         "int k) {\n";
   os << "    using namespace gyro::detail::taylor;\n    (void)c, (void)inv;\n";
-  node_statements();
+  order_statements(false);
   os << "  }\n";
   os << "  /// nodes_at for a compile-time order K: the recurrences unrolled.\n";
   os << "  template <int K, class T>\n  [[gnu::noinline]] static void nodes_k(const T* c, T (*w)[detail::taylor::kStride]) "
@@ -268,7 +244,7 @@ void emit_kernel(std::ostream& os, const std::string& model_template, const M& m
         "  /// the lane kernels that a TU compiles per instruction set; the rows as in series, their copies unused.\n";
   os << "  template <int K, int Stride, class T>\n  [[gnu::always_inline]] static inline void lanes_k(const T* c, "
         "T (*w)[Stride]) {\n    using namespace gyro::detail::taylor;\n    (void)c;\n";
-  lane_statements();
+  order_statements(true);
   state_updates("    ", "K", "T(1.0 / (K + 1))");
   os << "  }\n";
   os << "  /// The order-k coefficient of event function i (after series and nodes_at(p) for k = p).\n";
