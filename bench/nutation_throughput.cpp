@@ -26,7 +26,9 @@
 // compared with gyro dop853 alone. --only-taylor runs only gyro dop853, gyro taylor, heyoka and the ensembles.
 // Without
 // heyoka (no venv, no package) the benchmark says so and runs the rest. Each figure is the median of `reps`
-// interleaved repetitions; the load average is printed before and after (a shared machine).
+// interleaved repetitions; the load average is printed before and after (a shared machine). A ratio against heyoka
+// is the median of the repetitions' own ratios (gyro's run and heyoka's next to it in time, so both see the same
+// moment of a shared machine, whose speed drifts by tens of per cent over seconds), not the ratio of the medians.
 //
 // Exit status 1 when one of issue 7's or 13's acceptance figures is missed (unless --no-check).
 
@@ -354,13 +356,25 @@ struct Row {
   double target = 0, rtol = 0;
   bool met = false;
   double steps_per_cycle = 0, rhs_per_cycle = 0, cycles_per_s = 0, error = 0, drift = 0;
+  std::vector<double> seconds;  // of each repetition, in order
 };
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+/// The median over the repetitions of a[i] / b[i] (times of runs made next to each other).
+double paired_ratio(const std::vector<double>& a, const std::vector<double>& b) {
+  std::vector<double> r;
+  for (std::size_t i = 0; i < std::min(a.size(), b.size()); ++i) r.push_back(a[i] / b[i]);
+  return median(r);
+}
 
 }  // namespace
 
 int main(int argc, char** argv) {
   double cycles = 2e4;
-  int reps = 3;
+  int reps = 5;
   std::string csv = "nutation_throughput.csv";
   bool scaling = false, long_scaling = false, check = true, use_heyoka = true, only_taylor = false;
   std::string python = GYRO_BENCH_PYTHON, heyoka_script = GYRO_BENCH_HEYOKA_SCRIPT;
@@ -498,9 +512,11 @@ int main(int argc, char** argv) {
     }
     // timed runs, interleaved: the median of `reps`
     std::vector<std::vector<Run>> runs(methods.size());
+    std::vector<std::vector<double>> runs_in_order(methods.size());
     for (int rep = 0; rep < reps; ++rep)
       for (std::size_t k : active) {
         runs[k].push_back(methods[k].run(tuned[k].rtol, t_end));
+        runs_in_order[k].push_back(runs[k].back().seconds);
         rhs_ns = std::min(rhs_ns, rhs_cost_ns(model, x0, 4'000));
       }
     for (std::size_t k : active) {
@@ -517,6 +533,7 @@ int main(int argc, char** argv) {
       row.cycles_per_s = cycles / r.seconds;
       row.error = (r.x - ref).lpNorm<Eigen::Infinity>();
       row.drift = std::abs(model.first_integral(0, r.x) - integral0) / std::abs(integral0);
+      for (int rep = 0; rep < reps; ++rep) row.seconds.push_back(runs_in_order[k][static_cast<std::size_t>(rep)]);
       rows.push_back(row);
     }
   }
@@ -560,8 +577,8 @@ int main(int argc, char** argv) {
 
   // issue 13: gyro's fastest driver at each target against heyoka
   const bool with_heyoka = has("heyoka", 1e-6);
-  std::printf("\ngyro's fastest against heyoka (median cycles/s of %d interleaved runs; load average now %s):\n", reps,
-              load_average().c_str());
+  std::printf("\ngyro's fastest against heyoka (median cycles/s of %d interleaved runs; ratio: the median of the "
+              "runs' own ratios; load average now %s):\n", reps, load_average().c_str());
   std::printf("%7s  %-12s %10s %9s  %10s %9s %10s  %8s\n", "target", "gyro best", "cycles/s", "end err", "heyoka tol",
               "end err", "cycles/s", "ratio");
   std::vector<double> ratios;
@@ -577,7 +594,7 @@ int main(int argc, char** argv) {
     }
     if (with_heyoka) {
       const Row& h = find("heyoka", target);
-      ratios.push_back(best->cycles_per_s / h.cycles_per_s);
+      ratios.push_back(paired_ratio(h.seconds, best->seconds));
       std::printf("%7.0e  %-12s %10.4g %9.2e  %10.3e %9.2e %10.4g  %8.2f\n", target, best->method.substr(5).c_str(),
                   best->cycles_per_s, best->error, h.rtol, h.error, h.cycles_per_s, ratios.back());
     } else {
@@ -589,8 +606,8 @@ int main(int argc, char** argv) {
   // same width (4, and gyro's widest here: 8 with AVX-512), each at the tolerance its scalar form was tuned to
   // (identical trajectories: the end error is lane 0's); wall time (median) and thread CPU time (median)
   const int widest = gyro::ensemble_lanes<Model>();
-  std::printf("\nbatches of L trajectories, per trajectory (median of %d interleaved runs; gyro's widest lanes "
-              "here: %d):\n", reps, widest);
+  std::printf("\nbatches of L trajectories, per trajectory (median of %d interleaved runs, ratios the median of "
+              "the runs' own; gyro's widest lanes here: %d):\n", reps, widest);
   std::printf("%7s %3s  %12s %12s %9s  %12s %12s %9s  %8s %8s\n", "target", "L", "ensemble c/s", "(CPU c/s)",
               "end err", "heyoka batch", "(CPU c/s)", "end err", "ratio", "CPU rat.");
   std::vector<double> batch_ratios;  // at gyro's widest
@@ -620,17 +637,14 @@ int main(int argc, char** argv) {
           hx = h.x;
         }
       }
-      const auto median = [](std::vector<double> v) {
-        std::sort(v.begin(), v.end());
-        return v[v.size() / 2];
-      };
       const double g_cps = cycles / median(gs), g_cpu = cycles / median(gc);
       if (with_heyoka) {
         const double h_cps = cycles / median(hs), h_cpu = cycles / median(hc);
-        if (lanes == widest) batch_ratios.push_back(g_cps / h_cps);
+        const double ratio = paired_ratio(hs, gs), cpu_ratio = paired_ratio(hc, gc);
+        if (lanes == widest) batch_ratios.push_back(ratio);
         std::printf("%7.0e %3d  %12.4g %12.4g %9.2e  %12.4g %12.4g %9.2e  %8.2f %8.2f\n", target, lanes, g_cps, g_cpu,
                     (gx - ref).lpNorm<Eigen::Infinity>(), h_cps, h_cpu, (hx - ref).lpNorm<Eigen::Infinity>(),
-                    g_cps / h_cps, g_cpu / h_cpu);
+                    ratio, cpu_ratio);
       } else {
         std::printf("%7.0e %3d  %12.4g %12.4g %9.2e  (heyoka not available)\n", target, lanes, g_cps, g_cpu,
                     (gx - ref).lpNorm<Eigen::Infinity>());

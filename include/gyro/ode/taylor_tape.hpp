@@ -16,6 +16,7 @@
 #include <Eigen/Core>
 #include <cmath>
 #include <cstdint>
+#include <algorithm>
 #include <map>
 #include <stdexcept>
 #include <string>
@@ -179,6 +180,229 @@ class Tape {
   std::map<std::tuple<Op, int, int>, int> memo_;
 };
 
+/// The factoring pass (run by record() on every tape): the same function with fewer series products, each of
+/// which costs a convolution (~k multiplications at order k) where a sum or a constant factor costs one:
+///   - a sum is flattened through its single-use sums and constant factors into terms c_i · m_i, and a single-use
+///     product m_i into its factors; the factor shared by the most terms is taken out of them (a·b + a·c·d →
+///     a·(b + c·d)), greedily and again inside, as Horner's scheme does for a polynomial in many variables;
+///   - a single-use reciprocal c / v among a product's factors becomes one quotient: u · (c / v) → c · (u / v).
+/// Nodes used more than once stay as they are (their sharing is kept). Every decision looks at the structure
+/// only, never at a constant's value, so the factored tape's structure (its signature) is still the same for
+/// every parameter set; the new constants (products and sums of the old) are computed in T.
+template <class T>
+class Factoring {
+ public:
+  explicit Factoring(const Tape<T>& in) : in_(in), uses_(in.nodes.size(), 0), map_(in.nodes.size(), -1) {
+    std::vector<char> live(in.nodes.size(), 0);
+    std::vector<int> work(in.outputs.begin(), in.outputs.end());
+    for (int o : in.outputs) ++uses_[idx(o)];
+    while (!work.empty()) {
+      const int n = work.back();
+      work.pop_back();
+      if (live[idx(n)]) continue;
+      live[idx(n)] = 1;
+      const Node& d = in.node(n);
+      for (int m : operands(n)) ++uses_[idx(m)], work.push_back(m);
+      if (d.op == Op::sin || d.op == Op::cos) work.push_back(d.b);  // the partner is recorded with it, not used
+    }
+  }
+
+  Tape<T> run() {
+    for (int n = 0; n < static_cast<int>(in_.nodes.size()); ++n) {
+      if (in_.node(n).op == Op::state) map_[idx(n)] = out_.state(in_.node(n).a);
+      if (in_.node(n).op == Op::time) map_[idx(n)] = out_.time();
+    }
+    for (int o : in_.outputs) out_.outputs.push_back(emit(o));
+    out_.event_count = in_.event_count;
+    return std::move(out_);
+  }
+
+ private:
+  /// A coefficient: sign · k, or sign alone (a structural ±1) when !scaled.
+  struct Coef {
+    bool scaled = false;
+    T k = T(1);
+    int sign = 1;
+    Coef times(const Coef& o) const { return {scaled || o.scaled, k * o.k, sign * o.sign}; }
+    T value() const { return T(sign) * k; }
+  };
+  /// A factor: a node of the input (>= 0) or a sum already written to the output (−1 − its id there).
+  struct Term {
+    Coef c;
+    std::vector<int> factors;  // sorted; empty: the constant c
+  };
+
+  static std::size_t idx(int n) { return static_cast<std::size_t>(n); }
+  static bool is_linear(Op op) {
+    return op == Op::add || op == Op::sub || op == Op::add_c || op == Op::c_sub || op == Op::mul_c;
+  }
+  /// The operands n uses (a constant operand of a `_c` form is a value, not a use).
+  std::vector<int> operands(int n) const {
+    const Node& d = in_.node(n);
+    switch (d.op) {
+      case Op::constant:
+      case Op::state:
+      case Op::time: return {};
+      case Op::add:
+      case Op::sub:
+      case Op::mul:
+      case Op::div: return {d.a, d.b};
+      default: return {d.a};  // square (a == b), the `_c` forms, sin, cos, exp
+    }
+  }
+  bool single(int n) const { return uses_[idx(n)] == 1; }
+
+  /// n's factors: a single-use product is opened, anything else is one factor.
+  void factors_of(int n, std::vector<int>& f) const {
+    const Node& d = in_.node(n);
+    if ((d.op == Op::mul || d.op == Op::square) && single(n)) {
+      factors_of(d.a, f), factors_of(d.b, f);
+    } else {
+      f.push_back(n);
+    }
+  }
+  /// n as terms (a sum opened through its single-use sums), each scaled by c.
+  void terms_of(int n, const Coef& c, std::vector<Term>& terms, T& constant, bool& has_constant) const {
+    const Node& d = in_.node(n);
+    const auto open = [&](int m, const Coef& cm) {
+      if (is_linear(in_.node(m).op) && single(m))
+        terms_of(m, cm, terms, constant, has_constant);
+      else
+        terms.push_back(term(m, cm));
+    };
+    switch (d.op) {
+      case Op::add: open(d.a, c), open(d.b, c); break;
+      case Op::sub: open(d.a, c), open(d.b, c.times({false, T(1), -1})); break;
+      case Op::add_c:
+        open(d.a, c);
+        constant += c.value() * in_.value(d.b), has_constant = true;
+        break;
+      case Op::c_sub:
+        constant += c.value() * in_.value(d.b), has_constant = true;
+        open(d.a, c.times({false, T(1), -1}));
+        break;
+      case Op::mul_c: open(d.a, c.times({true, in_.value(d.b), 1})); break;
+      default: terms.push_back(term(n, c)); break;
+    }
+  }
+  Term term(int n, const Coef& c) const {
+    Term t{c, {}};
+    factors_of(n, t.factors);
+    std::sort(t.factors.begin(), t.factors.end());
+    return t;
+  }
+
+  int emit(int n) {
+    if (map_[idx(n)] >= 0) return map_[idx(n)];
+    const Node& d = in_.node(n);
+    int r;
+    switch (d.op) {
+      case Op::constant: r = out_.constant(in_.value(n)); break;
+      case Op::mul:
+      case Op::square: {  // opened whatever its own uses
+        std::vector<int> f;
+        factors_of(d.a, f), factors_of(d.b, f);
+        std::sort(f.begin(), f.end());
+        r = product(f);
+        break;
+      }
+      case Op::div: r = out_.binary(Op::div, emit(d.a), emit(d.b)); break;
+      case Op::c_div: r = out_.binary(Op::div, out_.constant(in_.value(d.b)), emit(d.a)); break;
+      case Op::sin:
+      case Op::cos: r = out_.sin_cos(emit(d.a), d.op == Op::sin); break;
+      case Op::exp: r = out_.exp_of(emit(d.a)); break;
+      default: {  // a sum
+        std::vector<Term> terms;
+        T constant = T(0);
+        bool has_constant = false;
+        terms_of(n, {}, terms, constant, has_constant);
+        r = sum(std::move(terms), constant, has_constant);
+      }
+    }
+    map_[idx(n)] = r;
+    return r;
+  }
+  int factor(int f) { return f >= 0 ? emit(f) : -1 - f; }
+
+  /// The product of factors (sorted), a single-use reciprocal c / v among them fused: c · (rest / v).
+  int product(const std::vector<int>& f) {
+    auto recip = f.end();
+    if (f.size() > 1)
+      recip = std::find_if(f.begin(), f.end(), [&](int x) { return x >= 0 && in_.node(x).op == Op::c_div && single(x); });
+    int r = -1;
+    for (auto it = f.begin(); it != f.end(); ++it)
+      if (it != recip) r = r < 0 ? factor(*it) : out_.binary(Op::mul, r, factor(*it));
+    if (recip != f.end()) {
+      const Node& d = in_.node(*recip);
+      r = out_.binary(Op::mul, out_.binary(Op::div, r, emit(d.a)), out_.constant(in_.value(d.b)));
+    }
+    return r;
+  }
+
+  /// Σ c_i · Π factors_i (+ constant), the most shared factor taken out first.
+  int sum(std::vector<Term> terms, T constant, bool has_constant) {
+    std::vector<std::pair<int, int>> parts;  // (output node, sign), in order
+    while (!terms.empty()) {
+      std::map<int, int> count;
+      for (const Term& t : terms) {
+        std::vector<int> u = t.factors;
+        u.erase(std::unique(u.begin(), u.end()), u.end());
+        for (int x : u) ++count[x];
+      }
+      int best = 0, best_count = 1;
+      for (const auto& [x, c] : count)
+        if (c > best_count) best = x, best_count = c;
+      if (best_count < 2) break;
+      std::vector<Term> inner, rest;
+      T inner_constant = T(0);
+      bool inner_has_constant = false;
+      for (Term& t : terms) {
+        const auto it = std::find(t.factors.begin(), t.factors.end(), best);
+        if (it == t.factors.end()) {
+          rest.push_back(std::move(t));
+          continue;
+        }
+        t.factors.erase(it);
+        if (t.factors.empty())
+          inner_constant += t.c.value(), inner_has_constant = true;
+        else
+          inner.push_back(std::move(t));
+      }
+      const int in_sum = sum(std::move(inner), inner_constant, inner_has_constant);
+      std::vector<int> f{best, -1 - in_sum};
+      std::sort(f.begin(), f.end());
+      parts.emplace_back(product(f), 1);
+      terms = std::move(rest);
+    }
+    for (const Term& t : terms) {
+      if (t.factors.empty()) {
+        constant += t.c.value(), has_constant = true;
+        continue;
+      }
+      int r = product(t.factors);
+      if (t.c.scaled) r = out_.binary(Op::mul, r, out_.constant(t.c.value()));
+      parts.emplace_back(r, t.c.scaled ? 1 : t.c.sign);
+    }
+    // a positive part first (a sum of negative parts only starts from the constant, or from 0)
+    std::stable_partition(parts.begin(), parts.end(), [](const auto& p) { return p.second > 0; });
+    if (parts.empty()) return out_.constant(constant);
+    int acc;
+    if (parts.front().second > 0) {
+      acc = parts.front().first;
+    } else {
+      acc = out_.binary(Op::sub, out_.constant(has_constant ? constant : T(0)), parts.front().first);
+      has_constant = false;
+    }
+    for (std::size_t i = 1; i < parts.size(); ++i)
+      acc = out_.binary(parts[i].second > 0 ? Op::add : Op::sub, acc, parts[i].first);
+    return has_constant ? out_.binary(Op::add, acc, out_.constant(constant)) : acc;
+  }
+
+  const Tape<T>& in_;
+  std::vector<int> uses_, map_;
+  Tape<T> out_;
+};
+
 /// The recording scalar: a node of the active tape. Arithmetic values convert to constants.
 template <class T>
 class Record {
@@ -222,8 +446,9 @@ class Record {
 
 /// Records `model`'s right-hand side (and event functions) into a tape: the model is rebuilt with the recording
 /// scalar through its `cast<NewScalar>()`, so its constructor's arithmetic on the parameters is folded in T.
+/// The tape is then factored (Factoring), unless `factor` is false (the tests compare the two).
 template <class T, class M>
-Tape<T> record(const M& model) {
+Tape<T> record(const M& model, bool factor = true) {
   using R = Record<T>;
   Tape<T> tape;
   struct Scope {
@@ -245,7 +470,7 @@ Tape<T> record(const M& model) {
     for (int i = 0; i < event_count<M>(); ++i) tape.outputs.push_back(g[i].id());
     tape.event_count = event_count<M>();
   }
-  return tape;
+  return factor ? Factoring<T>(tape).run() : tape;
 }
 
 }  // namespace gyro::taylor
