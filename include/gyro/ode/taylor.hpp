@@ -157,13 +157,13 @@ class TaylorIntegrator {
         throw SolverError("integrate_taylor", "step size too small", static_cast<double>(t_),
                           "h = " + detail::format_value(h) + " (a singularity near t?)");
     }
-    // x(t + h) = x + Σ_{k>=1} x_k h^k, the increment by Horner, added with compensation
+    // x(t + h) = x + Σ_{k>=1} x_k h^k, the increment by Horner, added with compensation; the components'
+    // recurrences interleaved (each is a chain of dependent multiply-adds: side by side they overlap)
     State dx;
-    for (int i = 0; i < N; ++i) {
-      Scalar v = w_[i][p];
-      for (int k = p - 1; k >= 1; --k) v = v * h + w_[i][k];
-      dx[i] = v * h;
-    }
+    for (int i = 0; i < N; ++i) dx[i] = w_[i][p];
+    for (int k = p - 1; k >= 1; --k)
+      for (int i = 0; i < N; ++i) dx[i] = dx[i] * h + w_[i][k];
+    dx *= h;
     if (!dx.allFinite())
       throw SolverError("integrate_taylor", "non-finite state", static_cast<double>(t_),
                         "the Taylor coefficients are not finite (h = " + detail::format_value(h) + ")");

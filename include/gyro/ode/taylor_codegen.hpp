@@ -83,9 +83,35 @@ void emit_kernel(std::ostream& os, const std::string& model_template, const M& m
       default: break;
     }
   }
+  // transient nodes: read only at their own order (by sums, constant multiples, a quotient's numerator, the state
+  // update), so the unrolled kernels keep them in locals and never store their rows (the rows stay, for nodes_at)
+  std::vector<char> transient(sz, 0);
+  for (int n = 0; n < n_nodes; ++n) {
+    const auto i = static_cast<std::size_t>(n);
+    const Op op = tape.node(n).op;
+    transient[i] = row[i] >= 0 && rev[i] < 0 && du[i] < 0 && op != Op::state && op != Op::time && op != Op::sin &&
+                   op != Op::cos;
+  }
+  for (int n = 0; n < n_nodes; ++n) {
+    const Node& d = tape.node(n);
+    if (row[static_cast<std::size_t>(n)] < 0) continue;
+    const auto keep = [&](int m) { transient[static_cast<std::size_t>(m)] = 0; };
+    switch (d.op) {
+      case Op::mul: keep(d.a), keep(d.b); break;
+      case Op::square:
+      case Op::c_div: keep(d.a); break;
+      case Op::div: keep(d.b); break;
+      default: break;
+    }
+  }
+  for (int e = 0; e < tape.event_count; ++e) transient[static_cast<std::size_t>(tape.outputs[static_cast<std::size_t>(N + e)])] = 0;
   const auto W = [&](int n) { return "w[" + std::to_string(row[static_cast<std::size_t>(n)]) + "]"; };
   const auto WR = [&](int n) { return "w[" + std::to_string(rev[static_cast<std::size_t>(n)]) + "]"; };
   const auto WD = [&](int n) { return "w[" + std::to_string(du[static_cast<std::size_t>(n)]) + "]"; };
+  // node n's order-K coefficient in the unrolled kernels: its local or its row
+  const auto cur = [&](int n) {
+    return transient[static_cast<std::size_t>(n)] ? "v" + std::to_string(n) : W(n) + "[K]";
+  };
   // the copies of node n's order-K coefficient that the unrolled kernels read
   const auto copies = [&](int n) {
     std::string out;
@@ -111,7 +137,9 @@ void emit_kernel(std::ostream& os, const std::string& model_template, const M& m
   // K, the sums spelled out): one walk of the tape, two spellings of its calls
   const auto order_statements = [&](bool lanes) {
     const std::string k = lanes ? "K" : "k";
-    const auto at = [&](int n) { return W(n) + "[" + k + "]"; };
+    // the lane kernels keep transient nodes in locals, as the unrolled ones (nodes_at writes every row)
+    const auto local = [&](int n) { return lanes && transient[static_cast<std::size_t>(n)]; };
+    const auto at = [&](int n) { return local(n) ? "v" + std::to_string(n) : W(n) + "[" + k + "]"; };
     const auto cst = [&](int n) { return "(" + k + " == 0 ? " + C(n) + (lanes ? " : T(0.0))" : " : T(0))"); };
     // f(args) at this order: f_k<K>(args), or f(args, k[, inv]) with the series' reciprocals
     const auto call = [&](const std::string& f, const std::string& args, bool inv = false) {
@@ -120,7 +148,7 @@ void emit_kernel(std::ostream& os, const std::string& model_template, const M& m
     for (int n = 0; n < n_nodes; ++n) {
       const Node& d = tape.node(n);
       if (row[static_cast<std::size_t>(n)] < 0 || d.op == Op::state || d.op == Op::time) continue;
-      const std::string w = "    " + at(n) + " = ";
+      const std::string w = local(n) ? "    const T " + at(n) + " = " : "    " + at(n) + " = ";
       switch (d.op) {
         case Op::add: os << w << at(d.a) << " + " << at(d.b) << ";\n"; break;
         case Op::sub: os << w << at(d.a) << " - " << at(d.b) << ";\n"; break;
@@ -147,11 +175,12 @@ void emit_kernel(std::ostream& os, const std::string& model_template, const M& m
     for (int n = 0; n < n_nodes; ++n) {
       const Node& d = tape.node(n);
       if (row[static_cast<std::size_t>(n)] < 0 || d.op == Op::state || d.op == Op::time) continue;
-      const std::string w = "    " + W(n) + "[K] = ";
+      const std::string w = transient[static_cast<std::size_t>(n)] ? "    const T v" + std::to_string(n) + " = "
+                                                                   : "    " + W(n) + "[K] = ";
       const auto cst = [&](int m) { return "(K == 0 ? " + C(m) + " : T(0))"; };
       switch (d.op) {
-        case Op::add: os << w << W(d.a) << "[K] + " << W(d.b) << "[K];\n"; break;
-        case Op::sub: os << w << W(d.a) << "[K] - " << W(d.b) << "[K];\n"; break;
+        case Op::add: os << w << cur(d.a) << " + " << cur(d.b) << ";\n"; break;
+        case Op::sub: os << w << cur(d.a) << " - " << cur(d.b) << ";\n"; break;
         case Op::mul: {
           const int r = reversed_operand[static_cast<std::size_t>(n)], o = r == d.b ? d.a : d.b;
           os << w << "conv_dot<K>(" << W(o) << ", &" << WR(r) << "[31 - K]);\n";
@@ -159,16 +188,16 @@ void emit_kernel(std::ostream& os, const std::string& model_template, const M& m
         }
         case Op::square: os << w << "square_dot<K>(" << W(d.a) << ", &" << WR(d.a) << "[31 - K]);\n"; break;
         case Op::div:
-          os << w << "(" << W(d.a) << "[K] - dot_last<K>(&" << W(d.b) << "[1], &" << WR(n) << "[32 - K])) / " << W(d.b)
+          os << w << "(" << cur(d.a) << " - dot_last<K>(&" << W(d.b) << "[1], &" << WR(n) << "[32 - K])) / " << W(d.b)
              << "[0];\n";
           break;
         case Op::c_div:
           os << w << "(" << cst(d.b) << " - dot_last<K>(&" << W(d.a) << "[1], &" << WR(n) << "[32 - K])) / " << W(d.a)
              << "[0];\n";
           break;
-        case Op::add_c: os << w << W(d.a) << "[K] + " << cst(d.b) << ";\n"; break;
-        case Op::c_sub: os << w << cst(d.b) << " - " << W(d.a) << "[K];\n"; break;
-        case Op::mul_c: os << w << C(d.b) << " * " << W(d.a) << "[K];\n"; break;
+        case Op::add_c: os << w << cur(d.a) << " + " << cst(d.b) << ";\n"; break;
+        case Op::c_sub: os << w << cst(d.b) << " - " << cur(d.a) << ";\n"; break;
+        case Op::mul_c: os << w << C(d.b) << " * " << cur(d.a) << ";\n"; break;
         case Op::sin:
           os << "    sin_cos_dot<K>(" << W(d.a) << ", &" << WD(d.a) << "[1], &" << WR(n) << "[32 - K], &" << WR(d.b)
              << "[32 - K], " << W(n) << ", " << W(d.b) << ");\n";
@@ -184,11 +213,13 @@ void emit_kernel(std::ostream& os, const std::string& model_template, const M& m
       os << copies(n);
     }
   };
-  const auto state_updates = [&](const std::string& indent, const std::string& k, const std::string& inv) {
+  const auto state_updates = [&](const std::string& indent, const std::string& k, const std::string& inv,
+                                 bool locals = false) {
     for (int i = 0; i < N; ++i) {
       const int o = tape.outputs[static_cast<std::size_t>(i)];
-      const std::string f =
-          tape.is_constant(o) ? "(" + k + " == 0 ? " + C(o) + " : T(0))" : W(o) + "[" + k + "]";
+      const std::string f = tape.is_constant(o) ? "(" + k + " == 0 ? " + C(o) + " : T(0))"
+                            : locals                        ? cur(o)
+                                                            : W(o) + "[" + k + "]";
       os << indent << "w[" << i << "][" << k << " + 1] = " << inv << " * " << f << ";\n";
     }
   };
@@ -202,7 +233,7 @@ void emit_kernel(std::ostream& os, const std::string& model_template, const M& m
   os << "  template <int K, class T>\n  [[gnu::noinline]] static void nodes_k(const T* c, T (*w)[detail::taylor::kStride]) "
         "{\n    using namespace gyro::detail::taylor;\n    (void)c;\n";
   fixed_statements();
-  state_updates("    ", "K", "(T(1) / T(K + 1))");
+  state_updates("    ", "K", "(T(1) / T(K + 1))", true);
   os << "  }\n";
   // the same compiled for AVX2 + FMA, chosen at run time when the processor has them (the default build is
   // x86-64 baseline): a fused multiply-add per term of the convolutions
@@ -210,7 +241,7 @@ void emit_kernel(std::ostream& os, const std::string& model_template, const M& m
   os << "  template <int K, class T>\n  [[gnu::noinline, gnu::target(\"avx2,fma\")]] static void nodes_k_fma(const T* c, "
         "T (*w)[detail::taylor::kStride]) {\n    using namespace gyro::detail::taylor;\n    (void)c;\n";
   fixed_statements();
-  state_updates("    ", "K", "(T(1) / T(K + 1))");
+  state_updates("    ", "K", "(T(1) / T(K + 1))", true);
   os << "  }\n";
   os << "  template <int P, class T>\n  static void series_fixed_fma(const T* c, T (*w)[detail::taylor::kStride]) {\n"
         "    [&]<int... K>(std::integer_sequence<int, K...>) { (nodes_k_fma<K>(c, w), ...); }"
@@ -245,7 +276,7 @@ void emit_kernel(std::ostream& os, const std::string& model_template, const M& m
   os << "  template <int K, int Stride, class T>\n  [[gnu::always_inline]] static inline void lanes_k(const T* c, "
         "T (*w)[Stride]) {\n    using namespace gyro::detail::taylor;\n    (void)c;\n";
   order_statements(true);
-  state_updates("    ", "K", "T(1.0 / (K + 1))");
+  state_updates("    ", "K", "T(1.0 / (K + 1))", true);
   os << "  }\n";
   os << "  /// The order-k coefficient of event function i (after series and nodes_at(p) for k = p).\n";
   os << "  template <class T>\n  static T event_coefficient(const T* c, const T (*w)[detail::taylor::kStride], int i, int "
