@@ -3,6 +3,9 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 
+#include "gyro/generated/taylor_kernels.hpp"
+#include "gyro/ode/taylor.hpp"
+
 using Catch::Matchers::WithinAbs;
 using gyro::AveragingOptions;
 using gyro::CardanGyro;
@@ -16,12 +19,14 @@ struct Direct {
   double wall = 0;
 };
 
-/// The reference: a direct run of the same model at tight tolerance, all first-kind points recorded.
+/// The reference: a direct run of the same model at tight tolerance, all first-kind points recorded (DOP853, or
+/// the driver of the options type given).
+template <class Options = gyro::Dop853Options>
 Direct direct_run(const CardanGyro<double>& g, const CardanInitial& ic, double t_end) {
   Direct d;
-  gyro::Dop853Options o;
+  Options o;
   o.tolerances.rtol = o.tolerances.atol = 1e-13;
-  const auto r = gyro::integrate_dop853(gyro::marked_point_events(g), 0.0, ic.state(g), t_end,
+  const auto r = gyro::integrate(gyro::marked_point_events(g), 0.0, ic.state(g), t_end,
                                         gyro::observe([](double, const auto&) {},
                                                       [&](const gyro::Event<double, 4>& e) {
                                                         const auto m = gyro::to_marked_point(g, e);
@@ -66,6 +71,38 @@ TEST_CASE("the adaptive averaged driver ends on the direct run's final first-kin
       CHECK(distance(avg.final_point, ref.first_kind.back()) < 1e-4);
       if (mu < 1e-3) CHECK(avg.micro_cycles < static_cast<long>(ref.first_kind.size()) / 3);
     }
+}
+
+TEST_CASE("the marked points and the micro-integrations on the Taylor driver are DOP853's",
+          "[analysis][averaging][taylor]") {
+  // the marked-point model (CardanMarks) has a generated Taylor kernel: the event dF/dt is part of its DAG, and
+  // its roots are found on the step's Taylor polynomial
+  const auto g = gyro_at(1e-4, 0.3);
+  const auto ic = CardanInitial::released(0.3, 0.2);
+  const double t_end = 2 * M_PI;
+  const auto dop = direct_run(g, ic, t_end);
+  const auto tay = direct_run<gyro::TaylorOptions>(g, ic, t_end);
+  REQUIRE(tay.first_kind.size() == dop.first_kind.size());
+  // both at 1e-13 over ~1.1e4 cycles: each point within the drivers' accumulated error (≲ 1e-13 per step, ~10^5
+  // steps: 1e-8 rad) of the exact one, so within 2e-8 of each other
+  double worst = 0;
+  for (std::size_t k = 0; k < dop.first_kind.size(); ++k)
+    worst = std::max(worst, distance(tay.first_kind[k], dop.first_kind[k]));
+  INFO(dop.first_kind.size() << " first-kind points, worst distance " << worst);
+  CHECK(worst < 2e-8);
+  // the averaged driver with Taylor micro-integrations ends on the direct run's point as the DOP853 one does
+  // (the tolerances of the first test case)
+  gyro::BasicAveragingOptions<gyro::TaylorOptions> topt;
+  topt.macro_tol = 1e-6;
+  AveragingOptions dopt;
+  dopt.macro_tol = 1e-6;
+  const auto at = gyro::marked_point_average(g, ic, t_end, topt), ad = gyro::marked_point_average(g, ic, t_end, dopt);
+  CHECK(at.fallback.empty());
+  const double carried_tol = 50 * topt.macro_tol * t_end;
+  CHECK_THAT(at.final_point.t, WithinAbs(dop.first_kind.back().t, carried_tol));
+  CHECK(distance(at.final_point, dop.first_kind.back()) < 1e-4);
+  // and its macro steps are the DOP853 one's, within the macro tolerance
+  CHECK(std::abs(at.macro_steps - ad.macro_steps) <= ad.macro_steps / 10 + 1);
 }
 
 TEST_CASE("the adaptive driver's error falls with its tolerance", "[analysis][averaging]") {

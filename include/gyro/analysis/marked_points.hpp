@@ -25,13 +25,35 @@ struct MarkedPoint {
   S F;  ///< F(α, β) at the point [rad/s]
 };
 
-/// The Cardan gyro with one event function, dF/dt, rising at first-kind and falling at second-kind points
-/// (a copy of `gyro`: the result does not refer to the argument).
+/// The Cardan gyro with one event function, dF/dt, rising at first-kind and falling at second-kind points: a
+/// model of its own, templated on Scalar like the gyro, so that the Taylor driver records it (its kernel is
+/// generated with the gyro's: tools/taylor_generate.cpp) as every other driver integrates it.
+template <class S = double>
+class CardanMarks {
+ public:
+  using Scalar = S;
+  static constexpr int kStateSize = 4;
+  static constexpr int kEventCount = 1;
+  using State = typename CardanGyro<S>::State;
+
+  explicit CardanMarks(const CardanGyro<S>& gyro) : gyro_(gyro) {}
+  template <class NewScalar>
+  CardanMarks<NewScalar> cast() const {
+    return CardanMarks<NewScalar>(gyro_.template cast<NewScalar>());
+  }
+  void rhs(S t, const State& x, State& dx) const { gyro_.rhs(t, x, dx); }
+  void events(S, const State& x, Eigen::Matrix<S, 1, 1>& g) const { g[0] = gyro_.dF_dt(x); }
+  int event_direction(int) const { return 0; }
+  const CardanGyro<S>& gyro() const { return gyro_; }
+
+ private:
+  CardanGyro<S> gyro_;
+};
+
+/// The Cardan gyro with its marked-point event (a copy of `gyro`: the result does not refer to the argument).
 template <class S>
-auto marked_point_events(const CardanGyro<S>& gyro) {
-  return with_events<1>(
-      gyro, [gyro](S, const typename CardanGyro<S>::State& x, Eigen::Matrix<S, 1, 1>& g) { g[0] = gyro.dF_dt(x); },
-      {0});
+CardanMarks<S> marked_point_events(const CardanGyro<S>& gyro) {
+  return CardanMarks<S>(gyro);
 }
 
 /// Converts a located event of marked_point_events into a MarkedPoint.

@@ -150,24 +150,46 @@ class CardanGyro {
   S f(S beta) const { return Q_ - R_ * std::sin(beta) * std::sin(beta); }  ///< f(β) = Q − R sin²β
   S df(S beta) const { return -R_ * std::sin(2 * beta); }                  ///< f′(β)
   S cos_gamma(S al, S be) const {                                          ///< cos γ = e·x1
-    return sphi_ * std::sin(be) + cphi_ * std::cos(al) * std::cos(be);
+    using std::cos, std::sin;
+    return sphi_ * sin(be) + cphi_ * cos(al) * cos(be);
   }
-  S Phi(S al, S be) const { return kappa_ * std::sin(be) - cphi_ * std::cos(al) * std::cos(be); }
-  S Phi_alpha(S al, S be) const { return cphi_ * std::sin(al) * std::cos(be); }
-  S Phi_beta(S al, S be) const { return kappa_ * std::cos(be) + cphi_ * std::cos(al) * std::sin(be); }
-  S Phi_alpha_alpha(S al, S be) const { return cphi_ * std::cos(al) * std::cos(be); }
-  S Phi_alpha_beta(S al, S be) const { return -cphi_ * std::sin(al) * std::sin(be); }
-  S Phi_beta_beta(S al, S be) const { return -kappa_ * std::sin(be) + cphi_ * std::cos(al) * std::cos(be); }
+  S Phi(S al, S be) const {
+    using std::cos, std::sin;
+    return kappa_ * sin(be) - cphi_ * cos(al) * cos(be);
+  }
+  S Phi_alpha(S al, S be) const {
+    using std::cos, std::sin;
+    return cphi_ * sin(al) * cos(be);
+  }
+  S Phi_beta(S al, S be) const {
+    using std::cos, std::sin;
+    return kappa_ * cos(be) + cphi_ * cos(al) * sin(be);
+  }
+  S Phi_alpha_alpha(S al, S be) const {
+    using std::cos, std::sin;
+    return cphi_ * cos(al) * cos(be);
+  }
+  S Phi_alpha_beta(S al, S be) const {
+    using std::cos, std::sin;
+    return -cphi_ * sin(al) * sin(be);
+  }
+  S Phi_beta_beta(S al, S be) const {
+    using std::cos, std::sin;
+    return -kappa_ * sin(be) + cphi_ * cos(al) * cos(be);
+  }
   S Psi(S al, S be) const {
-    const S c = cos_gamma(al, be), sa = std::sin(al);
+    using std::cos, std::sin;
+    const S c = cos_gamma(al, be), sa = sin(al);
     return S(0.5) * (R_ * c * c + S_ * cphi_ * cphi_ * sa * sa);
   }
   S Psi_alpha(S al, S be) const {
-    return -R_ * cos_gamma(al, be) * cphi_ * std::sin(al) * std::cos(be) +
-           S_ * cphi_ * cphi_ * std::sin(al) * std::cos(al);
+    using std::cos, std::sin;
+    return -R_ * cos_gamma(al, be) * cphi_ * sin(al) * cos(be) +
+           S_ * cphi_ * cphi_ * sin(al) * cos(al);
   }
   S Psi_beta(S al, S be) const {
-    return R_ * cos_gamma(al, be) * (sphi_ * std::cos(be) - cphi_ * std::cos(al) * std::sin(be));
+    using std::cos, std::sin;
+    return R_ * cos_gamma(al, be) * (sphi_ * cos(be) - cphi_ * cos(al) * sin(be));
   }
   S p(S al, S be) const { return (R_ - P_) * cphi_ * std::cos(al) - 2 * R_ * std::cos(be) * cos_gamma(al, be); }
   S F(S al, S be) const { return Omega_ * Phi(al, be) + omega_ * Psi(al, be); }
