@@ -22,6 +22,7 @@
 #include "gyro/errors.hpp"
 #include "gyro/ode/dop853.hpp"
 #include "gyro/ode/polled_model.hpp"
+#include "gyro/ode/taylor.hpp"
 
 namespace gyro::cli {
 
@@ -132,6 +133,24 @@ SolveResult<typename M::Scalar, M::kStateSize> integrate(const M& model, typenam
   detail::InterruptingObserver<std::remove_reference_t<Observer>> w{observer, opt.poll};
   return integrate_dop853(InterruptibleModel<M>(model, opt.poll), t0, x0, t_end, w,
                           static_cast<const Dop853Options&>(opt));
+}
+
+/// Taylor options that make a library loop interruptible, as InterruptibleDop853Options: `integrate` with them
+/// runs integrate_taylor_polled, the flag polled before every step (the averaged driver's micro-integrations).
+struct InterruptibleTaylorOptions : TaylorOptions {
+  InterruptibleTaylorOptions() = default;
+  explicit InterruptibleTaylorOptions(const TaylorOptions& o) : TaylorOptions(o) {}
+  InterruptPoll poll;
+};
+
+template <OdeModel M, class Observer = NoObserver>
+  requires HasTaylorKernel<M>
+SolveResult<typename M::Scalar, M::kStateSize> integrate(const M& model, typename M::Scalar t0,
+                                                         const typename M::State& x0, typename M::Scalar t_end,
+                                                         Observer&& observer, const InterruptibleTaylorOptions& opt) {
+  opt.poll();
+  detail::InterruptingObserver<std::remove_reference_t<Observer>> w{observer, opt.poll};
+  return integrate_taylor_polled(model, t0, x0, t_end, w, static_cast<const TaylorOptions&>(opt), opt.poll);
 }
 
 /// A progress bar on stderr, drawn only when stderr is a terminal (and the run is not a sweep's point: the sweep

@@ -46,6 +46,7 @@ struct Options {
   std::string macro = "adaptive";
   double t1_periods = 150, macro_tol = 1e-8;
   double micro_tol = gyro::AveragingOptions::kMicroTolerance;  // the micro-integrations' rtol = atol, not --rtol
+  std::string micro_driver = "dop853";
   int micro_cycles = 3;
   std::string curve;  // --curve: kinematic, potential or energy (empty: a run of the equations of motion)
   std::vector<const CLI::Option*> instrument;  // --P ... --Omega, which --scenario earth sets
@@ -166,10 +167,12 @@ int run_curve(const Options& o, const CardanGyro<double>& gyro, const CardanInit
   return gyro::cli::finish_run("cardan", s, stopped, o.summary);
 }
 
-/// `--driver averaged`: the marked-point averaging driver (include/gyro/analysis/marked_point_averaging.hpp).
-int run_averaged(const Options& o, const CardanGyro<double>& gyro, const CardanInitial& ic, double t_end) {
+/// `--driver averaged`: the marked-point averaging driver (include/gyro/analysis/marked_point_averaging.hpp), its
+/// micro-integrations on the driver of `Micro` (interruptible options of taylor or dop853).
+template <class Micro>
+int run_averaged_with(const Options& o, const CardanGyro<double>& gyro, const CardanInitial& ic, double t_end) {
   // the micro-integrations poll the interrupt flag (cli/run_control.hpp): Interrupted escapes the driver
-  gyro::BasicAveragingOptions<gyro::cli::InterruptibleDop853Options> ao;
+  gyro::BasicAveragingOptions<Micro> ao;
   if (o.macro == "paper")
     ao.macro = gyro::AveragingMacro::paper;
   else if (o.macro != "adaptive")
@@ -179,7 +182,7 @@ int run_averaged(const Options& o, const CardanGyro<double>& gyro, const CardanI
   gyro::cli::require_tolerance("macro-tol", o.macro_tol);
   ao.macro_tol = o.macro_tol;
   ao.fit_degree = std::min(3, o.micro_cycles);
-  gyro::cli::InterruptibleDop853Options micro;
+  Micro micro;
   gyro::cli::require_tolerance("micro-tol", o.micro_tol);
   micro.tolerances.rtol = micro.tolerances.atol = o.micro_tol;
   micro.max_steps = o.max_steps;
@@ -233,7 +236,7 @@ int run_averaged(const Options& o, const CardanGyro<double>& gyro, const CardanI
     gyro::cli::Summary s;
     s.add("model", "cardan gyro (seed 000), marked-point averaging (section 5)");
     s.add("scenario", o.scenario);
-    s.add("driver", "averaged (" + o.macro + " macro step; micro: dop853)");
+    s.add("driver", "averaged (" + o.macro + " macro step; micro: " + o.micro_driver + ")");
     s.add("t_end [s]", t_end);
     s.add("rows written", csv.rows());
     if (resumed) s.add("resumed at t [s]", resumed->t);
@@ -253,7 +256,7 @@ int run_averaged(const Options& o, const CardanGyro<double>& gyro, const CardanI
   gyro::cli::Summary s;
   s.add("model", "cardan gyro (seed 000), marked-point averaging (section 5)");
   s.add("scenario", o.scenario);
-  s.add("driver", "averaged (" + o.macro + " macro step; micro: dop853)");
+  s.add("driver", "averaged (" + o.macro + " macro step; micro: " + o.micro_driver + ")");
   s.add("micro tolerance", o.micro_tol);
   s.add("mu = omega/Omega", gyro.parameters().mu());
   s.add("t_end [s]", t_end);
@@ -277,6 +280,12 @@ int run_averaged(const Options& o, const CardanGyro<double>& gyro, const CardanI
   if (checkpointer.enabled()) s.add("checkpoints written", checkpointer.written());
   s.add("wall time [s]", res.wall_seconds + (resumed ? resumed->wall_seconds : 0));
   return gyro::cli::finish_run("cardan", s, false, o.summary);
+}
+
+int run_averaged(const Options& o, const CardanGyro<double>& gyro, const CardanInitial& ic, double t_end) {
+  if (o.micro_driver == "taylor") return run_averaged_with<gyro::cli::InterruptibleTaylorOptions>(o, gyro, ic, t_end);
+  if (o.micro_driver == "dop853") return run_averaged_with<gyro::cli::InterruptibleDop853Options>(o, gyro, ic, t_end);
+  throw gyro::InvalidParameter("micro-driver", "taylor or dop853", "'" + o.micro_driver + "'");
 }
 
 int run(const Options& o) {
@@ -336,12 +345,9 @@ int run(const Options& o) {
   if (!o.curve.empty()) return run_curve(o, gyro, ic, tol);
   if (o.driver == "averaged") return run_averaged(o, gyro, ic, t_end);
   // auto: the Taylor driver, the fastest for this model at the tolerances it is run at (bench/nutation_throughput,
-  // docs/benchmarks.md), or dop853 where it is (gyro::cli::auto_driver); --marks needs events, which have no
-  // Taylor kernel: dop853 then
-  const std::string driver = o.driver == "auto" ? (o.marks.empty() ? gyro::cli::auto_driver(tol) : "dop853") : o.driver;
-  if (driver == "taylor" && !o.marks.empty())
-    throw gyro::InvalidParameter("driver", "not taylor with --marks (the marked-point events have no Taylor kernel)",
-                                 "'taylor'");
+  // docs/benchmarks.md), or dop853 where it is (gyro::cli::auto_driver); --marks too (the marked-point model has
+  // its own kernel, the event dF/dt in its DAG)
+  const std::string driver = o.driver == "auto" ? gyro::cli::auto_driver(tol) : o.driver;
   const bool checkpointing = !o.checkpoint.path.empty() || !o.checkpoint.resume.empty();
   if (checkpointing && driver != "taylor" && driver != "dop853")
     throw gyro::InvalidParameter("driver",
@@ -431,7 +437,10 @@ int run(const Options& o) {
         return gyro::detail::run_schedule(in, 0.0, x0, t_end, observer, gyro::OutputSchedule::uniform(dt_out), false, clock,
                                           {}, &sched);
       };
-      if (driver == "taylor") {
+      if (driver == "taylor" && marks) {
+        gyro::TaylorIntegrator<gyro::CardanMarks<double>> in(gyro::marked_point_events(gyro), topt);
+        res = run_loop(in);
+      } else if (driver == "taylor") {
         gyro::TaylorIntegrator<CardanGyro<double>> in(shared, topt);
         res = run_loop(in);
       } else if (marks) {
@@ -445,18 +454,11 @@ int run(const Options& o) {
       res.stats.wall_seconds = checkpointer.wall_seconds();
     } else if (driver == "taylor") {
       // integrate_taylor's loop over an integrator that polls the interrupt flag at every step
-      struct InterruptibleTaylor : gyro::TaylorIntegrator<CardanGyro<double>> {
-        using TaylorIntegrator::TaylorIntegrator;
-        bool step() {
-          gyro::cli::throw_if_interrupted();
-          return TaylorIntegrator::step();
-        }
-      };
-      const gyro::detail::Stopwatch clock;
-      InterruptibleTaylor in(shared, topt);
-      in.reset(0.0, x0);
-      in.set_stop_time(t_end);
-      res = gyro::detail::run_schedule(in, 0.0, x0, t_end, observer, topt.output, false, clock);
+      const gyro::cli::InterruptibleTaylorOptions interruptible(topt);
+      if (marks)
+        res = gyro::cli::integrate(gyro::marked_point_events(gyro), 0.0, x0, t_end, observer, interruptible);
+      else
+        res = gyro::cli::integrate(gyro, 0.0, x0, t_end, observer, interruptible);
     } else if (marks) {
       const auto model = gyro::marked_point_events(gyro);
       res = gyro::cli::integrate(gyro::cli::InterruptibleModel(model), 0.0, x0, t_end, observer, dopt);
@@ -552,6 +554,9 @@ const bool registered = gyro::cli::register_command(
        sub.add_option("--macro-tol", o->macro_tol, "averaged, adaptive: macro tolerance [rad]")->capture_default_str();
        sub.add_option("--micro-tol", o->micro_tol,
                       "averaged: rtol = atol of the micro-integrations (--rtol/--atol are the direct drivers')")
+           ->capture_default_str();
+       sub.add_option("--micro-driver", o->micro_driver,
+                      "averaged: the micro-integrations' driver, dop853 or taylor (docs/averaging.md: which is faster)")
            ->capture_default_str();
        sub.add_option("--out", o->out, "trajectory CSV (- = stdout)")->capture_default_str();
        sub.add_option("--marks", o->marks, "marked points CSV: t,alpha,beta,kind,F (kind 1: min of F, 2: max)");

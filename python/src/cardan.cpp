@@ -19,16 +19,19 @@
 #include "gyro/analysis/potential_trajectory.hpp"
 #include "gyro/models/cardan_gyro.hpp"
 #include "gyro/ode/dop853.hpp"
+#include "gyro/ode/taylor.hpp"
+#include "gyro/generated/taylor_kernels.hpp"
 
 namespace gyro::py {
 namespace {
 
 /// The averaging options of the CLI's --macro, --t1-periods, --micro-cycles, --macro-tol, --micro-tol,
-/// --max-steps (apps/commands/cardan.cpp run_averaged), the micro-integrations polling `poll`.
-BasicAveragingOptions<PolledDop853Options> averaging_options(const std::string& macro, double t1_periods,
-                                                             int micro_cycles, double macro_tol, double micro_tol,
-                                                             long max_steps, SignalPoll& poll) {
-  BasicAveragingOptions<PolledDop853Options> ao;
+/// --max-steps (apps/commands/cardan.cpp run_averaged), the micro-integrations (on the driver of `Micro`,
+/// --micro-driver) polling `poll`.
+template <class Micro>
+BasicAveragingOptions<Micro> averaging_options(const std::string& macro, double t1_periods, int micro_cycles,
+                                               double macro_tol, double micro_tol, long max_steps, SignalPoll& poll) {
+  BasicAveragingOptions<Micro> ao;
   if (macro == "paper")
     ao.macro = AveragingMacro::paper;
   else if (macro != "adaptive")
@@ -38,7 +41,7 @@ BasicAveragingOptions<PolledDop853Options> averaging_options(const std::string& 
   require_tolerance("macro-tol", macro_tol);
   ao.macro_tol = macro_tol;
   ao.fit_degree = std::min(3, micro_cycles);
-  PolledDop853Options micro;
+  Micro micro;
   require_tolerance("micro-tol", micro_tol);
   micro.tolerances.rtol = micro.tolerances.atol = micro_tol;
   if (max_steps < 1) throw InvalidParameter("max-steps", "an integer >= 1", std::to_string(max_steps));
@@ -59,10 +62,20 @@ nb::dict marked_point_columns(const std::vector<MarkedPoint<double>>& pts) {
 /// gyro.marked_point_average(gyro, initial, t_end, ...): the driver's whole result.
 nb::dict marked_point_average_py(const CardanGyro<double>& gyro, const CardanInitial& ic, double t_end,
                                  const std::string& macro, double t1_periods, int micro_cycles, double macro_tol,
-                                 double micro_tol, long max_steps) {
+                                 double micro_tol, long max_steps, const std::string& micro_driver) {
   SignalPoll poll;
-  const auto ao = averaging_options(macro, t1_periods, micro_cycles, macro_tol, micro_tol, max_steps, poll);
-  const auto res = run_released([&] { return marked_point_average(gyro, ic, t_end, ao); });
+  AveragingResult res;
+  if (micro_driver == "taylor") {
+    const auto ao = averaging_options<PolledTaylorOptions>(macro, t1_periods, micro_cycles, macro_tol, micro_tol,
+                                                           max_steps, poll);
+    res = run_released([&] { return marked_point_average(gyro, ic, t_end, ao); });
+  } else if (micro_driver == "dop853") {
+    const auto ao = averaging_options<PolledDop853Options>(macro, t1_periods, micro_cycles, macro_tol, micro_tol,
+                                                           max_steps, poll);
+    res = run_released([&] { return marked_point_average(gyro, ic, t_end, ao); });
+  } else {
+    throw InvalidParameter("micro-driver", "taylor or dop853", "'" + micro_driver + "'");
+  }
   Columns mp({"t", "alpha", "beta", "alpha_dot", "beta_dot"});
   for (const auto& m : res.macro_points) mp.row({m.t, m.alpha, m.beta, m.alpha_dot, m.beta_dot});
   nb::dict d;
@@ -95,6 +108,7 @@ void bind_cardan(nb::module_& m) {
   m.def("marked_point_average", &marked_point_average_py, "gyro"_a, "initial"_a, "t_end"_a, nb::kw_only(),
         "macro"_a = "adaptive", "t1_periods"_a = ad.t1_periods, "micro_cycles"_a = ad.micro_cycles,
         "macro_tol"_a = ad.macro_tol, "micro_tol"_a = AveragingOptions::kMicroTolerance, "max_steps"_a = 1'000'000'000L,
+        "micro_driver"_a = "dop853",
         "The marked-point averaging driver (section 5) from `initial` to t_end [s]: a dict with macro_points (the "
         "first-kind marked trajectory: t [s], alpha, beta [rad], alpha_dot, beta_dot [rad/s] with the rates (4.1)), "
         "first_kind and second_kind (the marked points met in its micro and direct integrations, with F [rad/s]), "

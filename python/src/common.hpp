@@ -81,6 +81,20 @@ SolveResult<typename M::Scalar, M::kStateSize> integrate(const M& model, typenam
                           static_cast<const Dop853Options&>(opt));
 }
 
+/// Taylor options that do the same: `integrate` with them runs integrate_taylor_polled, a tick before every step.
+struct PolledTaylorOptions : TaylorOptions {
+  SignalPoll* poll = nullptr;
+};
+
+template <OdeModel M, class Observer>
+  requires HasTaylorKernel<M>
+SolveResult<typename M::Scalar, M::kStateSize> integrate(const M& model, typename M::Scalar t0,
+                                                         const typename M::State& x0, typename M::Scalar t_end,
+                                                         Observer&& observer, const PolledTaylorOptions& opt) {
+  return integrate_taylor_polled(model, t0, x0, t_end, std::forward<Observer>(observer),
+                                 static_cast<const TaylorOptions&>(opt), TickPoll{opt.poll});
+}
+
 /// Runs `f` with the GIL released; Ctrl-C inside it (Interrupted) is raised as the pending Python exception.
 template <class F>
 decltype(auto) run_released(F&& f) {

@@ -369,3 +369,24 @@ TEST_CASE("the ensemble driver's lanes are independent of each other and equal t
     CHECK((all[std::size_t(j)].x - r.x).cwiseAbs().maxCoeff() < bound);
   }
 }
+
+TEST_CASE("integrate_taylor_polled polls before every step, is integrate_taylor bit for bit, and stops on a throw",
+          "[ode][taylor][poll]") {
+  using M = gyro::test::Oscillator<double>;
+  const M::State x0(0, 1);
+  const auto plain = gyro::integrate_taylor(M{}, 0.0, x0, 10.0, gyro::NoObserver{}, fixed(12, 0.1));
+  long polls = 0;
+  const auto polled = gyro::integrate_taylor_polled(M{}, 0.0, x0, 10.0, gyro::NoObserver{}, fixed(12, 0.1),
+                                                    [&] { ++polls; });
+  CHECK(polled.x == plain.x);
+  CHECK(polled.stats.steps == plain.stats.steps);
+  CHECK(polls >= plain.stats.steps);  // before each step (and before the call that finds the stop time)
+  struct Stop {};
+  long n = 0;
+  CHECK_THROWS_AS(gyro::integrate_taylor_polled(M{}, 0.0, x0, 10.0, gyro::NoObserver{}, fixed(12, 0.1),
+                                                [&] {
+                                                  if (++n == 5) throw Stop{};
+                                                }),
+                  Stop);
+  CHECK(n == 5);
+}

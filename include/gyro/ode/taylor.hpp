@@ -350,6 +350,42 @@ SolveResult<typename M::Scalar, M::kStateSize> integrate_taylor(const M& model, 
   return detail::run_schedule(in, t0, x0, t_end, observer, opt.output, false, clock);
 }
 
+/// A TaylorIntegrator that runs a caller's poll before each step: the Taylor driver's counterpart of PolledModel
+/// (gyro/ode/polled_model.hpp), whose rhs poll it cannot use (the kernel is generated from the model: no rhs is
+/// called). The poll may throw to stop the run; otherwise bit for bit TaylorIntegrator's steps.
+template <OdeModel M, class Poll>
+  requires HasTaylorKernel<M>
+class PolledTaylorIntegrator : public TaylorIntegrator<M> {
+ public:
+  PolledTaylorIntegrator(std::shared_ptr<const M> model, const TaylorOptions& opt, Poll poll)
+      : TaylorIntegrator<M>(std::move(model), opt), poll_(std::move(poll)) {}
+  bool step() {
+    poll_();
+    return TaylorIntegrator<M>::step();
+  }
+
+ private:
+  Poll poll_;
+};
+
+/// integrate_taylor over PolledTaylorIntegrator: `poll()` before every step (a library loop's inner
+/// integrations made interruptible, as integrate_dop853 on a PolledModel).
+template <OdeModel M, class Observer, class Poll>
+  requires HasTaylorKernel<M>
+SolveResult<typename M::Scalar, M::kStateSize> integrate_taylor_polled(const M& model, typename M::Scalar t0,
+                                                                       const typename M::State& x0,
+                                                                       typename M::Scalar t_end, Observer&& observer,
+                                                                       const TaylorOptions& opt, Poll poll) {
+  opt.validate(M::kStateSize);
+  detail::validate_span(t0, x0, t_end);
+  detail::Stopwatch clock;
+  PolledTaylorIntegrator<M, Poll> in(std::shared_ptr<const M>(std::shared_ptr<const M>(), &model), opt,
+                                     std::move(poll));
+  in.reset(t0, x0);
+  in.set_stop_time(t_end);
+  return detail::run_schedule(in, t0, x0, t_end, observer, opt.output, false, clock);
+}
+
 /// The Taylor driver as the common `integrate(model, t0, x0, t_end, observer, options)`.
 template <OdeModel M, class Observer = NoObserver>
   requires HasTaylorKernel<M>
