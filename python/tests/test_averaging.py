@@ -2,6 +2,7 @@
 rates (4.1) at the first-kind marked points of its direct integrations."""
 
 import numpy as np
+import pytest
 
 import gyro
 
@@ -28,3 +29,21 @@ def test_marked_point_average_is_the_averaged_run_and_first_kind_points_move_wit
     np.testing.assert_allclose(mp["alpha_dot"][1:], [gyro.marked_point_rates(g, ic, a, b)[0]
                                                      for a, b in zip(mp["alpha"][1:], mp["beta"][1:])], rtol=0,
                                atol=1e-14)
+
+
+def test_marked_point_average_on_taylor_micro_integrations_is_the_cli_run_and_the_dop853_one():
+    # micro_driver="taylor": the micro-integrations on the Taylor driver (the marked-point model's kernel), as the
+    # CLI's --micro-driver taylor, row for row; and the same marked trajectory as DOP853's within the macro
+    # tolerance (each ends within ~macro_tol x steps of the direct run's: 1e-5 rad here over ~40 steps: 1e-3 rad)
+    g = gyro.CardanGyro(gyro.CardanParameters())
+    ic = gyro.CardanInitial.released(0.3, 0.2)
+    t = gyro.marked_point_average(g, ic, 20.0, micro_driver="taylor")
+    r = gyro.cardan(driver="averaged", micro_driver="taylor", t_end=20.0)
+    for k in ("t", "alpha", "beta", "alpha_dot", "beta_dot"):
+        assert np.array_equal(r.columns[k], np.r_[t["macro_points"][k], t["final_point"][k]])
+    d = gyro.marked_point_average(g, ic, 20.0)
+    assert t["fallback"] == "" and d["fallback"] == ""
+    assert abs(t["final_point"]["alpha"] - d["final_point"]["alpha"]) < 1e-3
+    assert abs(t["final_point"]["beta"] - d["final_point"]["beta"]) < 1e-3
+    with pytest.raises(ValueError, match="micro-driver: expected taylor or dop853, got 'rk4'"):
+        gyro.marked_point_average(g, ic, 20.0, micro_driver="rk4")
