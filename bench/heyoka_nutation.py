@@ -11,8 +11,11 @@ The right-hand side is gyro's CardanGyro::rhs term for term, with the parameters
 into its JIT-compiled code, its best case). taylor_adaptive with compact_mode=False (heyoka's fastest mode for
 small systems); an integrator is JIT-compiled once per tolerance (jit_seconds: that compile, reported apart)
 and reused; `seconds` is propagate_until alone (perf_counter), `cpu_seconds` the same in thread CPU time.
+GYRO_HEYOKA_FACTORED=1 in the environment gives heyoka the same equations with their products factored by hand
+the way gyro's Taylor generator factors its DAG (docs/taylor.md), to separate that pass from the integrators.
 """
 import math
+import os
 import sys
 import time
 
@@ -52,8 +55,21 @@ def main():
                 (ad, -(dfb * ad * bd + G * bd + omega * Fa) / fb),
                 (bd, (0.5 * dfb * ad * ad + G * ad - omega * Fb) / P),
             ]
+            variant = ""
+            if os.environ.get("GYRO_HEYOKA_FACTORED") == "1":
+                # the same equations with the products factored by hand as gyro's generator factors its DAG
+                # (docs/taylor.md): bd (G + f' ad) + ω Fa with ω Fa = sa (cb (ωΩ cφ − ω² R cφ c) + ω² S cφ² ca)
+                sbcb_ad = sb * cb * ad
+                wFa = sa * (cb * (omega * Omega * cphi - omega * omega * R * cphi * c) + omega * omega * S * cphi * cphi * ca)
+                sys_eqs = [
+                    (al, ad),
+                    (be, bd),
+                    (ad, -(bd * (G - 2 * R * sbcb_ad) + wFa) / fb),
+                    (bd, (ad * (G - R * sbcb_ad) - omega * Fb) / P),
+                ]
+                variant = " (rhs factored by hand)"
             x0 = [alpha0, beta0, 0.0, 0.0]
-            print(f"ok {hy.__version__}", flush=True)
+            print(f"ok {hy.__version__}{variant}", flush=True)
         elif cmd[0] in ("run", "batch"):
             tol, t_end = float(cmd[1]), float(cmd[2])
             lanes = int(cmd[3]) if cmd[0] == "batch" else 0
