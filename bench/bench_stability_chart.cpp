@@ -1,6 +1,7 @@
 // Benchmark: the gyrocompass stability chart over a 150 × 155 (ω, μ) grid (23 250 points) on all cores, and
-// the single-core rate on a 3 000-point subset. Prints points per second per core; fails (exit 1) if the full
-// chart takes more than a minute ("seconds, not minutes").
+// the single-core rate on a 3 000-point subset, with DOP853 (the default) and with the Taylor driver (issue 13:
+// the generated kernel of the fundamental-matrix ODE), whose verdicts must agree. Prints points per second per
+// core; fails (exit 1) if the full chart takes more than a minute ("seconds, not minutes").
 //
 //   bench_stability_chart [threads]
 
@@ -10,6 +11,8 @@
 #include <thread>
 
 #include "gyro/analysis/resonance.hpp"
+#include "gyro/generated/taylor_kernels.hpp"
+#include "gyro/ode/taylor.hpp"
 
 int main(int argc, char** argv) {
   const unsigned threads = argc > 1 ? unsigned(std::atoi(argv[1])) : std::max(1u, std::thread::hardware_concurrency());
@@ -22,6 +25,14 @@ int main(int argc, char** argv) {
   const auto one = gyro::stability_chart(base, {0.2, 2.0, 150}, {0.0, 0.3, 20}, 1);
   const double s1 = seconds(t0);
   std::printf("single core: %zu points in %.3f s = %.0f points/s/core\n", one.size(), s1, double(one.size()) / s1);
+  t0 = std::chrono::steady_clock::now();
+  const auto taylor = gyro::stability_chart(base, {0.2, 2.0, 150}, {0.0, 0.3, 20}, 1,
+                                            gyro::BasicFloquetOptions<gyro::TaylorOptions>{});
+  const double st = seconds(t0);
+  long differ = 0;
+  for (std::size_t i = 0; i < one.size(); ++i) differ += taylor[i].stability != one[i].stability;
+  std::printf("single core, Taylor driver: %.3f s = %.0f points/s/core (%.2f x DOP853's); %ld verdicts differ\n", st,
+              double(taylor.size()) / st, s1 / st, differ);
 
   t0 = std::chrono::steady_clock::now();
   const auto all = gyro::stability_chart(base, {0.2, 2.0, 150}, {0.0, 0.3, 155}, threads);

@@ -9,6 +9,8 @@
 #include <numbers>
 
 #include "gyro/models/gyrocompass.hpp"
+#include "gyro/ode/taylor.hpp"
+#include "gyro/generated/taylor_kernels.hpp"
 #include "support/matchers.hpp"
 
 using Catch::Matchers::WithinAbs;
@@ -179,6 +181,11 @@ TEST_CASE("any driver of the common interface gives the monodromy matrix", "[ana
   ol.driver = d;
   const auto Wl = gyro::monodromy(ml, ol);
   CHECK_THAT(Wl.cast<double>().eval(), IsApprox(ref, 1e-11));
+  // the Taylor driver on the generated kernel of the gyrocompass's fundamental-matrix ODE (its rhs recorded column
+  // by column), at the default rtol 1e-12: against the long-double path within the rtol-1e-12 drivers' 1e-11
+  gyro::BasicFloquetOptions<gyro::TaylorOptions> ty;
+  CHECK_THAT(gyro::monodromy(m, ty), IsApprox(Wl.cast<double>().eval(), 1e-11));
+  CHECK(gyro::floquet(m, ty).stability == gyro::floquet(m).stability);
 }
 
 TEST_CASE("the quartic verdict classifies real pairs and complex quadruplets", "[analysis][floquet]") {

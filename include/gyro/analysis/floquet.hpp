@@ -46,10 +46,27 @@ class MatrixOdeModel {
   using Matrix = MatrixOf<M>;
 
   explicit MatrixOdeModel(M model) : model_(std::move(model)) {}  // a copy: no dangling reference
+  /// The same in another scalar type (the Taylor driver records it).
+  template <class NewScalar>
+  auto cast() const {
+    auto m = model_.template cast<NewScalar>();
+    return MatrixOdeModel<decltype(m)>(std::move(m));
+  }
   void rhs(Scalar t, const State& x, State& dx) const {
     Eigen::Map<const Matrix> X(x.data());
     Eigen::Map<Matrix> dX(dx.data());
-    dX.noalias() = model_.A(t) * X;
+    if constexpr (kIsRecordingScalar<Scalar>) {
+      // recorded for the Taylor driver: the model's rhs on each column (A(t) x == rhs(t, x), the models'
+      // conformance contract), whose products are the model's own terms, not the N² entries of A(t)
+      for (int k = 0; k < N; ++k) {
+        const typename M::State xk = X.col(k);
+        typename M::State dk;
+        model_.rhs(t, xk, dk);
+        dX.col(k) = dk;
+      }
+    } else {
+      dX.noalias() = model_.A(t) * X;
+    }
   }
 
  private:

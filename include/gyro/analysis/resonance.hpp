@@ -30,6 +30,11 @@
 
 namespace gyro {
 
+/// The gyrocompass's fundamental-matrix ODE X′ = A(t) X (2.1), what its Floquet analysis integrates: named so that
+/// its Taylor kernel is generated (tools/taylor_generate.cpp) and `BasicFloquetOptions<TaylorOptions>` runs on it.
+template <class S>
+using GyrocompassFundamentalOde = detail::MatrixOdeModel<Gyrocompass<S>>;
+
 /// The Floquet verdict of one parameter point.
 struct StabilityPoint {
   GyrocompassParams<double> params;

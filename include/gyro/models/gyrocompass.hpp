@@ -68,11 +68,13 @@ class Gyrocompass {
 
   /// @throws InvalidParameter when g, ν, p or ω is not finite and positive, or μ is not finite.
   explicit Gyrocompass(const Params& prm) : prm_(prm) {
-    detail::require_positive("g", prm.g);
-    detail::require_positive("nu", prm.nu);
-    detail::require_positive("p", prm.p);
-    detail::require_positive("omega", prm.omega);
-    detail::require_finite("mu", prm.mu);
+    if constexpr (!kIsRecordingScalar<S>) {  // a recording (the Taylor driver's) is cast from a checked model
+      detail::require_positive("g", prm.g);
+      detail::require_positive("nu", prm.nu);
+      detail::require_positive("p", prm.p);
+      detail::require_positive("omega", prm.omega);
+      detail::require_finite("mu", prm.mu);
+    }
     A0_ << 0, prm.g, 0, 0, -prm.nu * prm.nu / prm.g, 0, 0, 0, 0, 0, 0, -prm.p * prm.p / prm.g, 0, 0, prm.g, 0;
     K_ << 0, 0, 0, -1, 0, 0, -1, 0, 0, 1, 0, 0, 1, 0, 0, 0;
   }
@@ -109,7 +111,10 @@ class Gyrocompass {
   /// The coupling pattern K: A1(t) = ω sin(ωt) K (2.5).
   const Matrix& K() const { return K_; }
   /// A(t) = A0 + μ ω sin(ωt) K.
-  Matrix A(S t) const { return A0_ + (prm_.mu * prm_.omega * std::sin(prm_.omega * t)) * K_; }
+  Matrix A(S t) const {
+    using std::sin;  // unqualified: a recording scalar's own by ADL
+    return A0_ + (prm_.mu * prm_.omega * sin(prm_.omega * t)) * K_;
+  }
   /// T = 2π/ω.
   S period() const { return 2 * std::numbers::pi_v<S> / prm_.omega; }
   /// S = diag(1, 1, −1, −1): S A(t + T/2) S = A(t).
@@ -122,7 +127,8 @@ class Gyrocompass {
   }
 
   void rhs(S t, const State& x, State& dx) const {
-    const S f = prm_.mu * prm_.omega * std::sin(prm_.omega * t);
+    using std::sin;  // unqualified: a recording scalar's own by ADL (the Taylor driver's monodromy)
+    const S f = prm_.mu * prm_.omega * sin(prm_.omega * t);
     dx[0] = prm_.g * x[1] - f * x[3];
     dx[1] = -(prm_.nu * prm_.nu / prm_.g) * x[0] - f * x[2];
     dx[2] = -(prm_.p * prm_.p / prm_.g) * x[3] + f * x[1];
