@@ -14,6 +14,18 @@ add_library(gyro_catch_main OBJECT catch_main.cpp)
 target_link_libraries(gyro_catch_main PUBLIC Catch2::Catch2)
 # the tests' standard, so Catch2 sees the same library features (std::string_view's StringMaker) on both sides
 target_compile_features(gyro_catch_main PUBLIC cxx_std_20)
+# the runner (command line, reporters, matchers' bodies) is never timed: unoptimised, where -O3 costs 70 s of
+# compile time (the Release build's largest object)
+target_compile_options(gyro_catch_main PRIVATE -O0)
+# One precompiled header for every test executable: catch.hpp (Catch2 v2's single header, 17 000 lines), Eigen and
+# the standard headers the tests use, parsed once instead of once a test. REUSE_FROM needs the same flags in
+# every test (the same libraries below); an include folder more (test_earth, test_taylor) does not matter to it.
+# Its own object library, so that the tests wait for the header only, not for another test's link.
+add_library(gyro_test_pch OBJECT support/pch.cpp)
+target_link_libraries(gyro_test_pch PRIVATE gyro::gyro Catch2::Catch2 gyro_warnings)
+target_compile_features(gyro_test_pch PRIVATE cxx_std_20)
+target_precompile_headers(gyro_test_pch PRIVATE <catch2/catch.hpp> <Eigen/Dense> <algorithm> <array> <cmath>
+                          <limits> <numbers> <span> <sstream> <string> <string_view> <vector>)
 add_custom_target(gyro_tests)
 # The umbrella header compiles on its own (nothing else includes all of it).
 if(NOT GYRO_SANITIZE)
@@ -46,6 +58,7 @@ foreach(src IN LISTS GYRO_TEST_SOURCES)
   set(exe test_${name})
   add_executable(${exe} ${src} $<TARGET_OBJECTS:gyro_catch_main>)
   target_link_libraries(${exe} PRIVATE gyro::gyro Catch2::Catch2 gyro_warnings)
+  target_precompile_headers(${exe} REUSE_FROM gyro_test_pch)
   # tests/ for the shared test support; apps/ for the CLI's run-time driver choice (tests/ode/driver_test.cpp)
   target_include_directories(${exe} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/apps)
   add_dependencies(gyro_tests ${exe})

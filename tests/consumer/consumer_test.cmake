@@ -19,5 +19,7 @@ foreach(step IN ITEMS simulator ship-simulator core-only readme)
   set(title_core-only "package: examples/core-only links gyro::core alone, without SUNDIALS headers or libraries")
   set(title_readme "package: the README's library snippet compiles as written and runs")
   add_test(NAME "${title_${step}}" COMMAND ${GYRO_CONSUMER_RUN} -DSTEP=${step} ${GYRO_CONSUMER_SCRIPT})
-  set_tests_properties("${title_${step}}" PROPERTIES LABELS unit TIMEOUT 600 FIXTURES_REQUIRED gyro_installed)
+  # each configures and compiles a project (20-90 s): a COST makes ctest start them early, beside the Python tests
+  set_tests_properties("${title_${step}}" PROPERTIES LABELS unit TIMEOUT 600 FIXTURES_REQUIRED gyro_installed
+                       COST 5000)
 endforeach()
