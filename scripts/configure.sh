@@ -13,7 +13,9 @@ cmake=(cmake)
 launcher=()
 if command -v ccache >/dev/null 2>&1; then
   export CCACHE_BASEDIR="$PWD"
-  launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+  # the tests' precompiled header (tests/CMakeLists.txt): ccache caches a unit compiled with one only under this
+  # sloppiness (it hashes the precompiled header itself instead)
+  launcher=("-DCMAKE_CXX_COMPILER_LAUNCHER=env;CCACHE_SLOPPINESS=pch_defines,time_macros;ccache")
 else
   launcher=(-UCMAKE_CXX_COMPILER_LAUNCHER)
 fi
