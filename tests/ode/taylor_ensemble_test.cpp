@@ -10,6 +10,7 @@
 #include <span>
 #include <vector>
 
+#include "gyro/analysis/marked_points.hpp"
 #include "gyro/generated/taylor_kernels.hpp"
 #include "gyro/ode/dop853_ensemble.hpp"
 #include "gyro/models/cardan_gyro.hpp"
@@ -191,3 +192,56 @@ TEST_CASE("the DOP853 ensemble's lanes are independent and equal integrate_dop85
 }
 
 }  // namespace
+
+TEST_CASE("the ensemble locates each trajectory's events as the scalar Taylor driver does, and stops on false",
+          "[ode][taylor][ensemble][events]") {
+  // the marked points (dF/dt = 0) of 6 gyros on 4 lanes (so lanes take new trajectories), against TaylorIntegrator
+  const CardanSet set(6);
+  std::vector<gyro::CardanMarks<double>> marks;
+  for (const auto& m : set.models) marks.emplace_back(m);
+  TaylorOptions o;
+  o.tolerances.rtol = o.tolerances.atol = 1e-12;
+  const double t_end = 2;  // ~24 nutation cycles of the slowest gyro
+  std::vector<std::vector<gyro::Event<double, 4>>> got(marks.size());
+  const auto r = gyro::integrate_taylor_ensemble<4>(std::span<const gyro::CardanMarks<double>>(marks),
+                                                    std::span<const Cardan::State>(set.x0), 0.0, t_end, o,
+                                                    [&](std::size_t j, const gyro::Event<double, 4>& e) {
+                                                      got[j].push_back(e);
+                                                      return true;
+                                                    });
+  for (std::size_t j = 0; j < marks.size(); ++j) {
+    std::vector<gyro::Event<double, 4>> want;
+    const auto s = gyro::integrate_taylor(marks[j], 0.0, set.x0[j], t_end,
+                                          gyro::observe([](double, const Cardan::State&) {},
+                                                        [&](const gyro::Event<double, 4>& e) { want.push_back(e); }),
+                                          o);
+    INFO("trajectory " << j << ": " << want.size() << " events");
+    REQUIRE(want.size() > 20);
+    REQUIRE(got[j].size() == want.size());
+    CHECK(r[j].stats.events == static_cast<long>(want.size()));
+    // the lanes' states are the scalar driver's within 100 ε · steps · ‖x‖ (the test above); a crossing of dF/dt
+    // moves by that state error over the rate at which dF/dt crosses zero, ~A · |dF/dt|'s scale: well inside
+    // 1e-9 of a nutation period (~0.08 s here) after ~10^3 steps
+    double worst = 0;
+    for (std::size_t k = 0; k < want.size(); ++k) {
+      CHECK(got[j][k].direction == want[k].direction);
+      worst = std::max(worst, std::abs(got[j][k].t - want[k].t));
+    }
+    INFO("worst event time difference " << worst << " s over " << s.stats.steps << " steps");
+    CHECK(worst < 1e-9 * 0.08);
+  }
+  // false ends that trajectory at its event: its result is the event's time and state
+  std::size_t stop_at = 0;
+  gyro::Event<double, 4> stopped{};
+  const auto r2 = gyro::integrate_taylor_ensemble<4>(std::span<const gyro::CardanMarks<double>>(marks),
+                                                     std::span<const Cardan::State>(set.x0), 0.0, t_end, o,
+                                                     [&](std::size_t j, const gyro::Event<double, 4>& e) {
+                                                       if (j != 2) return true;
+                                                       if (++stop_at == 5) stopped = e;
+                                                       return stop_at < 5;
+                                                     });
+  CHECK(r2[2].t == stopped.t);
+  CHECK(r2[2].x == stopped.x);
+  CHECK(r2[2].termination == gyro::Termination::observer_stop);
+  CHECK(r2[3].t == t_end);  // the others run on
+}

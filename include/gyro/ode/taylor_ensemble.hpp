@@ -58,11 +58,17 @@ void load_lane_constants(const M& model, C& c, int l) {
     if (tape.nodes[n].op == gyro::taylor::Op::constant) c[static_cast<std::size_t>(k++)][l] = tape.values[n];
 }
 
-template <int L, int S, class M>
+/// No event callback: the ensemble runs each trajectory to t_end.
+struct NoEnsembleEvents {};
+
+template <int L, int S, class M, class OnEvent = NoEnsembleEvents>
 std::vector<SolveResult<double, M::kStateSize>> taylor_ensemble(std::span<const M> models,
                                                                 std::span<const typename M::State> x0, double t0,
-                                                                double t_end, const TaylorOptions& opt) {
+                                                                double t_end, const TaylorOptions& opt,
+                                                                OnEvent&& on_event = {}) {
   using Kernel = TaylorKernel<M>;
+  constexpr bool kEvents = Kernel::kEventCount > 0 && !std::is_same_v<std::decay_t<OnEvent>, NoEnsembleEvents>;
+  static_assert(!kEvents || S == detail::taylor::kStride, "events run on the loop kernel's rows (nodes_at)");
   using T = Lanes<L>;
   constexpr int N = M::kStateSize;
   // S = kLaneStride: the compiled lane kernel (orders <= kMaxLaneOrder); S = kStride: the header's loop kernel
@@ -82,18 +88,23 @@ std::vector<SolveResult<double, M::kStateSize>> taylor_ensemble(std::span<const 
   s.t_end = t_end, s.max_step = opt.max_step;
   std::array<double, L> started;
   std::array<long, L> steps;
+  // per lane and event function: the time of the last crossing reported (the next step sees it again at s = 0)
+  std::array<std::array<double, static_cast<std::size_t>(kEvents ? Kernel::kEventCount : 1)>, L> last_event;
   // lane l takes trajectory j: its constants from its own model's recorded tape, its start
   const auto load = [&](int l, std::size_t j) {
     load_lane_constants<Kernel>(models[j], c, l);
     for (int i = 0; i < N; ++i) s.x[i][l] = x0[j][i], s.xc[i][l] = 0;
     s.t[l] = t0, s.tc[l] = 0, steps[l] = 0, started[l] = clock.seconds();
+    last_event[static_cast<std::size_t>(l)].fill(-std::numeric_limits<double>::infinity());
   };
   LaneSchedule<L> lanes(models.size());
   for (int l = 0; l < L; ++l) load(l, lanes.active(l) ? lanes.trajectory(l) : 0);  // idle lanes: a finite problem
-  const auto finish = [&](int l) {
+  // ends lane l's trajectory at t_end, or at (te, xe) where its event callback stopped it
+  const auto finish = [&](int l, const double* te = nullptr, const typename M::State* xe = nullptr) {
     auto& r = out[lanes.trajectory(l)];
-    r.t = t_end;
-    for (int i = 0; i < N; ++i) r.x[i] = s.x[i][l];
+    r.t = te ? *te : t_end;
+    for (int i = 0; i < N; ++i) r.x[i] = xe ? (*xe)[i] : s.x[i][l];
+    if (te) r.termination = Termination::observer_stop;
     r.stats.steps = r.stats.rhs_evals = steps[l];
     r.stats.wall_seconds = clock.seconds() - started[l];
     if (lanes.next(l)) load(l, lanes.trajectory(l));
@@ -129,6 +140,8 @@ std::vector<SolveResult<double, M::kStateSize>> taylor_ensemble(std::span<const 
       Kernel::series(c.data(), w, inv.data(), s.p_max);
       detail::taylor::lane_step<T>(s, const_cast<const T(*)[S]>(w));
     }
+    // the event functions' order-p_max coefficients (their rows up to p_max − 1 are the series')
+    if constexpr (kEvents) Kernel::nodes_at(c.data(), w, inv.data(), s.p_max);
     for (int l = 0; l < L; ++l) {
       if (!lanes.active(l)) continue;
       const auto which = [&] { return " (trajectory " + std::to_string(lanes.trajectory(l)) + ")"; };
@@ -142,6 +155,54 @@ std::vector<SolveResult<double, M::kStateSize>> taylor_ensemble(std::span<const 
         if (!std::isfinite(s.dx[i][l]))
           throw SolverError("integrate_taylor_ensemble", "non-finite state", t_before[l],
                             "the Taylor coefficients" + which());
+      if constexpr (kEvents) {
+        // TaylorIntegrator::locate_events on lane l: the roots of its event polynomials in (0, h], in time order
+        const int p = static_cast<int>(s.order[l]);
+        const double h = s.h[l], tb = t_before[l], ta = s.t[l];
+        const double tol = opt.event_tolerance > 0
+                               ? opt.event_tolerance
+                               : 4 * std::numeric_limits<double>::epsilon() * std::max(std::abs(ta), std::abs(h));
+        const M& model = models[lanes.trajectory(l)];
+        struct Found {
+          double s;
+          int i, dir;
+        };
+        std::vector<Found> found;
+        auto& seen = last_event[static_cast<std::size_t>(l)];
+        for (int i = 0; i < Kernel::kEventCount; ++i) {
+          std::array<double, detail::taylor::kStride> g;
+          for (int k = 0; k <= p; ++k)
+            g[static_cast<std::size_t>(k)] = Kernel::event_coefficient(c.data(), const_cast<const T(*)[S]>(w), i, k)[l];
+          int lead = 0;
+          while (lead < p && g[static_cast<std::size_t>(lead)] == 0) ++lead;
+          const int want = model.event_direction(i);
+          detail::taylor::isolate_roots(g.data() + lead, p - lead, 0.0, h, tol, [&](double r, int dir) {
+            if (want != 0 && want != dir) return;
+            if (r <= tol && seen[static_cast<std::size_t>(i)] >= tb - tol) return;
+            found.push_back({r, i, dir});
+          });
+        }
+        std::sort(found.begin(), found.end(), [](const Found& a, const Found& b) { return a.s < b.s; });
+        bool stopped = false;
+        for (const Found& f : found) {
+          const bool at_end = f.s >= h;
+          Event<double, N> e{at_end ? ta : tb + f.s, {}, f.i, f.dir};
+          for (int i = 0; i < N; ++i) {
+            double v = w[i][p][l];
+            for (int k = p - 1; k >= 0; --k) v = v * f.s + w[i][k][l];  // the lane's step polynomial
+            e.x[i] = at_end ? s.x[i][l] : v;
+          }
+          seen[static_cast<std::size_t>(f.i)] = e.t;
+          ++out[lanes.trajectory(l)].stats.events;
+          if (!on_event(lanes.trajectory(l), static_cast<const Event<double, N>&>(e))) {
+            const typename M::State xe = e.x;
+            finish(l, &e.t, &xe);
+            stopped = true;
+            break;
+          }
+        }
+        if (stopped) continue;
+      }
       if (s.last[l] != 0) finish(l);
     }
   }
@@ -150,10 +211,13 @@ std::vector<SolveResult<double, M::kStateSize>> taylor_ensemble(std::span<const 
 
 /// The ensemble on L lanes: the compiled lane kernel when this processor runs it and the orders fit, else the
 /// loop kernel.
-template <int L, class M>
+template <int L, class M, class OnEvent = NoEnsembleEvents>
 std::vector<SolveResult<double, M::kStateSize>> taylor_ensemble(std::span<const M> models,
                                                                 std::span<const typename M::State> x0, double t0,
-                                                                double t_end, const TaylorOptions& opt) {
+                                                                double t_end, const TaylorOptions& opt,
+                                                                OnEvent&& on_event = {}) {
+  if constexpr (!std::is_same_v<std::decay_t<OnEvent>, NoEnsembleEvents>)  // events: the loop kernel's rows
+    return taylor_ensemble<L, detail::taylor::kStride>(models, x0, t0, t_end, opt, on_event);
 #if !defined(GYRO_LANES_SANITIZED)
   if constexpr (HasTaylorLaneKernel<M>) {
     const double eps = std::min(opt.tolerances.rtol, opt.tolerances.atol > 0 ? opt.tolerances.atol : 1.0);
@@ -161,7 +225,7 @@ std::vector<SolveResult<double, M::kStateSize>> taylor_ensemble(std::span<const 
       return taylor_ensemble<L, detail::taylor::kLaneStride>(models, x0, t0, t_end, opt);
   }
 #endif
-  return taylor_ensemble<L, detail::taylor::kStride>(models, x0, t0, t_end, opt);
+  return taylor_ensemble<L, detail::taylor::kStride>(models, x0, t0, t_end, opt, on_event);
 }
 
 }  // namespace detail
@@ -188,6 +252,26 @@ std::vector<SolveResult<double, M::kStateSize>> integrate_taylor_ensemble(std::s
                                     : detail::taylor_ensemble<4>(models, x0, t0, t_end, opt);
   else
     return detail::taylor_ensemble<L>(models, x0, t0, t_end, opt);
+}
+
+/// The same with events: each lane locates its own trajectory's crossings of the model's event functions as
+/// TaylorIntegrator does (the roots of their Taylor polynomials in each step, to round-off) and calls
+/// `on_event(j, event)` for trajectory j's, in time order; false ends trajectory j there (its result then is the
+/// event's time and state, termination observer_stop). The lanes run the header's loop kernel (L = 0: 4 lanes).
+template <int L = 0, OdeModel M, class OnEvent>
+  requires HasTaylorKernel<M> && HasEvents<M> && std::same_as<typename M::Scalar, double> &&
+           (L == 0 || L == 4 || L == 8) &&
+           std::is_invocable_r_v<bool, OnEvent&, std::size_t, const Event<double, M::kStateSize>&>
+std::vector<SolveResult<double, M::kStateSize>> integrate_taylor_ensemble(std::span<const M> models,
+                                                                          std::span<const typename M::State> x0,
+                                                                          double t0, double t_end,
+                                                                          const TaylorOptions& opt, OnEvent&& on_event) {
+  opt.validate(M::kStateSize);
+  if (opt.order != 0 || opt.fixed_step != 0)
+    throw InvalidParameter("order", "0 with the ensemble driver (its order comes from the tolerance)",
+                           std::to_string(opt.order));
+  detail::validate_ensemble(models, x0, t0, t_end);
+  return detail::taylor_ensemble<L == 0 ? 4 : L>(models, x0, t0, t_end, opt, on_event);
 }
 
 }  // namespace gyro
