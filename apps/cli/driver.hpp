@@ -64,9 +64,10 @@ inline DriverOptions driver_options(std::string_view name, const Tolerances& tol
 
 /// `--driver auto` for the Cardan gyro: "taylor" or "dop853", whichever runs faster at this tolerance. The Taylor
 /// driver's steps are bounded by the series' radius of convergence (7–12 per nutation cycle at any tolerance),
-/// DOP853's grow as the tolerance loosens: at equal rtol (atol = rtol/100, 2000 cycles of the nutation
-/// benchmark's problem) DOP853 is 1.7× faster at 1e-6, even at 1e-8, and 1.6× slower at 1e-10 (docs/taylor.md).
-inline constexpr double kTaylorMaxRtol = 1e-9;
+/// DOP853's grow as the tolerance loosens: at equal rtol (atol = rtol/100, the nutation benchmark's gyro over 10
+/// base revolutions, the factored kernels) DOP853 is 1.2–1.3× faster at 1e-6, even at 1e-7, and 1.1–1.3× slower
+/// at 1e-8, 1.6× at 1e-9 (docs/taylor.md).
+inline constexpr double kTaylorMaxRtol = 1e-8;
 inline std::string auto_driver(const Tolerances& tol) { return tol.rtol > kTaylorMaxRtol ? "dop853" : "taylor"; }
 
 /// Sets the output schedule of whichever driver `opt` holds.
