@@ -512,15 +512,15 @@ int main(int argc, char** argv) {
     }
     // timed runs, interleaved: the median of `reps`
     std::vector<std::vector<Run>> runs(methods.size());
-    std::vector<std::vector<double>> runs_in_order(methods.size());
     for (int rep = 0; rep < reps; ++rep)
       for (std::size_t k : active) {
         runs[k].push_back(methods[k].run(tuned[k].rtol, t_end));
-        runs_in_order[k].push_back(runs[k].back().seconds);
         rhs_ns = std::min(rhs_ns, rhs_cost_ns(model, x0, 4'000));
       }
     for (std::size_t k : active) {
       auto& rk = runs[k];
+      std::vector<double> seconds;  // in run order, for the paired ratios
+      for (const Run& x : rk) seconds.push_back(x.seconds);
       std::sort(rk.begin(), rk.end(), [](const Run& a, const Run& b) { return a.seconds < b.seconds; });
       const Run& r = rk[rk.size() / 2];
       Row row;
@@ -533,7 +533,7 @@ int main(int argc, char** argv) {
       row.cycles_per_s = cycles / r.seconds;
       row.error = (r.x - ref).lpNorm<Eigen::Infinity>();
       row.drift = std::abs(model.first_integral(0, r.x) - integral0) / std::abs(integral0);
-      for (int rep = 0; rep < reps; ++rep) row.seconds.push_back(runs_in_order[k][static_cast<std::size_t>(rep)]);
+      row.seconds = std::move(seconds);
       rows.push_back(row);
     }
   }

@@ -64,18 +64,14 @@ nb::dict marked_point_average_py(const CardanGyro<double>& gyro, const CardanIni
                                  const std::string& macro, double t1_periods, int micro_cycles, double macro_tol,
                                  double micro_tol, long max_steps, const std::string& micro_driver) {
   SignalPoll poll;
-  AveragingResult res;
-  if (micro_driver == "taylor") {
-    const auto ao = averaging_options<PolledTaylorOptions>(macro, t1_periods, micro_cycles, macro_tol, micro_tol,
-                                                           max_steps, poll);
-    res = run_released([&] { return marked_point_average(gyro, ic, t_end, ao); });
-  } else if (micro_driver == "dop853") {
-    const auto ao = averaging_options<PolledDop853Options>(macro, t1_periods, micro_cycles, macro_tol, micro_tol,
-                                                           max_steps, poll);
-    res = run_released([&] { return marked_point_average(gyro, ic, t_end, ao); });
-  } else {
+  const auto average = [&]<class Micro>() {
+    const auto ao = averaging_options<Micro>(macro, t1_periods, micro_cycles, macro_tol, micro_tol, max_steps, poll);
+    return run_released([&] { return marked_point_average(gyro, ic, t_end, ao); });
+  };
+  if (micro_driver != "taylor" && micro_driver != "dop853")
     throw InvalidParameter("micro-driver", "taylor or dop853", "'" + micro_driver + "'");
-  }
+  const AveragingResult res = micro_driver == "taylor" ? average.template operator()<PolledTaylorOptions>()
+                                                       : average.template operator()<PolledDop853Options>();
   Columns mp({"t", "alpha", "beta", "alpha_dot", "beta_dot"});
   for (const auto& m : res.macro_points) mp.row({m.t, m.alpha, m.beta, m.alpha_dot, m.beta_dot});
   nb::dict d;

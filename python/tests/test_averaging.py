@@ -33,8 +33,8 @@ def test_marked_point_average_is_the_averaged_run_and_first_kind_points_move_wit
 
 def test_marked_point_average_on_taylor_micro_integrations_is_the_cli_run_and_the_dop853_one():
     # micro_driver="taylor": the micro-integrations on the Taylor driver (the marked-point model's kernel), as the
-    # CLI's --micro-driver taylor, row for row; and the same marked trajectory as DOP853's within the macro
-    # tolerance (each ends within ~macro_tol x steps of the direct run's: 1e-5 rad here over ~40 steps: 1e-3 rad)
+    # CLI's --micro-driver taylor, row for row; and the same marked trajectory as DOP853's: each run's final point
+    # within ~macro_tol x macro steps of the exact one (1e-8 rad x ~35 steps), so within 1e-6 rad of each other
     g = gyro.CardanGyro(gyro.CardanParameters())
     ic = gyro.CardanInitial.released(0.3, 0.2)
     t = gyro.marked_point_average(g, ic, 20.0, micro_driver="taylor")
@@ -43,7 +43,7 @@ def test_marked_point_average_on_taylor_micro_integrations_is_the_cli_run_and_th
         assert np.array_equal(r.columns[k], np.r_[t["macro_points"][k], t["final_point"][k]])
     d = gyro.marked_point_average(g, ic, 20.0)
     assert t["fallback"] == "" and d["fallback"] == ""
-    assert abs(t["final_point"]["alpha"] - d["final_point"]["alpha"]) < 1e-3
-    assert abs(t["final_point"]["beta"] - d["final_point"]["beta"]) < 1e-3
+    assert abs(t["final_point"]["alpha"] - d["final_point"]["alpha"]) < 1e-6
+    assert abs(t["final_point"]["beta"] - d["final_point"]["beta"]) < 1e-6
     with pytest.raises(ValueError, match="micro-driver: expected taylor or dop853, got 'rk4'"):
         gyro.marked_point_average(g, ic, 20.0, micro_driver="rk4")

@@ -101,7 +101,9 @@ TEST_CASE("the marked points and the micro-integrations on the Taylor driver are
   const double carried_tol = 50 * topt.macro_tol * t_end;
   CHECK_THAT(at.final_point.t, WithinAbs(dop.first_kind.back().t, carried_tol));
   CHECK(distance(at.final_point, dop.first_kind.back()) < 1e-4);
-  // and its macro steps are the DOP853 one's, within the macro tolerance
+  // and the macro work is the DOP853 one's: the macro controller sees the same flow to the micro-integrations'
+  // ~1e-13 (above), far below macro_tol, so its decisions differ only where an error estimate sits at a threshold,
+  // and each such flip changes the step sizes after it: a few steps in tens
   CHECK(std::abs(at.macro_steps - ad.macro_steps) <= ad.macro_steps / 10 + 1);
 }
 

@@ -50,19 +50,11 @@ std::vector<long double> evaluate(const Tape<double>& tape, long double t, const
 
 /// The series products (mul, square, div, c_div: each a convolution per order) the outputs depend on.
 int products(const Tape<double>& tape) {
-  std::vector<char> live(tape.nodes.size(), 0);
-  std::vector<int> work(tape.outputs.begin(), tape.outputs.end());
+  const std::vector<char> live = tape.live();
   int count = 0;
-  while (!work.empty()) {
-    const auto n = static_cast<std::size_t>(work.back());
-    work.pop_back();
-    if (live[n]) continue;
-    live[n] = 1;
-    const auto& d = tape.nodes[n];
-    if (d.op == Op::constant || d.op == Op::state || d.op == Op::time) continue;
-    if (d.op == Op::mul || d.op == Op::square || d.op == Op::div || d.op == Op::c_div) ++count;
-    work.push_back(d.a);
-    if (d.op == Op::add || d.op == Op::sub || d.op == Op::mul || d.op == Op::div) work.push_back(d.b);
+  for (std::size_t n = 0; n < tape.nodes.size(); ++n) {
+    const Op op = tape.nodes[n].op;
+    count += live[n] && (op == Op::mul || op == Op::square || op == Op::div || op == Op::c_div);
   }
   return count;
 }

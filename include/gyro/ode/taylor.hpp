@@ -288,34 +288,17 @@ class TaylorIntegrator {
     const Scalar h = h_prev_;
     const Scalar tol = opt_.event_tolerance > 0 ? Scalar(opt_.event_tolerance)
                                                 : Scalar(4) * eps * std::max(std::abs(t_), std::abs(h));
-    struct Found {
-      Scalar s;
-      int i, dir;
-    };
-    std::vector<Found> found;
-    for (int i = 0; i < Kernel::kEventCount; ++i) {
-      std::array<Scalar, kStride> g;
-      for (int k = 0; k <= p; ++k) g[static_cast<std::size_t>(k)] = Kernel::event_coefficient(c_.data(), w_, i, k);
-      // a root at s = 0 was the previous step's: divide it out
-      int lead = 0;
-      while (lead < p && g[static_cast<std::size_t>(lead)] == 0) ++lead;
-      const int n = p - lead;
-      const int want = model_->event_direction(i);
-      detail::taylor::isolate_roots(g.data() + lead, n, Scalar(0), h, tol, [&](Scalar s, int dir) {
-        if (want != 0 && want != dir) return;
-        // the previous step reported this crossing at its end (the rounded g there differs in sign)
-        if (s <= tol && last_event_[static_cast<std::size_t>(i)] >= t_prev_ - tol) return;
-        found.push_back({s, i, dir});
-      });
-    }
-    std::sort(found.begin(), found.end(), [](const Found& a, const Found& b) { return a.s < b.s; });
-    for (const Found& f : found) {
+    detail::taylor::event_crossings(
+        Kernel::kEventCount, p, h, tol, t_prev_, last_event_.data(),
+        [&](int i, int k) { return Kernel::event_coefficient(c_.data(), w_, i, k); },
+        [&](int i) { return model_->event_direction(i); }, found_);
+    for (const auto& f : found_) {
       const bool at_end = f.s >= h;
       const Scalar te = at_end ? t_ : t_prev_ + f.s;
       events_.push_back(EventType{te, at_end ? x_ : polynomial(f.s), f.i, f.dir});
       last_event_[static_cast<std::size_t>(f.i)] = te;
     }
-    stats_.events += static_cast<long>(found.size());
+    stats_.events += static_cast<long>(found_.size());
   }
 
   std::shared_ptr<const M> model_;
@@ -330,25 +313,8 @@ class TaylorIntegrator {
   State x_ = State::Zero(), xc_ = State::Zero();
   std::array<Scalar, static_cast<std::size_t>(kEvents ? Kernel::kEventCount : 1)> last_event_{};
   std::vector<EventType> events_;
+  std::vector<detail::taylor::Crossing<Scalar>> found_;  // locate_events' (kept: no allocation per step)
 };
-
-/// Integrates `model` from (t0, x0) to t_end with the Taylor driver, calling `observer` as `options.output`
-/// says (the common scheduler over TaylorIntegrator).
-/// @throws InvalidParameter for bad options or initial values; SolverError as TaylorIntegrator::step.
-template <OdeModel M, class Observer = NoObserver>
-  requires HasTaylorKernel<M>
-SolveResult<typename M::Scalar, M::kStateSize> integrate_taylor(const M& model, typename M::Scalar t0,
-                                                                const typename M::State& x0, typename M::Scalar t_end,
-                                                                Observer&& observer = {},
-                                                                const TaylorOptions& opt = {}) {
-  opt.validate(M::kStateSize);
-  detail::validate_span(t0, x0, t_end);
-  detail::Stopwatch clock;
-  TaylorIntegrator<M> in(std::shared_ptr<const M>(std::shared_ptr<const M>(), &model), opt);
-  in.reset(t0, x0);
-  in.set_stop_time(t_end);
-  return detail::run_schedule(in, t0, x0, t_end, observer, opt.output, false, clock);
-}
 
 /// A TaylorIntegrator that runs a caller's poll before each step: the Taylor driver's counterpart of PolledModel
 /// (gyro/ode/polled_model.hpp), whose rhs poll it cannot use (the kernel is generated from the model: no rhs is
@@ -368,8 +334,8 @@ class PolledTaylorIntegrator : public TaylorIntegrator<M> {
   Poll poll_;
 };
 
-/// integrate_taylor over PolledTaylorIntegrator: `poll()` before every step (a library loop's inner
-/// integrations made interruptible, as integrate_dop853 on a PolledModel).
+/// integrate_taylor's loop over PolledTaylorIntegrator: `poll()` before every step (a library loop's inner
+/// integrations made interruptible, as integrate_dop853 on a PolledModel; integrate_taylor polls nothing).
 template <OdeModel M, class Observer, class Poll>
   requires HasTaylorKernel<M>
 SolveResult<typename M::Scalar, M::kStateSize> integrate_taylor_polled(const M& model, typename M::Scalar t0,
@@ -384,6 +350,18 @@ SolveResult<typename M::Scalar, M::kStateSize> integrate_taylor_polled(const M& 
   in.reset(t0, x0);
   in.set_stop_time(t_end);
   return detail::run_schedule(in, t0, x0, t_end, observer, opt.output, false, clock);
+}
+
+/// Integrates `model` from (t0, x0) to t_end with the Taylor driver, calling `observer` as `options.output`
+/// says (the common scheduler over TaylorIntegrator).
+/// @throws InvalidParameter for bad options or initial values; SolverError as TaylorIntegrator::step.
+template <OdeModel M, class Observer = NoObserver>
+  requires HasTaylorKernel<M>
+SolveResult<typename M::Scalar, M::kStateSize> integrate_taylor(const M& model, typename M::Scalar t0,
+                                                                const typename M::State& x0, typename M::Scalar t_end,
+                                                                Observer&& observer = {},
+                                                                const TaylorOptions& opt = {}) {
+  return integrate_taylor_polled(model, t0, x0, t_end, observer, opt, [] {});  // nothing to poll
 }
 
 /// The Taylor driver as the common `integrate(model, t0, x0, t_end, observer, options)`.

@@ -26,19 +26,7 @@ void emit_kernel(std::ostream& os, const std::string& model_template, const M& m
   const Tape<double> tape = record<double>(model);
   const int n_nodes = static_cast<int>(tape.nodes.size());
   const int N = tape.state_count;
-  // live nodes: those the outputs depend on (a sin or cos keeps its partner)
-  std::vector<char> live(static_cast<std::size_t>(n_nodes), 0);
-  std::vector<int> work(tape.outputs.begin(), tape.outputs.end());
-  while (!work.empty()) {
-    const int n = work.back();
-    work.pop_back();
-    if (live[static_cast<std::size_t>(n)]) continue;
-    live[static_cast<std::size_t>(n)] = 1;
-    const Node& d = tape.node(n);
-    if (d.op == Op::constant || d.op == Op::state || d.op == Op::time) continue;
-    if (d.a >= 0) work.push_back(d.a);
-    if (d.b >= 0) work.push_back(d.b);
-  }
+  const std::vector<char> live = tape.live();  // the nodes the outputs depend on
   // rows: the state (0..N−1), time (N), then the live operation nodes; constants index c[]
   std::vector<int> row(static_cast<std::size_t>(n_nodes), -1), cidx(static_cast<std::size_t>(n_nodes), -1);
   int rows = N + 1, consts = 0;

@@ -90,6 +90,7 @@ std::vector<SolveResult<double, M::kStateSize>> taylor_ensemble(std::span<const 
   std::array<long, L> steps;
   // per lane and event function: the time of the last crossing reported (the next step sees it again at s = 0)
   std::array<std::array<double, static_cast<std::size_t>(kEvents ? Kernel::kEventCount : 1)>, L> last_event;
+  std::vector<detail::taylor::Crossing<double>> found;  // a lane's crossings in its step
   // lane l takes trajectory j: its constants from its own model's recorded tape, its start
   const auto load = [&](int l, std::size_t j) {
     load_lane_constants<Kernel>(models[j], c, l);
@@ -163,36 +164,24 @@ std::vector<SolveResult<double, M::kStateSize>> taylor_ensemble(std::span<const 
                                ? opt.event_tolerance
                                : 4 * std::numeric_limits<double>::epsilon() * std::max(std::abs(ta), std::abs(h));
         const M& model = models[lanes.trajectory(l)];
-        struct Found {
-          double s;
-          int i, dir;
-        };
-        std::vector<Found> found;
-        auto& seen = last_event[static_cast<std::size_t>(l)];
-        for (int i = 0; i < Kernel::kEventCount; ++i) {
-          std::array<double, detail::taylor::kStride> g;
-          for (int k = 0; k <= p; ++k)
-            g[static_cast<std::size_t>(k)] = Kernel::event_coefficient(c.data(), const_cast<const T(*)[S]>(w), i, k)[l];
-          int lead = 0;
-          while (lead < p && g[static_cast<std::size_t>(lead)] == 0) ++lead;
-          const int want = model.event_direction(i);
-          detail::taylor::isolate_roots(g.data() + lead, p - lead, 0.0, h, tol, [&](double r, int dir) {
-            if (want != 0 && want != dir) return;
-            if (r <= tol && seen[static_cast<std::size_t>(i)] >= tb - tol) return;
-            found.push_back({r, i, dir});
-          });
-        }
-        std::sort(found.begin(), found.end(), [](const Found& a, const Found& b) { return a.s < b.s; });
+        detail::taylor::event_crossings(
+            Kernel::kEventCount, p, h, tol, tb, last_event[static_cast<std::size_t>(l)].data(),
+            [&](int i, int k) { return Kernel::event_coefficient(c.data(), const_cast<const T(*)[S]>(w), i, k)[l]; },
+            [&](int i) { return model.event_direction(i); }, found);
         bool stopped = false;
-        for (const Found& f : found) {
+        for (const auto& f : found) {
           const bool at_end = f.s >= h;
           Event<double, N> e{at_end ? ta : tb + f.s, {}, f.i, f.dir};
           for (int i = 0; i < N; ++i) {
+            if (at_end) {
+              e.x[i] = s.x[i][l];
+              continue;
+            }
             double v = w[i][p][l];
             for (int k = p - 1; k >= 0; --k) v = v * f.s + w[i][k][l];  // the lane's step polynomial
-            e.x[i] = at_end ? s.x[i][l] : v;
+            e.x[i] = v;
           }
-          seen[static_cast<std::size_t>(f.i)] = e.t;
+          last_event[static_cast<std::size_t>(l)][static_cast<std::size_t>(f.i)] = e.t;
           ++out[lanes.trajectory(l)].stats.events;
           if (!on_event(lanes.trajectory(l), static_cast<const Event<double, N>&>(e))) {
             const typename M::State xe = e.x;
@@ -207,6 +196,17 @@ std::vector<SolveResult<double, M::kStateSize>> taylor_ensemble(std::span<const 
     }
   }
   return out;
+}
+
+/// integrate_taylor_ensemble's checks of its arguments. @throws InvalidParameter naming the value.
+template <class M>
+void validate_taylor_ensemble(std::span<const M> models, std::span<const typename M::State> x0, double t0,
+                              double t_end, const TaylorOptions& opt) {
+  opt.validate(M::kStateSize);
+  if (opt.order != 0 || opt.fixed_step != 0)
+    throw InvalidParameter("order", "0 with the ensemble driver (its order comes from the tolerance)",
+                           std::to_string(opt.order));
+  validate_ensemble(models, x0, t0, t_end);
 }
 
 /// The ensemble on L lanes: the compiled lane kernel when this processor runs it and the orders fit, else the
@@ -242,11 +242,7 @@ std::vector<SolveResult<double, M::kStateSize>> integrate_taylor_ensemble(std::s
                                                                           std::span<const typename M::State> x0,
                                                                           double t0, double t_end,
                                                                           const TaylorOptions& opt = {}) {
-  opt.validate(M::kStateSize);
-  if (opt.order != 0 || opt.fixed_step != 0)
-    throw InvalidParameter("order", "0 with the ensemble driver (its order comes from the tolerance)",
-                           std::to_string(opt.order));
-  detail::validate_ensemble(models, x0, t0, t_end);
+  detail::validate_taylor_ensemble(models, x0, t0, t_end, opt);
   if constexpr (L == 0)
     return ensemble_lanes<M>() == 8 ? detail::taylor_ensemble<8>(models, x0, t0, t_end, opt)
                                     : detail::taylor_ensemble<4>(models, x0, t0, t_end, opt);
@@ -266,11 +262,7 @@ std::vector<SolveResult<double, M::kStateSize>> integrate_taylor_ensemble(std::s
                                                                           std::span<const typename M::State> x0,
                                                                           double t0, double t_end,
                                                                           const TaylorOptions& opt, OnEvent&& on_event) {
-  opt.validate(M::kStateSize);
-  if (opt.order != 0 || opt.fixed_step != 0)
-    throw InvalidParameter("order", "0 with the ensemble driver (its order comes from the tolerance)",
-                           std::to_string(opt.order));
-  detail::validate_ensemble(models, x0, t0, t_end);
+  detail::validate_taylor_ensemble(models, x0, t0, t_end, opt);
   return detail::taylor_ensemble<L == 0 ? 4 : L>(models, x0, t0, t_end, opt, on_event);
 }
 

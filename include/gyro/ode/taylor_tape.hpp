@@ -133,6 +133,23 @@ class Tape {
     return intern(Op::exp, u, -1);
   }
 
+  /// Per node: 1 where the outputs depend on it (a constant operand included; a sin or cos keeps its partner).
+  std::vector<char> live() const {
+    std::vector<char> on(nodes.size(), 0);
+    std::vector<int> work(outputs.begin(), outputs.end());
+    while (!work.empty()) {
+      const auto n = static_cast<std::size_t>(work.back());
+      work.pop_back();
+      if (on[n]) continue;
+      on[n] = 1;
+      const Node& d = nodes[n];
+      if (d.op == Op::constant || d.op == Op::state || d.op == Op::time) continue;
+      if (d.a >= 0) work.push_back(d.a);
+      if (d.b >= 0) work.push_back(d.b);
+    }
+    return on;
+  }
+
   /// The signature of the structure (FNV-1a over the nodes and outputs): equal tapes of one model, whatever
   /// its parameter values.
   std::uint64_t signature() const {
@@ -193,18 +210,11 @@ template <class T>
 class Factoring {
  public:
   explicit Factoring(const Tape<T>& in) : in_(in), uses_(in.nodes.size(), 0), map_(in.nodes.size(), -1) {
-    std::vector<char> live(in.nodes.size(), 0);
-    std::vector<int> work(in.outputs.begin(), in.outputs.end());
     for (int o : in.outputs) ++uses_[idx(o)];
-    while (!work.empty()) {
-      const int n = work.back();
-      work.pop_back();
-      if (live[idx(n)]) continue;
-      live[idx(n)] = 1;
-      const Node& d = in.node(n);
-      for (int m : operands(n)) ++uses_[idx(m)], work.push_back(m);
-      if (d.op == Op::sin || d.op == Op::cos) work.push_back(d.b);  // the partner is recorded with it, not used
-    }
+    const std::vector<char> live = in.live();
+    for (int n = 0; n < static_cast<int>(in.nodes.size()); ++n)
+      if (live[idx(n)])
+        for (int m : operands(n)) ++uses_[idx(m)];
   }
 
   Tape<T> run() {
@@ -226,7 +236,8 @@ class Factoring {
     Coef times(const Coef& o) const { return {scaled || o.scaled, k * o.k, sign * o.sign}; }
     T value() const { return T(sign) * k; }
   };
-  /// A factor: a node of the input (>= 0) or a sum already written to the output (−1 − its id there).
+  /// c · Π factors; a factor is a node of the input (>= 0) or a sum already written to the output (−1 − its id
+  /// there).
   struct Term {
     Coef c;
     std::vector<int> factors;  // sorted; empty: the constant c

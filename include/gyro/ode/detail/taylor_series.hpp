@@ -5,11 +5,13 @@
 /// interval (Descartes' rule of signs with bisection) that the Taylor driver's events use.
 
 #include <cstring>
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <limits>
 #include <type_traits>
 #include <utility>
+#include <vector>
 
 namespace gyro::detail::taylor {
 
@@ -268,6 +270,38 @@ void isolate_roots(const T* p, int n, T lo, T hi, T tol, Found&& found) {
     stack[static_cast<std::size_t>(top++)] = {mid, iv.b, iv.depth + 1};
     stack[static_cast<std::size_t>(top++)] = {iv.a, mid, iv.depth + 1};
   }
+}
+
+/// A crossing of an event function in a step: s since the step began, which function, which way.
+template <class T>
+struct Crossing {
+  T s;
+  int i, dir;
+};
+
+/// The Taylor drivers' event location (TaylorIntegrator, the ensemble's lanes): the crossings in (0, h] of event
+/// functions 0..count−1, whose order-k coefficient in the step is coefficient(i, k) (k = 0..p), into `found` in
+/// time order. Roots are isolated and refined to tol (isolate_roots); a root at s = 0 is divided out; only
+/// direction(i) is kept (0: both); a root within tol of the start is the one reported at the previous step's end
+/// when last_event[i] (the time of function i's last crossing) is there, and is dropped.
+template <class T, class Coefficient, class Direction>
+void event_crossings(int count, int p, T h, T tol, T t_prev, const T* last_event, Coefficient&& coefficient,
+                     Direction&& direction, std::vector<Crossing<T>>& found) {
+  found.clear();
+  for (int i = 0; i < count; ++i) {
+    std::array<T, kStride> g;
+    for (int k = 0; k <= p; ++k) g[static_cast<std::size_t>(k)] = coefficient(i, k);
+    int lead = 0;  // a root at s = 0 was the previous step's: divide it out
+    while (lead < p && g[static_cast<std::size_t>(lead)] == 0) ++lead;
+    const int want = direction(i);
+    isolate_roots(g.data() + lead, p - lead, T(0), h, tol, [&](T s, int dir) {
+      if (want != 0 && want != dir) return;
+      // the previous step reported this crossing at its end (the rounded g there differs in sign)
+      if (s <= tol && last_event[i] >= t_prev - tol) return;
+      found.push_back({s, i, dir});
+    });
+  }
+  std::sort(found.begin(), found.end(), [](const Crossing<T>& a, const Crossing<T>& b) { return a.s < b.s; });
 }
 
 }  // namespace gyro::detail::taylor
